@@ -1,0 +1,39 @@
+# raymcl — thin wrapper over CMake/Ninja. `make demo` and `make test` work on a fresh Debian 12
+# machine as root: each installs what is missing, builds, runs.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+CTEST_FLAGS ?=
+
+.PHONY: all deps configure build test bench demo clean format test-sanitize fuzz
+
+all: build
+
+deps:
+	@bash scripts/deps.sh
+
+$(BUILD_DIR)/build.ninja:
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+configure: deps $(BUILD_DIR)/build.ninja
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_FLAGS)
+
+bench: build
+	$(BUILD_DIR)/bin/raymcl-bench
+
+demo: build
+	bash scripts/demo.sh $(BUILD_DIR)
+
+test-sanitize:
+	$(MAKE) test BUILD_DIR=build-sanitize CMAKE_FLAGS="-DRAYMCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
+
+format:
+	find core service tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR)

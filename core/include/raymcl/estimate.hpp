@@ -1,0 +1,44 @@
+#pragma once
+/// \file estimate.hpp
+/// Pose estimate of a weighted particle cloud: mean, 6×6 covariance, heaviest cluster.
+#include <vector>
+
+#include "raymcl/pose.hpp"
+
+namespace raymcl {
+
+/// Weighted quaternion average: the eigenvector of the largest eigenvalue of Σ w q qᵀ
+/// (Markley et al. 2007); sign-invariant. Precondition: same sizes, weights ≥ 0, sum > 0.
+Eigen::Quaterniond average_quaternions(const std::vector<Eigen::Quaterniond>& quaternions,
+                                       const std::vector<double>& weights);
+
+struct PoseEstimate {
+  Pose3d T_map_cam = Pose3d::Identity();  ///< Mean camera pose.
+  Matrix6d covariance = Matrix6d::Zero();  ///< Over (x, y, z, roll, pitch, yaw) of the tangent
+                                           ///< space at the mean: position in the map frame,
+                                           ///< rotation as map-frame rotation vector (rad²).
+  double weight = 0.0;                      ///< Total weight of the particles it summarises.
+};
+
+/// Weighted mean (positions arithmetic, rotations by quaternion averaging) and covariance
+/// Σ w (δ)(δ)ᵀ / Σ w with δ = (p − p̄, log(R R̄ᵀ)). Precondition: non-empty, Σ w > 0.
+PoseEstimate weighted_mean(const std::vector<Pose3d>& poses, const std::vector<double>& weights);
+
+struct ClusterParams {
+  double cell_xy = 0.5;        ///< Cluster grid cell (m) in x, y.
+  double cell_yaw_deg = 30.0;  ///< Cluster grid cell (deg) in yaw.
+};
+
+/// Clusters particles by connected occupied cells of an (x, y, yaw) grid (yaw wraps); returns
+/// the cluster index of each particle and the number of clusters.
+int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& params,
+                      std::vector<int>& cluster_of);
+
+/// The estimate of SPEC §3: mean and covariance of the heaviest cluster (the whole cloud when
+/// it is one cluster). Also returns that cluster's share of the total weight via `mass`.
+PoseEstimate heaviest_cluster_estimate(const std::vector<Pose3d>& poses,
+                                       const std::vector<double>& weights,
+                                       const ClusterParams& params, double* mass = nullptr,
+                                       int* cluster_count = nullptr);
+
+}  // namespace raymcl

@@ -1,0 +1,40 @@
+#pragma once
+/// \file kld.hpp
+/// KLD-adaptive sample size (Fox 2003) over a histogram of x, y, z and yaw bins.
+#include <cstdint>
+#include <unordered_set>
+
+#include "raymcl/pose.hpp"
+
+namespace raymcl {
+
+struct KldParams {
+  double epsilon = 0.05;     ///< Bound on the KL divergence between sample and true posterior.
+  double z_quantile = 2.33;  ///< z_{1−δ}, the upper standard-normal quantile (2.33 ↔ δ = 0.01).
+  double bin_xyz = 0.25;     ///< Bin size in x, y, z (m).
+  double bin_yaw_deg = 10.0;  ///< Bin size in yaw (degrees), wrapped.
+  int n_min = 100;           ///< Lower bound on the particle count.
+  int n_max = 10000;         ///< Upper bound on the particle count.
+};
+
+/// n = (k−1)/(2ε) · (1 − 2/(9(k−1)) + sqrt(2/(9(k−1))) · z)³, clamped to [n_min, n_max];
+/// k ≤ 1 gives n_min.
+int kld_sample_size(int k, const KldParams& params);
+
+/// Counts occupied bins of camera poses (x, y, z, camera yaw wrapped into [0, 360°)).
+class KldHistogram {
+ public:
+  explicit KldHistogram(const KldParams& params) : params_(params) {}
+  /// Adds a pose; returns true when it opened a new bin.
+  bool add(const Pose3d& T_map_cam);
+  int occupied() const { return static_cast<int>(bins_.size()); }
+  void clear() { bins_.clear(); }
+  /// The bin key of a pose (exposed for tests of yaw wrapping).
+  std::uint64_t key(const Pose3d& T_map_cam) const;
+
+ private:
+  KldParams params_;
+  std::unordered_set<std::uint64_t> bins_;
+};
+
+}  // namespace raymcl

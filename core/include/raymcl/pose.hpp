@@ -1,0 +1,41 @@
+#pragma once
+/// \file pose.hpp
+/// Rigid-body types and the few SE(3) helpers every module shares.
+/// Frames follow SPEC §1: map Z up; camera optical X right, Y down, Z forward.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace raymcl {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Pose3d = Eigen::Isometry3d;  ///< A rigid transform T_a_b (maps points of frame b into frame a).
+
+/// Pose from a translation and a (w, x, y, z) quaternion (normalised here).
+Pose3d make_pose(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation);
+
+/// Pose from translation and roll, pitch, yaw (radians, extrinsic X then Y then Z: R = Rz·Ry·Rx).
+Pose3d make_pose_rpy(double x, double y, double z, double roll, double pitch, double yaw);
+
+/// Roll, pitch, yaw (radians) of a rotation, R = Rz(yaw)·Ry(pitch)·Rx(roll).
+Eigen::Vector3d rotation_to_rpy(const Eigen::Matrix3d& R);
+
+/// Rotation from roll, pitch, yaw (radians), R = Rz(yaw)·Ry(pitch)·Rx(roll).
+Eigen::Matrix3d rpy_to_rotation(double roll, double pitch, double yaw);
+
+/// The fixed rotation from the camera optical frame (X right, Y down, Z forward) to a body-style
+/// frame (X forward, Y left, Z up): R_body_optical.
+Eigen::Matrix3d R_body_optical();
+
+/// Heading of a camera optical frame in the map: the yaw of its viewing direction (optical +Z)
+/// projected on the map's XY plane, radians in (-pi, pi].
+double camera_yaw(const Pose3d& T_map_cam);
+
+/// Exponential map of se(3) with the twist ordered (vx, vy, vz, wx, wy, wz); first-order coupling
+/// is ignored (translation and rotation applied independently), which is what the noise model needs.
+Pose3d exp_twist(const Vector6d& twist);
+
+/// Wraps an angle to (-pi, pi].
+double wrap_angle(double angle);
+
+}  // namespace raymcl

@@ -1,0 +1,46 @@
+#pragma once
+/// \file ray_caster.hpp
+/// Simulated depth images from the map: Embree ray packets, one packet group per particle.
+#include <vector>
+
+#include "raymcl/map.hpp"
+#include "raymcl/pose.hpp"
+
+namespace raymcl {
+
+struct RayCasterOptions {
+  float max_range = 8.0f;   ///< Rays are traced to this optical depth (m); misses report +infinity.
+  float min_range = 0.0f;   ///< tnear (m): hits closer than this are ignored.
+  int packet_width = 0;     ///< 4, 8 or 16; 0 = choose from the CPU (16 on AVX-512, 8 on AVX2, else 4).
+};
+
+/// Casts a fixed set of optical-frame rays (z component 1, so the hit parameter is optical depth)
+/// from any camera pose. Stateless after construction; thread-safe.
+class RayCaster {
+ public:
+  RayCaster(const Map& map, std::vector<Eigen::Vector3f> rays_cam, const RayCasterOptions& options = {});
+
+  /// Optical depth of every ray from camera pose T_map_cam into depth[0 .. ray_count()),
+  /// +infinity for a miss, using ray packets of packet_width().
+  void render(const Pose3d& T_map_cam, float* depth) const;
+  /// Same with single rays (rtcIntersect1): the reference the packet path is tested against.
+  void render_scalar(const Pose3d& T_map_cam, float* depth) const;
+
+  std::size_t ray_count() const { return rays_cam_.size(); }
+  int packet_width() const { return packet_width_; }
+  const RayCasterOptions& options() const { return options_; }
+
+  /// Packet width this CPU supports best (16, 8 or 4).
+  static int native_packet_width();
+
+ private:
+  template <int K>
+  void render_packets(const Pose3d& T_map_cam, float* depth) const;
+
+  const Map& map_;
+  std::vector<Eigen::Vector3f> rays_cam_;
+  RayCasterOptions options_;
+  int packet_width_ = 4;
+};
+
+}  // namespace raymcl

@@ -1,0 +1,18 @@
+#pragma once
+/// \file resampling.hpp
+/// Effective sample size and low-variance (systematic) resampling.
+#include <cstddef>
+#include <vector>
+
+namespace raymcl {
+
+/// ESS = 1 / Σ w_i² for normalised weights.
+double effective_sample_size(const std::vector<double>& weights);
+
+/// Low-variance resampling (Thrun et al., Probabilistic Robotics, Table 4.4): n_out indices
+/// drawn with the single offset u0 ∈ [0, 1) on a comb of spacing 1/n_out. Precondition: weights
+/// normalised (sum 1, non-negative) and non-empty.
+std::vector<std::size_t> low_variance_resample(const std::vector<double>& weights, std::size_t n_out,
+                                               double u0);
+
+}  // namespace raymcl

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages raymcl needs (SPEC §6) when any is missing.
+# Idempotent: does nothing when everything is present.
+set -euo pipefail
+PKGS=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libembree-dev libtbb-dev libeigen3-dev
+  libopencv-dev libopencv-contrib-dev libopenni2-dev
+  liblcm-dev liblcm-bin
+  libboost-program-options-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev libyaml-cpp-dev zlib1g-dev
+  python3 python3-venv iproute2
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

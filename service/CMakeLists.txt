@@ -1,0 +1,1 @@
+# raymcl_service: LCM adapters, config, the localization pipeline (filled in by the LCM work).

@@ -1,0 +1,19 @@
+#pragma once
+/// \file test_support.hpp
+/// Helpers shared by tests: synthetic scenes and paths to test data.
+#include <string>
+
+#include "raymcl/mesh.hpp"
+
+namespace raymcl::test {
+
+/// Axis-aligned box room [0,sx]×[0,sy]×[0,sz] with inward-facing walls, floor and ceiling.
+TriangleMesh box_room(double sx, double sy, double sz);
+
+/// Directory of ../shared/data, or empty when it is absent (tests then GTEST_SKIP()).
+std::string shared_data_dir();
+
+/// A fresh temporary directory under the build tree for one test.
+std::string temp_dir(const std::string& name);
+
+}  // namespace raymcl::test
