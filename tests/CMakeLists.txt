@@ -35,3 +35,23 @@ endif()
 if(RAYMCL_BUILD_TOOLS)
   raymcl_add_test_dir(tools raymcl::core)
 endif()
+
+# Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and
+# compare raymcl.* encodings byte for byte with the C++ bindings. Exit 77 = skipped.
+if(TARGET raymcl::service)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_executable(lcm_encode_sample service/lcm_encode_sample.cpp)
+    target_link_libraries(lcm_encode_sample PRIVATE raymcl::lcmtypes)
+    add_test(NAME lcmtypes_python
+      COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/service/test_python_types.py
+              --python-dir ${RAYMCL_LCMTYPES_PYTHON_DIR}
+              --cpp-encoder $<TARGET_FILE:lcm_encode_sample>)
+    set_tests_properties(lcmtypes_python PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+  endif()
+endif()
+
+# tests/tools/test_map_tool runs the built raymcl-map binary.
+if(TARGET test_map_tool AND TARGET raymcl-map)
+  add_dependencies(test_map_tool raymcl-map)
+endif()

@@ -57,6 +57,14 @@ Pose3d exp_twist(const Vector6d& twist) {
   return T;
 }
 
+Vector6d log_twist(const Pose3d& T) {
+  Vector6d twist;
+  const Eigen::AngleAxisd aa(T.linear());
+  twist.head<3>() = T.translation();
+  twist.tail<3>() = aa.angle() * aa.axis();
+  return twist;
+}
+
 double wrap_angle(double angle) {
   angle = std::remainder(angle, 2.0 * M_PI);  // in [-pi, pi]
   if (angle <= -M_PI) angle += 2.0 * M_PI;

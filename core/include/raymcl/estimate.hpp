@@ -8,7 +8,8 @@
 namespace raymcl {
 
 /// Weighted quaternion average: the eigenvector of the largest eigenvalue of Σ w q qᵀ
-/// (Markley et al. 2007); sign-invariant. Precondition: same sizes, weights ≥ 0, sum > 0.
+/// (Markley et al. 2007); sign-invariant. Precondition: same sizes, weights ≥ 0, sum > 0
+/// (std::invalid_argument). Inputs need not be unit; the result is unit with w ≥ 0.
 Eigen::Quaterniond average_quaternions(const std::vector<Eigen::Quaterniond>& quaternions,
                                        const std::vector<double>& weights);
 
@@ -30,12 +31,18 @@ struct ClusterParams {
 };
 
 /// Clusters particles by connected occupied cells of an (x, y, yaw) grid (yaw wraps); returns
-/// the cluster index of each particle and the number of clusters.
+/// the cluster index of each particle and the number of clusters. Cells are floor(x/cell_xy),
+/// floor(y/cell_xy), floor(camera_yaw in [0, 360°) / cell_yaw_deg); two occupied cells are
+/// connected when they touch (26-neighbourhood, yaw modulo the number of yaw cells). Clusters
+/// are numbered 0, 1, … in the order of their first particle, so the numbering is deterministic.
+/// Preconditions (std::invalid_argument): cell_xy > 0, 360/1024 ≤ cell_yaw_deg ≤ 360, finite
+/// positions.
 int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& params,
                       std::vector<int>& cluster_of);
 
 /// The estimate of SPEC §3: mean and covariance of the heaviest cluster (the whole cloud when
 /// it is one cluster). Also returns that cluster's share of the total weight via `mass`.
+/// Ties go to the lower cluster number. Preconditions as weighted_mean.
 PoseEstimate heaviest_cluster_estimate(const std::vector<Pose3d>& poses,
                                        const std::vector<double>& weights,
                                        const ClusterParams& params, double* mass = nullptr,

@@ -16,7 +16,8 @@ struct FreeSpaceOptions {
   double max_height = 1.8;     ///< Highest camera height above the floor that must be clear (m).
   double wall_margin = 0.3;    ///< Minimum horizontal clearance from any surface (m).
   int clearance_rays = 16;     ///< Horizontal rays per height tested for the margin.
-  double max_floor_drop = 3.0;  ///< A floor must be within this distance below min height (m).
+  double max_floor_drop = 3.0;  ///< Reach of the downward floor probes from the lowest camera position (m);
+                                ///< must be at least min_height.
 };
 
 /// One free cell: its centre and the floor height under it.
@@ -28,7 +29,14 @@ struct FreeCell {
 
 class FreeSpace {
  public:
-  /// Scans the map's XY bounds on a grid. Walls are found with downward/upward/horizontal rays.
+  /// Scans the map's XY bounds on a grid (in parallel, deterministic). A cell is free when a
+  /// vertical ray down its centre finds a near-horizontal floor (either winding: two-sided meshes
+  /// report either twin) such that: nothing lies between the floor and max_height (+5 cm) above
+  /// it; above that is a ceiling, or open sky with the camera still below the map's top; the floor
+  /// is flat (±10 cm) at ±0.7·wall_margin around the centre (no wall tops, table edges); at camera
+  /// heights min_height..max_height, `clearance_rays` horizontal rays find nothing nearer than
+  /// wall_margin; and one-sided surfaces around the camera don't all show their backs (inside a
+  /// solid). The highest floor that qualifies is the cell's floor.
   FreeSpace(const Map& map, const FreeSpaceOptions& options = {});
 
   const std::vector<FreeCell>& cells() const { return cells_; }
@@ -41,7 +49,8 @@ class FreeSpace {
   /// Precondition: !empty().
   FreeCell sample(RandomStream& rng) const;
 
-  /// True when (x, y) lies in a free cell and z is within [floor+min_height-tol, floor+max_height+tol].
+  /// True when (x, y) lies in a free cell (camera heights floor+min_height .. floor+max_height
+  /// above it are clear).
   bool contains(double x, double y) const;
   /// Floor height under (x, y) if it is free; NaN otherwise.
   double floor_at(double x, double y) const;

@@ -18,18 +18,25 @@ struct KldParams {
 };
 
 /// n = (k−1)/(2ε) · (1 − 2/(9(k−1)) + sqrt(2/(9(k−1))) · z)³, clamped to [n_min, n_max];
-/// k ≤ 1 gives n_min.
+/// k ≤ 1 gives n_min; n is rounded up (Fox 2003). Preconditions (std::invalid_argument):
+/// ε > 0, z_quantile finite, 1 ≤ n_min ≤ n_max.
 int kld_sample_size(int k, const KldParams& params);
 
 /// Counts occupied bins of camera poses (x, y, z, camera yaw wrapped into [0, 360°)).
+/// Bin indices are floor(x / bin_xyz) etc. and floor(yaw_deg / bin_yaw_deg) with yaw in
+/// [0, 360); they are packed into one 64-bit key: x, y, z in 18-bit two's-complement fields
+/// (bits 63–46, 45–28, 27–10) and yaw in bits 9–0. Keys are collision-free while every
+/// coordinate index lies in [−2¹⁷, 2¹⁷) (±32 km at 0.25 m bins) and there are ≤ 1024 yaw bins.
 class KldHistogram {
  public:
-  explicit KldHistogram(const KldParams& params) : params_(params) {}
+  /// Preconditions (std::invalid_argument): bin_xyz > 0, 360/1024 ≤ bin_yaw_deg ≤ 360.
+  explicit KldHistogram(const KldParams& params);
   /// Adds a pose; returns true when it opened a new bin.
   bool add(const Pose3d& T_map_cam);
   int occupied() const { return static_cast<int>(bins_.size()); }
   void clear() { bins_.clear(); }
-  /// The bin key of a pose (exposed for tests of yaw wrapping).
+  /// The bin key of a pose (exposed for tests of yaw wrapping). Precondition: finite position
+  /// (std::invalid_argument otherwise).
   std::uint64_t key(const Pose3d& T_map_cam) const;
 
  private:

@@ -6,6 +6,8 @@
 
 namespace raymcl {
 
+/// Preconditions, checked by InverseDepthLikelihood (std::invalid_argument): sigma2 > 0,
+/// 0 ≤ beta ≤ 1, 0 < d_min < d_max, tempering ≥ 0; all finite.
 struct LikelihoodParams {
   double sigma2 = 0.1;      ///< Variance σ² of the inverse-depth normal, (1/m)². Seed value 0.1.
   double beta = 0.01;       ///< Weight β of the normal against the uniform floor. Seed value 0.01.
@@ -15,7 +17,12 @@ struct LikelihoodParams {
 };
 
 /// c_r(ẑ) = 1 / (Φ((z_max − ẑ)/σ) − Φ(−ẑ/σ)): normalises N(·; ẑ, σ²) truncated to [0, z_max].
+/// Preconditions: σ > 0, z_max > 0. Far outside [0, z_max] the result overflows to +inf; use
+/// log_truncation_normaliser there.
 double truncation_normaliser(double z_hat, double sigma, double z_max);
+
+/// log c_r(ẑ), finite for every finite ẑ (tails handled in log space, no underflow).
+double log_truncation_normaliser(double z_hat, double sigma, double z_max);
 
 class InverseDepthLikelihood {
  public:
@@ -25,26 +32,58 @@ class InverseDepthLikelihood {
   double z_max() const { return z_max_; }
 
   /// Simulated inverse depth from a ray-cast optical depth: 1/d, or 1/d_max when d is +inf,
-  /// NaN or beyond d_max (SPEC §2: a miss within range reads 1/d_max).
+  /// NaN, ≤ 0 or beyond d_max (SPEC §2: a miss within range reads 1/d_max). A hit nearer than
+  /// d_min is kept (ẑ > z_max): the truncated normal then piles up at z_max, as the formula says.
   double simulated_inverse_depth(double depth_m) const;
 
-  /// log p(z | ẑ) for one pixel with measured inverse depth z and simulated inverse depth ẑ.
+  /// log p(z | ẑ) for one pixel with measured inverse depth z and simulated inverse depth ẑ:
+  /// the exact reference (erfc-based c_r, log-sum-exp of the two terms); no skipping here.
   double pixel_log_likelihood(double z, double z_hat) const;
+
+  /// True when a measured depth (m) is scored: finite and within [d_min, d_max].
+  bool valid_measured_depth(double depth_m) const {
+    return depth_m >= params_.d_min && depth_m <= params_.d_max;
+  }
+
+  /// True when log_likelihood uses the cubic lookup table for log c_r (false when σ is so small
+  /// against the range that the table would be too large; then c_r is computed exactly).
+  bool uses_lookup_table() const { return !log_gain_table_.empty(); }
 
   /// Σ_i log p_i × tempering over n pixels. measured_depth_m[i] is NaN (or outside
   /// [d_min, d_max]) for a pixel with no return: it is skipped. simulated_depth_m as returned by
-  /// the ray caster (+inf for a miss). Summation is pairwise-safe in double.
+  /// the ray caster (+inf for a miss; a non-positive depth is also read as a miss). Summation is
+  /// compensated (Neumaier) in double. This is the hot path: log c_r(ẑ) comes from a cubic
+  /// Hermite table over ẑ ∈ [1/d_max, z_max] (exact outside it), equal to the exact formula to
+  /// ~1e-13 absolute in log p (tested: < 1e-9 relative required). Precondition: n ≥ 0, pointers
+  /// non-null when n > 0 (std::invalid_argument). Thread-safe (const, no shared state).
   double log_likelihood(const float* measured_depth_m, const float* simulated_depth_m, int n) const;
 
  private:
+  /// g(ẑ) = log(β·c_r(ẑ)/(σ√(2π))) − log((1 − β)/z_max): the log gain of the normal term's
+  /// peak over the uniform floor, so that log p = log_uniform_term_ + softplus(g − (z−ẑ)²/2σ²).
+  double log_gain(double z_hat) const;
+  double log_gain_exact(double z_hat) const;
+
+  struct CubicSegment {
+    double c0, c1, c2, c3;  ///< g on a segment = c0 + t(c1 + t(c2 + t·c3)), t ∈ [0, 1].
+  };
+
   LikelihoodParams params_;
   double sigma_ = 0.0;
   double z_max_ = 0.0;
   double log_uniform_term_ = 0.0;  ///< log((1 − β) / z_max)
+  double log_normal_peak_ = 0.0;   ///< log(β / (σ√(2π)))
+  double inv_two_sigma2_ = 0.0;    ///< 1 / (2σ²)
+  double z_hat_miss_ = 0.0;        ///< 1 / d_max
+  std::vector<CubicSegment> log_gain_table_;  ///< Empty when β ∈ {0, 1} or σ too small.
+  double table_lo_ = 0.0, table_hi_ = 0.0, table_inv_step_ = 0.0;
 };
 
 /// Normalises log weights in place with log-sum-exp into weights summing to 1; returns the
 /// log of the sum of exp(log_weights) (the log mean likelihood + log n, for recovery).
+/// Edge cases: empty input → empty weights, returns −inf. NaN entries count as −inf (weight 0).
+/// All entries −inf (no particle explains the data at all) → uniform weights 1/n, returns −inf.
+/// Entries +inf share the whole weight equally, returns +inf.
 double normalize_log_weights(const std::vector<double>& log_weights, std::vector<double>& weights);
 
 }  // namespace raymcl

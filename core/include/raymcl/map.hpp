@@ -4,6 +4,8 @@
 #include <embree3/rtcore.h>
 
 #include <memory>
+#include <mutex>
+#include <string>
 
 #include "raymcl/mesh.hpp"
 
@@ -20,6 +22,7 @@ class Map {
   Map& operator=(const Map&) = delete;
 
   RTCScene scene() const { return scene_; }
+  RTCDevice device() const { return device_; }
   const TriangleMesh& mesh() const { return mesh_; }
   std::size_t triangle_count() const { return mesh_.triangles.size(); }
   Eigen::AlignedBox3f bounds() const { return bounds_; }
@@ -30,11 +33,24 @@ class Map {
   float cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                  float max_distance, Eigen::Vector3f* normal = nullptr) const;
 
+  /// True when anything lies along the ray within (0, max_distance] (rtcOccluded1: any hit, so
+  /// cheaper than cast_ray). Same units as cast_ray.
+  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
+
+  /// The last error Embree reported on this map's device (empty when none); construction throws
+  /// std::runtime_error with it instead of returning a broken map.
+  std::string last_embree_error() const;
+
  private:
   TriangleMesh mesh_;
   Eigen::AlignedBox3f bounds_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
+  // Written by Embree's error callback (possibly from its build threads).
+  mutable std::mutex error_mutex_;
+  std::string embree_error_;
+
+  static void on_embree_error(void* user, RTCError code, const char* message);
 };
 
 }  // namespace raymcl

@@ -78,6 +78,8 @@ struct FilterEstimate {
   int valid_pixels = 0;         ///< Measured pixels that were scored.
   int injected = 0;             ///< Particles injected by recovery this step.
   bool resampled = false;
+  bool odometry_used = false;      ///< The last prediction used a VO delta.
+  bool odometry_rejected = false;  ///< The last VO delta was implausible and ignored.
 };
 
 class ParticleFilter {
@@ -88,11 +90,12 @@ class ParticleFilter {
                  const FilterConfig& config);
 
   /// Gaussian cloud of initial_particles around T_map_cam; sigma = (x, y, z [m], roll, pitch,
-  /// yaw [rad]) applied in the map frame (yaw about map Z).
-  void init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigma);
+  /// yaw [rad]) applied in the map frame (yaw about map Z). particles = 0: initial_particles.
+  void init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigma, int particles = 0);
   /// Uniform over free space at a camera height in [height_min, height_max] above the floor,
   /// yaw uniform, level camera. Throws std::logic_error without free space.
-  void init_global(double height_min, double height_max);
+  /// particles = 0: global_particles.
+  void init_global(double height_min, double height_max, int particles = 0);
   bool initialized() const { return !particles_.empty(); }
 
   /// Moves every particle by the VO delta (odometry present) or by its own velocity
@@ -127,8 +130,10 @@ class ParticleFilter {
   InverseDepthLikelihood likelihood_;
 
   std::vector<Particle> particles_;
-  std::vector<double> log_likelihood_;
-  std::vector<double> weights_;
+  std::vector<double> log_likelihood_;  ///< Of the last update, per particle.
+  std::vector<double> log_weights_;     ///< Unnormalised, accumulated since the last resampling.
+  std::vector<double> weights_;         ///< Normalised.
+  bool last_odometry_used_ = false, last_odometry_rejected_ = false;
   std::uint64_t frame_ = 0;
   double w_slow_ = 0.0, w_fast_ = 0.0;
   double global_height_min_ = 1.0, global_height_max_ = 1.8;

@@ -35,6 +35,9 @@ double camera_yaw(const Pose3d& T_map_cam);
 /// is ignored (translation and rotation applied independently), which is what the noise model needs.
 Pose3d exp_twist(const Vector6d& twist);
 
+/// Inverse of exp_twist: (translation, rotation vector) of a rigid transform.
+Vector6d log_twist(const Pose3d& T);
+
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double angle);
 

@@ -41,6 +41,11 @@ class RayCaster {
   std::vector<Eigen::Vector3f> rays_cam_;
   RayCasterOptions options_;
   int packet_width_ = 4;
+  // Precomputed for the packet loop: ray directions as structure-of-arrays (x, y, z blocks),
+  // in packet order (ray index packet_order_[k] is traced in lane k), padded to a multiple of 16.
+  std::vector<float> packet_dirs_;
+  std::vector<unsigned> packet_order_;
+  std::size_t padded_count_ = 0;
 };
 
 }  // namespace raymcl

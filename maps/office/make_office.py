@@ -1,0 +1,165 @@
+#!/usr/bin/env python3
+"""Generates office.pgm (floor plan, 0.05 m/pixel) and office_boxes.yaml (furniture).
+
+An office floor of 40 x 30 m: a main east-west corridor that turns north at the east end, a
+secondary corridor in the south-west, offices, a conference room, a lab, an open-plan area with
+pillars, a kitchen, a meeting room, a lobby and a solid stair/lift core. Deliberately not
+symmetric, so global localization is well posed. Doors are 0.9 m gaps with lintels (boxes from
+2.1 m to the ceiling). Deterministic: run it from anywhere, it writes next to itself.
+"""
+import os
+import sys
+
+sys.dont_write_bytecode = True  # keep maps/ free of __pycache__
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pgm_canvas import FREE, OCCUPIED, Canvas, write_boxes  # noqa: E402
+
+RES = 0.05
+EXT = 0.3      # exterior wall thickness
+T = 0.15       # interior wall thickness
+DOOR = 0.9
+CEILING = 2.5  # must match the extrude --height
+LINTEL = 2.1   # underside of door lintels
+
+here = os.path.dirname(os.path.abspath(__file__))
+c = Canvas(-1.0, -1.0, 41.0, 31.0, RES)  # 1 m of unknown around the building
+c.rect(0.0, 0.0, 40.0, 30.0, OCCUPIED)
+c.rect(EXT, EXT, 40.0 - EXT, 30.0 - EXT, FREE)
+
+lintels = []
+
+
+def hwall(y, x0, x1):
+    """Wall along x occupying y .. y+T."""
+    c.rect(x0, y, x1, y + T, OCCUPIED)
+
+
+def vwall(x, y0, y1):
+    """Wall along y occupying x .. x+T."""
+    c.rect(x, y0, x + T, y1, OCCUPIED)
+
+
+def hdoor(y, x, width=DOOR, lintel=True):
+    """Gap from x to x+width in the wall along x at y."""
+    c.rect(x, y, x + width, y + T, FREE)
+    if lintel:
+        lintels.append(("lintel", x, y, LINTEL, x + width, y + T, CEILING))
+
+
+def vdoor(x, y, width=DOOR, lintel=True):
+    c.rect(x, y, x + T, y + width, FREE)
+    if lintel:
+        lintels.append(("lintel", x, y, LINTEL, x + T, y + width, CEILING))
+
+
+def pillar(x, y, size=0.4):
+    """Square pillar centred at (x, y): full height, so part of the plan."""
+    c.rect(x - size / 2, y - size / 2, x + size / 2, y + size / 2, OCCUPIED)
+
+
+# Main corridor: y 13.5 .. 15.5, whole width; it turns north at x 34.15 .. 36.0.
+hwall(13.35, EXT, 40.0 - EXT)
+hwall(15.5, EXT, 34.15)
+c.rect(5.15, 13.35, 7.0, 13.5, FREE)     # secondary corridor joins (no door)
+hdoor(13.35, 31.0, 2.5, lintel=False)   # lobby opening
+
+# South wing.
+vwall(5.0, EXT, 13.35)                  # west offices | secondary corridor
+vwall(7.0, EXT, 13.35)                  # secondary corridor | R3, R4
+hwall(7.0, EXT, 5.0)                    # R1 (north) | R2 (south)
+vdoor(5.0, 10.0)                        # R1
+vdoor(5.0, 2.5)                         # R2
+hwall(6.0, 7.15, 12.0)                  # R3 | R4
+hdoor(13.35, 10.5)                      # R3 from the corridor
+vdoor(7.0, 1.5)                         # R4 (storage) from the secondary corridor
+vwall(12.0, EXT, 13.35)                 # R3, R4 | R5, R6
+hwall(5.0, 12.15, 19.0)                 # R5 conference | R6 server room
+hdoor(13.35, 13.0)                      # R5, two doors
+hdoor(13.35, 17.5)
+hdoor(5.0, 15.0)                        # R6 through the conference room
+vwall(19.0, EXT, 13.35)                 # R5, R6 | R7 lab
+hdoor(13.35, 22.0)                      # R7, two doors
+hdoor(13.35, 27.5)
+vwall(30.0, EXT, 13.35)                 # R7 | lobby
+vdoor(30.0, 3.0)                        # lab to lobby
+pillar(33.0, 5.0)                       # lobby pillars
+pillar(36.5, 9.0)
+
+# North wing.
+vwall(4.5, 15.65, 30.0 - EXT)           # N1, N2 | N3
+hwall(21.0, EXT, 4.5)                   # N1 | N2
+hdoor(15.5, 2.0)                        # N1 from the corridor
+hdoor(21.0, 1.0)                        # N2 through N1
+vwall(8.0, 15.65, 30.0 - EXT)           # N3 | N4, N5
+hdoor(15.5, 6.0)                        # N3
+hwall(22.0, 8.15, 12.5)                 # N4 | N5
+hdoor(15.5, 9.0)                        # N4
+vwall(12.5, 15.65, 30.0 - EXT)          # N4, N5 | open plan
+vdoor(12.5, 26.0)                       # N5 from the open plan
+hdoor(15.5, 14.0, 1.8, lintel=False)    # open plan: two wide openings
+hdoor(15.5, 24.0, 1.8, lintel=False)
+for x, y in [(16.0, 20.0), (16.0, 25.5), (20.8, 20.0), (20.8, 25.5), (25.6, 20.0)]:
+    pillar(x, y)
+vwall(28.0, 15.65, 30.0 - EXT)          # open plan | kitchen, meeting room
+hwall(21.5, 28.15, 34.0)                # kitchen | meeting room
+hdoor(15.5, 30.0)                       # kitchen
+vdoor(28.0, 23.0)                       # meeting room from the open plan
+vwall(34.0, 15.65, 30.0 - EXT)          # kitchen, meeting room | east corridor
+vdoor(34.0, 26.5)                       # meeting room from the east corridor
+
+# East of the corridor's north leg: an office and the solid stair/lift core.
+vwall(36.0, 15.65, 30.0 - EXT)
+hwall(15.5, 36.0, 40.0 - EXT)
+vdoor(36.0, 18.0)                       # E1
+c.rect(36.0, 22.0, 40.0 - EXT, 30.0 - EXT, OCCUPIED)  # core
+
+c.write_pgm(os.path.join(here, "office.pgm"), "raymcl office floor, generated by make_office.py")
+
+# Furniture: (name, x0, y0, x1, y1, height); all stand on the floor.
+furniture = [
+    # R1, R2: west offices
+    ("desk", 0.5, 11.5, 2.1, 12.3, 0.75), ("cabinet", 3.9, 12.65, 4.9, 13.1, 1.9),
+    ("desk", 0.5, 4.2, 1.3, 5.8, 0.75), ("desk", 2.6, 0.5, 4.2, 1.3, 0.75),
+    ("cabinet", 0.5, 0.5, 1.1, 1.0, 1.2),
+    # R3 office, R4 storage
+    ("desk", 8.0, 12.3, 9.6, 13.1, 0.75), ("desk", 10.2, 7.0, 11.8, 7.8, 0.75),
+    ("cabinet", 7.3, 6.2, 7.8, 7.4, 1.9),
+    ("shelf", 7.3, 3.5, 11.8, 3.9, 2.0), ("shelf", 8.2, 0.5, 11.8, 0.9, 2.0),
+    # R5 conference, R6 server room
+    ("table", 14.0, 8.2, 17.5, 9.6, 0.75), ("cabinet", 18.3, 5.3, 18.8, 6.5, 1.1),
+    ("rack", 12.5, 0.6, 13.1, 4.6, 2.0), ("rack", 14.0, 2.4, 17.5, 3.0, 2.0),
+    # R7 lab: benches, a tall cabinet
+    ("bench", 20.0, 2.0, 23.0, 2.8, 0.9), ("bench", 20.0, 6.0, 23.0, 6.8, 0.9),
+    ("bench", 25.0, 4.0, 28.0, 5.6, 0.9), ("cabinet", 29.3, 9.0, 29.8, 12.0, 1.9),
+    ("bench", 19.4, 9.5, 20.2, 12.5, 0.9),
+    # Lobby
+    ("reception", 34.0, 10.5, 36.5, 11.3, 1.1), ("sofa", 37.5, 1.0, 39.4, 1.9, 0.8),
+    ("sofa", 31.0, 0.6, 32.9, 1.5, 0.8), ("table", 31.5, 2.2, 32.5, 2.8, 0.45),
+    # Corridor: a printer and a water cooler
+    ("printer", 26.6, 14.85, 27.4, 15.45, 1.1), ("cooler", 2.9, 13.55, 3.3, 13.95, 1.3),
+    # N1, N2, N3, N4, N5 offices
+    ("desk", 0.5, 17.0, 1.3, 18.6, 0.75), ("cabinet", 3.4, 20.3, 4.4, 20.8, 1.9),
+    ("desk", 1.0, 28.6, 2.6, 29.4, 0.75), ("desk", 3.2, 24.0, 4.0, 25.6, 0.75),
+    ("cabinet", 0.5, 22.0, 1.0, 23.0, 1.2),
+    ("desk", 4.9, 27.9, 6.5, 28.7, 0.75), ("desk", 6.9, 19.0, 7.7, 20.6, 0.75),
+    ("cabinet", 4.8, 23.0, 5.3, 25.0, 1.9),
+    ("desk", 10.5, 20.8, 12.1, 21.6, 0.75), ("cabinet", 8.3, 15.9, 9.0, 16.4, 1.2),
+    ("desk", 8.4, 27.0, 10.0, 27.8, 0.75), ("shelf", 11.9, 22.4, 12.3, 25.0, 2.0),
+    # Open plan: two desk clusters (2 x 3 and 2 x 2), a cabinet row, a sofa
+    *[("desk", 17.5 + 1.6 * i, 17.6 + 0.8 * j, 19.1 + 1.6 * i, 18.4 + 0.8 * j, 0.75)
+      for i in range(3) for j in range(2)],
+    *[("desk", 22.5 + 1.6 * i, 23.0 + 0.8 * j, 24.1 + 1.6 * i, 23.8 + 0.8 * j, 0.75)
+      for i in range(2) for j in range(2)],
+    ("cabinet", 13.0, 29.1, 17.0, 29.6, 1.2), ("sofa", 25.0, 28.5, 27.0, 29.4, 0.8),
+    # Kitchen, meeting room
+    ("counter", 30.5, 20.8, 33.8, 21.4, 0.9), ("fridge", 33.1, 19.9, 33.8, 20.6, 1.8),
+    ("table", 29.0, 17.5, 30.2, 18.7, 0.75),
+    ("table", 29.6, 24.5, 32.6, 25.7, 0.75), ("cabinet", 28.4, 29.0, 29.6, 29.6, 1.2),
+    # E1 office
+    ("desk", 38.0, 20.9, 39.6, 21.7, 0.75), ("cabinet", 39.0, 16.0, 39.6, 17.2, 1.9),
+]
+boxes = [(name, x0, y0, 0.0, x1, y1, h) for name, x0, y0, x1, y1, h in furniture] + lintels
+write_boxes(os.path.join(here, "office_boxes.yaml"),
+            "# Furniture and door lintels of the office floor (metres, map frame, Z up).\n"
+            "# Generated by make_office.py; each box is axis-aligned, min/max corners.\n",
+            boxes)

@@ -1,0 +1,38 @@
+#pragma once
+/// \file frame_scheduler.hpp
+/// Orders a stream of bus inputs for the pipeline: a depth frame waits until the VO update that
+/// ends at its time has arrived (a live VO publishes it after the frame), or until the next
+/// frame comes, then it is processed. Used by raymcl-replay and raymcl-eval over logs, where
+/// every frame is processed, deterministically.
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "raymcl/service/bus_messages.hpp"
+#include "raymcl/service/localizer.hpp"
+
+namespace raymcl::service {
+
+class FrameScheduler {
+ public:
+  using OutputHandler = std::function<void(const LocalizerOutput&, std::int64_t event_utime)>;
+
+  FrameScheduler(Localizer& localizer, OutputHandler on_output);
+
+  /// One raw message of the log, with the log's event time.
+  void on_message(const std::string& channel, const void* data, std::size_t size,
+                  std::int64_t event_utime);
+  /// Processes a frame still waiting (end of the log).
+  void finish();
+
+ private:
+  void process_pending();
+
+  Localizer& localizer_;
+  BusDecoder decoder_;
+  OutputHandler on_output_;
+  std::optional<DepthImage> pending_;
+  std::int64_t pending_event_utime_ = 0;
+};
+
+}  // namespace raymcl::service

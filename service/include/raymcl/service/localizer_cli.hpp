@@ -1,0 +1,24 @@
+#pragma once
+/// \file localizer_cli.hpp
+/// The flags every localizing program accepts (SPEC §5), each overriding the config file.
+#include <boost/program_options.hpp>
+#include <string>
+
+#include "raymcl/service/localizer_config.hpp"
+
+namespace raymcl::service {
+
+/// Adds --config, --map, --intrinsics, --particles, --seed, --init-pose, --init-tum,
+/// --init-sigma, --init-global, --init-height.
+void add_localizer_options(boost::program_options::options_description& options);
+
+/// The config file (if --config) with the flags applied over it. Throws std::runtime_error or
+/// std::invalid_argument with a one-line message naming the flag or file.
+LocalizerConfig localizer_config_from(const boost::program_options::variables_map& vm);
+
+/// Parses "A,B,..." into exactly n numbers (n_alt also accepted when > 0); throws
+/// std::invalid_argument naming `flag`.
+std::vector<double> parse_number_list(const std::string& text, const std::string& flag,
+                                      std::size_t n, std::size_t n_alt = 0);
+
+}  // namespace raymcl::service

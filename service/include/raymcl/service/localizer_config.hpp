@@ -1,0 +1,86 @@
+#pragma once
+/// \file localizer_config.hpp
+/// One plain struct that wires the whole pipeline (map, camera, filter, LCM), read from YAML and
+/// overridden by command-line flags. Every field has a default; see maps/*/raymcl.yaml for a
+/// documented example.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "raymcl/camera_model.hpp"
+#include "raymcl/free_space.hpp"
+#include "raymcl/mesh.hpp"
+#include "raymcl/particle_filter.hpp"
+#include "raymcl/service/depth_decoder.hpp"
+#include "raymcl/service/odometry_accumulator.hpp"
+
+namespace raymcl::service {
+
+enum class InitMode {
+  kNone,    ///< Wait for a RAYMCL_INIT message.
+  kPose,    ///< Gaussian around `InitConfig::T_map_cam`.
+  kGlobal,  ///< Uniform over the free space.
+};
+
+struct InitConfig {
+  InitMode mode = InitMode::kNone;           ///< How to start.
+  Pose3d T_map_cam = Pose3d::Identity();     ///< Initial camera optical-frame pose (kPose).
+  std::string tum_file;                      ///< If set, T_map_cam = first pose of this TUM file.
+  Vector6d sigma = (Vector6d() << 0.3, 0.3, 0.05, 0.035, 0.035, 0.087).finished();
+                                             ///< Spread: x, y, z (m), roll, pitch, yaw (rad).
+  double height_min = 1.0;                   ///< Global: lowest camera height above floor (m).
+  double height_max = 1.8;                   ///< Global: highest camera height above floor (m).
+};
+
+struct ChannelConfig {
+  std::string kinect_frame = "KINECT_FRAME";       ///< In: kinect.frame_msg_t.
+  std::string openni_frame = "OPENNI_FRAME";       ///< In: bot_core.images_t.
+  std::string odometry = "KINECT_REL_ODOMETRY";    ///< In: fovis.update_t.
+  std::string init = "RAYMCL_INIT";                ///< In: raymcl.init_t.
+  std::string pose = "RAYMCL_POSE";                ///< Out: bot_core.pose_t (body in map).
+  std::string estimate = "RAYMCL_ESTIMATE";        ///< Out: raymcl.estimate_t.
+  std::string particles = "RAYMCL_PARTICLES";      ///< Out: raymcl.particles_t.
+  std::string status = "RAYMCL_STATUS";            ///< Out: raymcl.status_t.
+};
+
+struct PublishConfig {
+  double particles_rate_hz = 2.0;  ///< RAYMCL_PARTICLES at most this often (0 = never).
+  int particles_max = 2000;        ///< At most this many particles per message.
+  double status_rate_hz = 1.0;     ///< RAYMCL_STATUS period.
+  double odometry_wait_s = 0.05;   ///< Daemon: how long a frame waits for its VO before it is
+                                   ///< processed with the constant-velocity model.
+};
+
+struct LocalizerConfig {
+  std::string map_file;            ///< Mesh of the building (relative paths: to the config file).
+  MeshLoadOptions mesh;            ///< Scale and up axis of the mesh file.
+  Intrinsics intrinsics;           ///< Full-resolution depth camera (SPEC default Kinect-class).
+  DecimationOptions decimation;    ///< Likelihood image W×H and median window.
+  Pose3d T_body_cam = Pose3d::Identity();  ///< Camera optical frame in the body frame; default:
+                                           ///< at the body origin looking along body +X.
+  FilterConfig filter;             ///< The particle filter (SPEC §3).
+  FreeSpaceOptions free_space;     ///< Free-space scan for global init and recovery.
+  InitConfig init;                 ///< Start-up initialisation.
+  DecodeLimits decode;             ///< Caps on incoming depth images.
+  OdometryAccumulatorConfig odometry;  ///< VO bookkeeping.
+  ChannelConfig channels;          ///< LCM channel names.
+  PublishConfig publish;           ///< Output throttling.
+  std::string lcm_url;             ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
+  std::string lcm_out_url;         ///< Output LCM URL ("" = same as input).
+
+  LocalizerConfig();
+};
+
+/// Reads a YAML config file over the defaults. Unknown keys and bad values are errors:
+/// std::runtime_error("<file>: <key>: <what>"). Relative paths are resolved against the file.
+LocalizerConfig load_localizer_config(const std::string& path);
+
+/// Applies YAML text (used by load_localizer_config and by tests); `origin` names it in errors
+/// and `base_dir` resolves relative paths.
+void apply_localizer_yaml(const std::string& yaml_text, const std::string& origin,
+                          const std::string& base_dir, LocalizerConfig& config);
+
+/// Parses "X,Y,Z,QW,QX,QY,QZ" into a pose; throws std::invalid_argument naming `what`.
+Pose3d parse_pose7(const std::string& text, const std::string& what);
+
+}  // namespace raymcl::service

@@ -1,0 +1,157 @@
+#include "raymcl/service/localizer.hpp"
+
+#include <cmath>
+
+#include "fovis/update_t.hpp"
+#include "raymcl/init_t.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
+
+namespace raymcl::service {
+
+void ServiceStats::reject(const Rejection& why) {
+  reasons.add(why.reason);
+  last_error = why.message.empty() ? why.reason : why.message;
+}
+
+Localizer::Localizer(const LocalizerConfig& config)
+    : config_(config), odometry_(config.odometry) {
+  if (config_.map_file.empty()) throw std::runtime_error("no map given (--map or map.file)");
+  map_ = std::make_unique<Map>(load_mesh(config_.map_file, config_.mesh));
+  FreeSpaceOptions free_options = config_.free_space;
+  free_options.min_height = std::min(free_options.min_height, config_.init.height_min);
+  free_options.max_height = std::max(free_options.max_height, config_.init.height_max);
+  free_space_ = std::make_unique<FreeSpace>(*map_, free_options);
+  camera_ = std::make_unique<DecimatedCamera>(config_.intrinsics, config_.decimation);
+  FilterConfig filter_config = config_.filter;
+  filter_config.global_height_min = config_.init.height_min;
+  filter_config.global_height_max = config_.init.height_max;
+  filter_ = std::make_unique<ParticleFilter>(*map_, free_space_.get(), *camera_, filter_config);
+  initialize_from_config();
+}
+
+Localizer::~Localizer() = default;
+
+void Localizer::initialize_from_config() {
+  const InitConfig& init = config_.init;
+  switch (init.mode) {
+    case InitMode::kNone:
+      return;
+    case InitMode::kPose: {
+      const Pose3d T = init.tum_file.empty() ? init.T_map_cam : read_tum(init.tum_file).front().T_map_cam;
+      filter_->init_gaussian(T, init.sigma);
+      break;
+    }
+    case InitMode::kGlobal:
+      if (free_space_->empty())
+        throw std::runtime_error(config_.map_file + ": no free space found for global initialisation");
+      filter_->init_global(init.height_min, init.height_max);
+      break;
+  }
+  last_frame_utime_.reset();
+  odometry_.reset();
+}
+
+void Localizer::add_odometry(const fovis::update_t& msg) {
+  ++stats_.odometry_received;
+  Rejection why;
+  if (odometry_.add(msg, &why) == OdometryAddResult::kRejected) {
+    ++stats_.odometry_rejected;
+    if (why.message.empty()) why.message = config_.channels.odometry + ": " + why.reason;
+    stats_.reject(why);
+  }
+}
+
+bool Localizer::odometry_ready(std::int64_t utime) const {
+  if (!last_frame_utime_) return true;
+  return odometry_.compose(*last_frame_utime_, utime).has_value();
+}
+
+bool Localizer::handle_init(const raymcl::init_t& msg) {
+  ++stats_.init_received;
+  const auto reject = [&](const std::string& reason, const std::string& what) {
+    ++stats_.init_rejected;
+    stats_.reject({reason, config_.channels.init + ": " + what});
+    return false;
+  };
+  if (msg.particles < 0 || msg.particles > 1000000)
+    return reject("bad_init", "particles out of range: " + std::to_string(msg.particles));
+  if (msg.mode == raymcl::init_t::GLOBAL) {
+    double h_min = msg.height_min, h_max = msg.height_max;
+    if (h_min == 0.0 && h_max == 0.0) {
+      h_min = config_.init.height_min;
+      h_max = config_.init.height_max;
+    }
+    if (!std::isfinite(h_min) || !std::isfinite(h_max) || h_min > h_max || h_min < 0.0)
+      return reject("bad_init", "height_min/height_max invalid");
+    if (free_space_->empty()) return reject("bad_init", "map has no free space for global init");
+    filter_->init_global(h_min, h_max, msg.particles);
+  } else if (msg.mode == raymcl::init_t::POSE) {
+    const Eigen::Vector3d p(msg.pos[0], msg.pos[1], msg.pos[2]);
+    const Eigen::Quaterniond q(msg.orientation[0], msg.orientation[1], msg.orientation[2],
+                               msg.orientation[3]);
+    if (!p.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
+      return reject("bad_init", "pos/orientation not finite or zero quaternion");
+    Vector6d sigma;
+    for (int i = 0; i < 6; ++i) {
+      if (!std::isfinite(msg.sigma[i]) || msg.sigma[i] < 0.0)
+        return reject("bad_init", "sigma[" + std::to_string(i) + "] invalid");
+      sigma[i] = msg.sigma[i] > 0.0 ? msg.sigma[i] : config_.init.sigma[i];
+    }
+    filter_->init_gaussian(make_pose(p, q), sigma, msg.particles);
+  } else {
+    return reject("bad_init", "unknown mode " + std::to_string(msg.mode));
+  }
+  last_frame_utime_.reset();
+  odometry_.reset();
+  return true;
+}
+
+std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {
+  const Intrinsics& k = config_.intrinsics;
+  if (image.width != k.width || image.height != k.height ||
+      image.depth_mm.size() != static_cast<std::size_t>(k.width) * k.height) {
+    ++stats_.frames_rejected;
+    stats_.reject({"wrong_size", "depth frame is " + std::to_string(image.width) + "x" +
+                                     std::to_string(image.height) + ", intrinsics say " +
+                                     std::to_string(k.width) + "x" + std::to_string(k.height)});
+    return std::nullopt;
+  }
+  if (!filter_->initialized()) {
+    ++stats_.frames_dropped;
+    stats_.reasons.add("not_initialized");
+    return std::nullopt;
+  }
+  if (last_frame_utime_ && image.utime <= *last_frame_utime_) {
+    ++stats_.frames_rejected;
+    stats_.reject({image.utime == *last_frame_utime_ ? "duplicate_frame" : "time_backwards",
+                   "depth frame at " + std::to_string(image.utime) + " us is not after " +
+                       std::to_string(*last_frame_utime_) + " us"});
+    return std::nullopt;
+  }
+
+  camera_->decimate(image.depth_mm.data(), config_.filter.likelihood.d_min,
+                    config_.filter.likelihood.d_max, measured_depth_m_);
+  if (last_frame_utime_) {
+    const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
+    const std::optional<Odometry> odometry = odometry_.take(*last_frame_utime_, image.utime);
+    filter_->predict(odometry, dt);
+  } else {
+    odometry_.consume(image.utime);
+  }
+  LocalizerOutput out;
+  out.estimate = filter_->update(measured_depth_m_);
+  out.timings = filter_->timings();
+  out.utime = image.utime;
+  out.frame_index = frames_processed_++;
+  out.T_map_body = out.estimate.pose.T_map_cam * config_.T_body_cam.inverse();
+  if (out.estimate.odometry_rejected) {
+    ++stats_.odometry_rejected;
+    stats_.reject({"implausible_jump", config_.channels.odometry +
+                                           ": VO delta beyond max_speed/max_turn_rate ignored"});
+  }
+  last_frame_utime_ = image.utime;
+  ++stats_.frames_processed;
+  return out;
+}
+
+}  // namespace raymcl::service

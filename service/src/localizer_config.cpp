@@ -1,0 +1,318 @@
+#include "raymcl/service/localizer_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "raymcl/service/tum_trajectory.hpp"
+
+namespace raymcl::service {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+/// Reads one YAML mapping, remembering which keys were used so that a misspelt key is an error
+/// instead of a silently ignored setting.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, const std::string& origin)
+      : node_(node), path_(std::move(path)), origin_(origin) {
+    if (node_ && !node_.IsMap()) fail(path_, "expected a mapping");
+  }
+  ~Section() noexcept(false) {
+    if (std::uncaught_exceptions() > 0 || !node_) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!used_.count(key)) fail(join(key), "unknown key");
+    }
+  }
+
+  template <class T>
+  void get(const std::string& key, T& value) {
+    used_.insert(key);
+    if (!node_ || !node_[key]) return;
+    try {
+      value = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      fail(join(key), "bad value '" + scalar(key) + "'");
+    }
+  }
+  void get_positive(const std::string& key, double& value) {
+    get(key, value);
+    if (!(value > 0.0) || !std::isfinite(value)) fail(join(key), "must be a positive number");
+  }
+  void get_positive(const std::string& key, int& value) {
+    get(key, value);
+    if (value <= 0) fail(join(key), "must be a positive integer");
+  }
+  void get_fraction(const std::string& key, double& value) {
+    get(key, value);
+    if (!(value >= 0.0 && value <= 1.0)) fail(join(key), "must be in [0, 1]");
+  }
+  std::vector<double> get_list(const std::string& key, std::size_t n_min, std::size_t n_max) {
+    used_.insert(key);
+    std::vector<double> v;
+    if (!node_ || !node_[key]) return v;
+    try {
+      v = node_[key].as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      fail(join(key), "expected a list of numbers");
+    }
+    if (v.size() < n_min || v.size() > n_max)
+      fail(join(key), "expected " + std::to_string(n_min) +
+                          (n_min == n_max ? "" : " to " + std::to_string(n_max)) + " numbers");
+    for (double x : v)
+      if (!std::isfinite(x)) fail(join(key), "non-finite number");
+    return v;
+  }
+  Section child(const std::string& key) {
+    used_.insert(key);
+    return Section(node_ ? node_[key] : YAML::Node(), join(key), origin_);
+  }
+  bool has(const std::string& key) const { return node_ && node_[key]; }
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::runtime_error(origin_ + ": " + key + ": " + what);
+  }
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  std::string scalar(const std::string& key) const {
+    const YAML::Node n = node_[key];
+    if (n.IsScalar()) return n.Scalar();
+    std::ostringstream out;
+    out << n;
+    return out.str();
+  }
+  YAML::Node node_;
+  std::string path_;
+  const std::string& origin_;
+  std::set<std::string> used_;
+};
+
+std::string resolve(const std::string& base_dir, const std::string& file) {
+  if (file.empty() || base_dir.empty() || std::filesystem::path(file).is_absolute()) return file;
+  return (std::filesystem::path(base_dir) / file).lexically_normal().string();
+}
+
+Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
+  Pose3d T = fallback;
+  const auto xyz = s.get_list("xyz", 3, 3);
+  const auto rpy = s.get_list("rpy_deg", 3, 3);
+  const auto quat = s.get_list("quaternion_wxyz", 4, 4);
+  if (!rpy.empty() && !quat.empty()) s.fail(s.join("rpy_deg"), "give rpy_deg or quaternion_wxyz, not both");
+  if (!xyz.empty()) T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  if (!rpy.empty())
+    T.linear() = rpy_to_rotation(rpy[0] * kDegToRad, rpy[1] * kDegToRad, rpy[2] * kDegToRad);
+  if (!quat.empty()) {
+    const Eigen::Quaterniond q(quat[0], quat[1], quat[2], quat[3]);
+    if (q.norm() < 1e-6) s.fail(s.join("quaternion_wxyz"), "zero quaternion");
+    T.linear() = q.normalized().toRotationMatrix();
+  }
+  return T;
+}
+
+}  // namespace
+
+LocalizerConfig::LocalizerConfig() {
+  // SPEC §1: default camera at the body origin looking along body +X.
+  T_body_cam.linear() = R_body_optical();
+}
+
+Pose3d parse_pose7(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(what + ": '" + item + "' is not a number");
+    }
+  }
+  if (v.size() != 7) throw std::invalid_argument(what + ": expected X,Y,Z,QW,QX,QY,QZ");
+  for (double x : v)
+    if (!std::isfinite(x)) throw std::invalid_argument(what + ": non-finite value");
+  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (q.norm() < 1e-6) throw std::invalid_argument(what + ": zero quaternion");
+  return make_pose({v[0], v[1], v[2]}, q);
+}
+
+void apply_localizer_yaml(const std::string& yaml_text, const std::string& origin,
+                          const std::string& base_dir, LocalizerConfig& c) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(origin + ": YAML syntax error at line " +
+                             std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) return;
+  Section top(root, "", origin);
+
+  {
+    Section s = top.child("map");
+    s.get("file", c.map_file);
+    c.map_file = resolve(base_dir, c.map_file);
+    s.get_positive("scale", c.mesh.scale);
+    std::string up = "z";
+    s.get("up_axis", up);
+    try {
+      c.mesh.up_axis = parse_up_axis(up);
+    } catch (const std::exception&) {
+      s.fail("map.up_axis", "expected x, y or z");
+    }
+  }
+  {
+    Section s = top.child("camera");
+    const auto k = s.get_list("intrinsics", 6, 6);
+    if (!k.empty()) {
+      if (k[0] < 1 || k[1] < 1 || k[2] <= 0 || k[3] <= 0)
+        s.fail("camera.intrinsics", "width, height, fx, fy must be positive");
+      c.intrinsics = Intrinsics{static_cast<int>(k[0]), static_cast<int>(k[1]), k[2], k[3], k[4], k[5]};
+    }
+    Section t = s.child("T_body_cam");
+    c.T_body_cam = read_pose_xyz_rpy(t, c.T_body_cam);
+  }
+  {
+    Section s = top.child("likelihood");
+    s.get_positive("width", c.decimation.width);
+    s.get_positive("height", c.decimation.height);
+    s.get_positive("window", c.decimation.window);
+    if (c.decimation.window % 2 == 0) s.fail("likelihood.window", "must be odd");
+    LikelihoodParams& l = c.filter.likelihood;
+    s.get_positive("sigma2", l.sigma2);
+    s.get_fraction("beta", l.beta);
+    s.get_positive("d_min", l.d_min);
+    s.get_positive("d_max", l.d_max);
+    if (l.d_min >= l.d_max) s.fail("likelihood.d_min", "must be below d_max");
+    s.get("tempering", l.tempering);
+    if (!(l.tempering >= 0)) s.fail("likelihood.tempering", "must be non-negative");
+  }
+  {
+    Section s = top.child("filter");
+    FilterConfig& f = c.filter;
+    s.get_positive("particles", f.initial_particles);
+    s.get_positive("global_particles", f.global_particles);
+    s.get("seed", f.seed);
+    s.get("adaptive", f.adaptive);
+    s.get_fraction("resample_ess_ratio", f.resample_ess_ratio);
+    s.get("recovery", f.recovery);
+    s.get_fraction("alpha_slow", f.alpha_slow);
+    s.get_fraction("alpha_fast", f.alpha_fast);
+    s.get_fraction("max_injection_fraction", f.max_injection_fraction);
+    s.get_positive("tracking_sigma_xy", f.tracking_sigma_xy);
+    s.get_fraction("tracking_cluster_mass", f.tracking_cluster_mass);
+    s.get("lost_pixel_log_likelihood", f.lost_pixel_log_likelihood);
+    s.get_positive("lost_sigma_xy", f.lost_sigma_xy);
+  }
+  {
+    Section s = top.child("kld");
+    KldParams& k = c.filter.kld;
+    s.get_positive("epsilon", k.epsilon);
+    s.get_positive("z_quantile", k.z_quantile);
+    s.get_positive("bin_xyz", k.bin_xyz);
+    s.get_positive("bin_yaw_deg", k.bin_yaw_deg);
+    s.get_positive("n_min", k.n_min);
+    s.get_positive("n_max", k.n_max);
+    if (k.n_min > k.n_max) s.fail("kld.n_min", "must not exceed n_max");
+  }
+  {
+    Section s = top.child("cluster");
+    s.get_positive("cell_xy", c.filter.cluster.cell_xy);
+    s.get_positive("cell_yaw_deg", c.filter.cluster.cell_yaw_deg);
+  }
+  {
+    Section s = top.child("motion");
+    MotionNoiseParams& m = c.filter.motion;
+    s.get("alpha_trans_from_trans", m.alpha_trans_from_trans);
+    s.get("alpha_trans_from_rot", m.alpha_trans_from_rot);
+    s.get("alpha_rot_from_rot", m.alpha_rot_from_rot);
+    s.get("alpha_rot_from_trans", m.alpha_rot_from_trans);
+    s.get("floor_trans", m.floor_trans);
+    s.get("floor_rot", m.floor_rot);
+    s.get_positive("constant_velocity_inflation", m.constant_velocity_inflation);
+    s.get_positive("max_speed", m.max_speed);
+    s.get_positive("max_turn_rate", m.max_turn_rate);
+    s.get_fraction("velocity_decay", m.velocity_decay);
+    s.get("use_message_covariance", m.use_message_covariance);
+  }
+  {
+    Section s = top.child("free_space");
+    FreeSpaceOptions& o = c.free_space;
+    s.get_positive("cell_size", o.cell_size);
+    s.get_positive("min_height", o.min_height);
+    s.get_positive("max_height", o.max_height);
+    s.get_positive("wall_margin", o.wall_margin);
+  }
+  {
+    Section s = top.child("init");
+    std::string mode = "none";
+    s.get("mode", mode);
+    if (mode == "none") c.init.mode = InitMode::kNone;
+    else if (mode == "pose") c.init.mode = InitMode::kPose;
+    else if (mode == "global") c.init.mode = InitMode::kGlobal;
+    else s.fail("init.mode", "expected none, pose or global, got '" + mode + "'");
+    const auto pose = s.get_list("pose", 7, 7);
+    if (!pose.empty()) {
+      const Eigen::Quaterniond q(pose[3], pose[4], pose[5], pose[6]);
+      if (q.norm() < 1e-6) s.fail("init.pose", "zero quaternion");
+      c.init.T_map_cam = make_pose({pose[0], pose[1], pose[2]}, q);
+    }
+    s.get("tum", c.init.tum_file);
+    c.init.tum_file = resolve(base_dir, c.init.tum_file);
+    const auto sigma = s.get_list("sigma", 6, 6);
+    if (!sigma.empty()) {
+      for (int i = 0; i < 6; ++i) {
+        if (sigma[i] < 0) s.fail("init.sigma", "must be non-negative");
+        c.init.sigma[i] = i < 3 ? sigma[i] : sigma[i] * kDegToRad;
+      }
+    }
+    const auto height = s.get_list("height", 1, 2);
+    if (!height.empty()) {
+      c.init.height_min = height[0];
+      c.init.height_max = height.size() == 2 ? height[1] : height[0];
+      if (c.init.height_min > c.init.height_max) s.fail("init.height", "empty range");
+    }
+  }
+  {
+    Section s = top.child("lcm");
+    s.get("url", c.lcm_url);
+    s.get("out_url", c.lcm_out_url);
+    {
+      Section ch = s.child("channels");
+      ch.get("kinect_frame", c.channels.kinect_frame);
+      ch.get("openni_frame", c.channels.openni_frame);
+      ch.get("odometry", c.channels.odometry);
+      ch.get("init", c.channels.init);
+      ch.get("pose", c.channels.pose);
+      ch.get("estimate", c.channels.estimate);
+      ch.get("particles", c.channels.particles);
+      ch.get("status", c.channels.status);
+    }
+    s.get("particles_rate_hz", c.publish.particles_rate_hz);
+    s.get("particles_max", c.publish.particles_max);
+    s.get("status_rate_hz", c.publish.status_rate_hz);
+    s.get("odometry_wait_s", c.publish.odometry_wait_s);
+    if (c.publish.particles_max < 0) s.fail("lcm.particles_max", "must be non-negative");
+  }
+}
+
+LocalizerConfig load_localizer_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  LocalizerConfig config;
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  apply_localizer_yaml(text.str(), path, base.empty() ? "." : base, config);
+  return config;
+}
+
+}  // namespace raymcl::service

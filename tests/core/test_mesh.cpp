@@ -1,0 +1,333 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "raymcl/mesh.hpp"
+#include "test_support.hpp"
+
+using namespace raymcl;
+
+namespace {
+
+/// The shared Willow Garage mesh, or empty when absent. RAYMCL_SHARED_DATA_DIR is defined for
+/// test executables only (test::shared_data_dir() is compiled in a library without it).
+std::string willow_path() {
+#ifdef RAYMCL_SHARED_DATA_DIR
+  const std::string path = RAYMCL_SHARED_DATA_DIR "/willow_garage.ply";
+  if (std::filesystem::exists(path)) return path;
+#endif
+  return {};
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+/// Total area and area-weighted CCW normal: invariant under vertex reordering.
+struct AreaNormal {
+  double area = 0.0;
+  Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();  // Σ area · unit normal.
+};
+AreaNormal area_normal(const TriangleMesh& mesh) {
+  AreaNormal r;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d c = (mesh.vertices[t[1]].cast<double>() - a).cross(mesh.vertices[t[2]].cast<double>() - a);
+    r.area += 0.5 * c.norm();
+    r.normal_sum += 0.5 * c;
+  }
+  return r;
+}
+
+Eigen::Vector3d tri_normal(const TriangleMesh& mesh, std::size_t i) {
+  const auto& t = mesh.triangles[i];
+  const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+  return (mesh.vertices[t[1]].cast<double>() - a).cross(mesh.vertices[t[2]].cast<double>() - a).normalized();
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], k[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += {k[v >> 18], k[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+template <typename T>
+void append_raw(std::string& s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  s.append(b, sizeof(T));
+}
+
+}  // namespace
+
+TEST(Mesh, ParseUpAxis) {
+  EXPECT_EQ(parse_up_axis("x"), UpAxis::kX);
+  EXPECT_EQ(parse_up_axis("Y"), UpAxis::kY);
+  EXPECT_EQ(parse_up_axis("z"), UpAxis::kZ);
+  EXPECT_THROW(parse_up_axis("up"), std::invalid_argument);
+  EXPECT_THROW(parse_up_axis(""), std::invalid_argument);
+}
+
+TEST(Mesh, BoundsOfEmptyAndBox) {
+  const TriangleMesh empty;
+  EXPECT_TRUE(empty.bounds().min().isZero());
+  EXPECT_TRUE(empty.bounds().max().isZero());
+  const auto box = test::box_room(4, 3, 2.5).bounds();
+  EXPECT_NEAR((box.min() - Eigen::Vector3f(0, 0, 0)).norm(), 0.f, 1e-6f);
+  EXPECT_NEAR((box.max() - Eigen::Vector3f(4, 3, 2.5)).norm(), 0.f, 1e-6f);
+}
+
+TEST(Mesh, AppendShiftsIndicesAndKeepsColoursOnlyWhenBothHaveThem) {
+  TriangleMesh a = test::box_room(1, 1, 1);
+  TriangleMesh b = test::box_room(2, 2, 2);
+  a.colors.assign(a.vertices.size(), {255, 0, 0});
+  b.colors.assign(b.vertices.size(), {0, 255, 0});
+  TriangleMesh ab = a;
+  ab.append(b);
+  ASSERT_EQ(ab.vertices.size(), 16u);
+  ASSERT_EQ(ab.triangles.size(), 24u);
+  EXPECT_EQ(ab.triangles[12], (b.triangles[0].array() + 8).matrix());
+  ASSERT_EQ(ab.colors.size(), 16u);
+  EXPECT_EQ(ab.colors[8][1], 255);
+
+  TriangleMesh no_color = test::box_room(1, 1, 1);
+  no_color.append(b);
+  EXPECT_TRUE(no_color.colors.empty());
+  a.append(test::box_room(1, 1, 1));
+  EXPECT_TRUE(a.colors.empty());
+
+  TriangleMesh empty;  // Appending to an empty mesh keeps the other's colours.
+  empty.append(b);
+  EXPECT_EQ(empty.colors.size(), 8u);
+}
+
+TEST(Mesh, DropDegenerate) {
+  TriangleMesh m = test::box_room(1, 1, 1);
+  m.vertices.push_back({0.5f, 0.f, 0.f});  // Collinear with vertices 0 and 1.
+  m.triangles.push_back({0, 1, 8});        // Zero area.
+  m.triangles.push_back({0, 0, 1});        // Repeated index.
+  m.triangles.push_back({0, 1, 42});       // Out of range.
+  m.triangles.push_back({-1, 1, 2});       // Negative.
+  EXPECT_EQ(m.drop_degenerate(), 4u);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_EQ(m.degenerate_dropped, 4u);
+  EXPECT_EQ(m.drop_degenerate(), 0u);
+}
+
+TEST(Mesh, LoadsAsciiPlyWithColoursAndDropsDegenerate) {
+  const std::string dir = test::temp_dir("mesh_ascii_ply");
+  const std::string path = dir + "/quad.ply";
+  write_text(path,
+             "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+             "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+             "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
+             "0 0 0 255 0 0\n2 0 0 0 255 0\n2 1 0 0 0 255\n0 1 0 10 20 30\n1 0 0 0 0 0\n"
+             "3 0 1 2\n3 0 2 3\n3 0 4 1\n");
+  const TriangleMesh m = load_mesh(path);
+  EXPECT_EQ(m.triangles.size(), 2u);
+  EXPECT_EQ(m.degenerate_dropped, 1u);
+  ASSERT_EQ(m.colors.size(), m.vertices.size());
+  EXPECT_NEAR(area_normal(m).area, 2.0, 1e-6);
+  EXPECT_NEAR(area_normal(m).normal_sum.z(), 2.0, 1e-6);  // CCW from above: +Z.
+  // The vertex at (0, 1, 0) kept its colour.
+  bool found = false;
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    if ((m.vertices[i] - Eigen::Vector3f(0, 1, 0)).norm() < 1e-6f) {
+      found = true;
+      EXPECT_EQ(m.colors[i][0], 10);
+      EXPECT_EQ(m.colors[i][1], 20);
+      EXPECT_EQ(m.colors[i][2], 30);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(Mesh, WritePlyRoundTripsBinary) {
+  const std::string dir = test::temp_dir("mesh_binary_ply");
+  TriangleMesh box = test::box_room(4, 3, 2.5);
+  box.colors.resize(box.vertices.size());
+  for (std::size_t i = 0; i < box.vertices.size(); ++i)
+    box.colors[i] = {static_cast<std::uint8_t>(10 * i), 7, static_cast<std::uint8_t>(200 - i)};
+  const std::string path = dir + "/box.ply";
+  write_ply(box, path);
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string header(64, '\0');
+    in.read(header.data(), 64);
+    EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
+  }
+  const TriangleMesh m = load_mesh(path);
+  ASSERT_EQ(m.triangles.size(), 12u);
+  ASSERT_EQ(m.vertices.size(), 8u);
+  ASSERT_EQ(m.colors.size(), 8u);
+  const AreaNormal want = area_normal(box), got = area_normal(m);
+  EXPECT_NEAR(got.area, want.area, 1e-5);
+  EXPECT_NEAR((got.normal_sum - want.normal_sum).norm(), 0.0, 1e-5);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    for (std::size_t j = 0; j < box.vertices.size(); ++j) {
+      if ((m.vertices[i] - box.vertices[j]).norm() < 1e-6f) {
+        EXPECT_EQ(m.colors[i], box.colors[j]);
+      }
+    }
+  }
+  // Without colours, and a write failure names the path.
+  TriangleMesh plain = test::box_room(1, 1, 1);
+  write_ply(plain, dir + "/plain.ply");
+  EXPECT_TRUE(load_mesh(dir + "/plain.ply").colors.empty());
+  try {
+    write_ply(plain, dir + "/no/such/dir/x.ply");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/no/such/dir/x.ply"), std::string::npos);
+  }
+}
+
+TEST(Mesh, LoadsObjWithScaleAndQuads) {
+  const std::string dir = test::temp_dir("mesh_obj");
+  const std::string path = dir + "/two.obj";
+  // Two objects, one a quad (triangulated on load), in inches.
+  write_text(path,
+             "o floor\nv 0 0 0\nv 100 0 0\nv 100 50 0\nv 0 50 0\nf 1 2 3 4\n"
+             "o wall\nv 0 0 0\nv 0 0 80\nv 0 50 0\nf 5 7 6\n");
+  const TriangleMesh m = load_mesh(path, {0.0254, UpAxis::kZ});
+  EXPECT_EQ(m.triangles.size(), 3u);
+  const auto b = m.bounds();
+  EXPECT_NEAR(b.max().x(), 2.54f, 1e-5f);
+  EXPECT_NEAR(b.max().y(), 1.27f, 1e-5f);
+  EXPECT_NEAR(b.max().z(), 2.032f, 1e-5f);
+  EXPECT_NEAR(area_normal(m).area, 0.0254 * 0.0254 * (100 * 50 + 0.5 * 50 * 80), 1e-6);
+}
+
+TEST(Mesh, YUpBecomesZUpByProperRotation) {
+  const std::string dir = test::temp_dir("mesh_yup");
+  const std::string path = dir + "/yup.obj";
+  // A floor in the file's XZ plane (Y up), CCW seen from +Y, plus a point 2 up at x = 1, z = -3.
+  write_text(path, "v 0 0 0\nv 0 0 -1\nv 1 0 0\nv 1 2 -3\nv 1 2.5 -3\nv 1.5 2 -3\nf 1 3 2\nf 4 5 6\n");
+  const TriangleMesh m = load_mesh(path, {1.0, UpAxis::kY});
+  ASSERT_EQ(m.triangles.size(), 2u);
+  // Floor normal: file +Y → map +Z (a proper rotation keeps CCW winding meaningful).
+  int floor_index = std::abs(tri_normal(m, 0).z()) > 0.5 ? 0 : 1;
+  EXPECT_NEAR((tri_normal(m, floor_index) - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-6);
+  // File point (1, 2, -3) → map (1, 3, 2): x kept, file −Z (forward) → map +Y, file +Y → map +Z.
+  bool found = false;
+  for (const auto& v : m.vertices) found |= (v - Eigen::Vector3f(1, 3, 2)).norm() < 1e-5f;
+  EXPECT_TRUE(found);
+  const auto b = m.bounds();
+  EXPECT_NEAR(b.min().z(), 0.f, 1e-6f);
+  EXPECT_NEAR(b.max().z(), 2.5f, 1e-6f);
+
+  // X-up: file +X → map +Z, also proper.
+  const TriangleMesh mx = load_mesh(path, {1.0, UpAxis::kX});
+  EXPECT_NEAR(mx.bounds().max().z(), 1.5f, 1e-6f);
+  EXPECT_NEAR((area_normal(mx).area - area_normal(m).area), 0.0, 1e-6);
+}
+
+TEST(Mesh, LoadsAsciiAndBinaryStl) {
+  const std::string dir = test::temp_dir("mesh_stl");
+  write_text(dir + "/a.stl",
+             "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
+             "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n"
+             "endsolid t\n");
+  const TriangleMesh a = load_mesh(dir + "/a.stl");
+  EXPECT_EQ(a.triangles.size(), 2u);
+  EXPECT_EQ(a.vertices.size(), 4u);  // Shared corners welded.
+  EXPECT_NEAR(area_normal(a).normal_sum.z(), 1.0, 1e-6);
+
+  std::string bin(80, ' ');
+  append_raw<std::uint32_t>(bin, 2);
+  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 2, 0, 0, 2, 2, 0}, {0, 0, 1, 0, 0, 0, 2, 2, 0, 0, 2, 0}};
+  for (const auto& t : tris) {
+    for (float f : t) append_raw(bin, f);
+    append_raw<std::uint16_t>(bin, 0);
+  }
+  write_text(dir + "/b.stl", bin);
+  const TriangleMesh b = load_mesh(dir + "/b.stl", {0.5, UpAxis::kZ});
+  EXPECT_EQ(b.triangles.size(), 2u);
+  EXPECT_NEAR(area_normal(b).area, 1.0, 1e-6);  // 2×2 quad scaled by 0.5.
+}
+
+TEST(Mesh, MergesGltfNodesWithTheirTransforms) {
+  const std::string dir = test::temp_dir("mesh_gltf");
+  // One triangle mesh instanced by two nodes: translated along file X and along file Y (up).
+  std::string buffer;
+  for (float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 0.f, -1.f}) append_raw(buffer, f);
+  for (std::uint16_t i : {0, 1, 2}) append_raw(buffer, i);
+  append_raw<std::uint16_t>(buffer, 0);  // Pad to 4 bytes.
+  const std::string gltf = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],
+ "nodes":[{"mesh":0,"translation":[5,0,0]},{"mesh":0,"translation":[0,2,0]}],
+ "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],
+ "buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,)" +
+                           base64(buffer) + R"("}],
+ "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
+ "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,-1],"max":[1,0,0]},
+              {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]})";
+  write_text(dir + "/two.gltf", gltf);
+  const TriangleMesh m = load_mesh(dir + "/two.gltf", {1.0, UpAxis::kY});
+  ASSERT_EQ(m.triangles.size(), 2u);
+  const auto b = m.bounds();
+  // File x ∈ [0, 6], file −z ∈ [0, 1] → map y, file y ∈ [0, 2] → map z.
+  EXPECT_NEAR(b.min().x(), 0.f, 1e-6f);
+  EXPECT_NEAR(b.max().x(), 6.f, 1e-6f);
+  EXPECT_NEAR(b.min().y(), 0.f, 1e-6f);
+  EXPECT_NEAR(b.max().y(), 1.f, 1e-6f);
+  EXPECT_NEAR(b.min().z(), 0.f, 1e-6f);
+  EXPECT_NEAR(b.max().z(), 2.f, 1e-6f);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(tri_normal(m, i).z(), 1.0, 1e-6);  // Facing file +Y = up.
+}
+
+TEST(Mesh, ErrorsNameThePath) {
+  const std::string dir = test::temp_dir("mesh_errors");
+  const auto expect_error = [](const std::string& path, const std::string& reason) {
+    try {
+      load_mesh(path);
+      FAIL() << "expected an error for " << path;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(reason), std::string::npos) << what;
+    }
+  };
+  expect_error(dir + "/missing.ply", "no such file");
+  write_text(dir + "/empty.obj", "");
+  expect_error(dir + "/empty.obj", "empty");
+  write_text(dir + "/garbage.ply", "this is not a mesh\n\x01\x02\x03");
+  expect_error(dir + "/garbage.ply", "");
+  write_text(dir + "/points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  expect_error(dir + "/points.obj", "");
+  write_text(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  expect_error(dir + "/flat.obj", "");
+  EXPECT_THROW(load_mesh(dir + "/flat.obj", {-1.0, UpAxis::kZ}), std::invalid_argument);
+}
+
+TEST(Mesh, LoadsWillowGarage) {
+  const std::string path = willow_path();
+  if (path.empty()) GTEST_SKIP() << "shared data absent";
+  const TriangleMesh m = load_mesh(path);
+  // The file holds 13,839 faces, 248 of them exactly zero-area (collinear corners).
+  EXPECT_EQ(m.triangles.size() + m.degenerate_dropped, 13839u);
+  EXPECT_EQ(m.degenerate_dropped, 248u);
+  EXPECT_EQ(m.vertices.size(), 3522u);
+  const auto b = m.bounds();
+  EXPECT_NEAR(b.min().x(), 0.0, 0.05);
+  EXPECT_NEAR(b.max().x(), 58.64, 0.05);
+  EXPECT_NEAR(b.min().y(), -3.79, 0.05);
+  EXPECT_NEAR(b.max().y(), 44.83, 0.05);
+  EXPECT_NEAR(b.min().z(), 0.0, 0.01);
+  EXPECT_NEAR(b.max().z(), 2.84, 0.01);
+}

@@ -1,0 +1,162 @@
+// raymcl-replay: the localization pipeline over an LCM log, every frame, as fast as possible,
+// deterministic (SPEC §5). Same pipeline as raymcl-daemon.
+#include <lcm/lcm-cpp.hpp>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "progress_bar.hpp"
+#include "raymcl/parallel.hpp"
+#include "raymcl/service/frame_scheduler.hpp"
+#include "raymcl/service/localizer_cli.hpp"
+#include "raymcl/service/output_publisher.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
+
+namespace po = boost::program_options;
+using namespace raymcl;
+using namespace raymcl::service;
+
+namespace {
+
+int usage_error(const std::string& what) {
+  std::cerr << "raymcl-replay: " << what << " (see --help)\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  po::options_description options("raymcl-replay --log IN.lcm [options]");
+  options.add_options()("help,h", "show this help")
+      ("log", po::value<std::string>(), "input LCM log (KINECT_FRAME/OPENNI_FRAME, KINECT_REL_ODOMETRY)")
+      ("tum-out", po::value<std::string>(), "write one TUM line per processed frame (camera pose)")
+      ("out-log", po::value<std::string>(), "write RAYMCL_* outputs to this LCM log, input timestamps")
+      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
+      ("quiet,q", "no progress bar, no summary");
+  add_localizer_options(options);
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, options), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    return usage_error(e.what());
+  }
+  if (vm.count("help")) {
+    std::cout << options << "\n";
+    return 0;
+  }
+  if (!vm.count("log")) return usage_error("--log is required");
+  const std::string log_path = vm["log"].as<std::string>();
+  const bool quiet = vm.count("quiet") > 0;
+
+  LocalizerConfig config;
+  try {
+    config = localizer_config_from(vm);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "raymcl-replay: " << e.what() << "\n";
+    return 1;
+  }
+  if (config.init.mode == InitMode::kNone && !quiet)
+    std::cerr << "raymcl-replay: no initial pose given (--init-pose, --init-tum, --init-global);"
+                 " waiting for RAYMCL_INIT in the log\n";
+
+  struct stat st {};
+  if (stat(log_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+    std::cerr << "raymcl-replay: " << log_path << ": no such log file\n";
+    return 1;
+  }
+  lcm::LogFile log(log_path, "r");
+  if (!log.good()) {
+    std::cerr << "raymcl-replay: " << log_path << ": cannot open LCM log\n";
+    return 1;
+  }
+
+  try {
+    ThreadLimit threads(vm["threads"].as<int>());
+    Localizer localizer(config);
+
+    std::ofstream tum;
+    if (vm.count("tum-out")) {
+      tum.open(vm["tum-out"].as<std::string>());
+      if (!tum) throw std::runtime_error(vm["tum-out"].as<std::string>() + ": cannot write");
+      tum << "# raymcl-replay estimates: timestamp tx ty tz qx qy qz qw (camera optical frame)\n";
+    }
+    std::unique_ptr<lcm::LogFile> out_log;
+    if (vm.count("out-log")) {
+      out_log = std::make_unique<lcm::LogFile>(vm["out-log"].as<std::string>(), "w");
+      if (!out_log->good())
+        throw std::runtime_error(vm["out-log"].as<std::string>() + ": cannot write LCM log");
+    }
+    std::int64_t event_number = 0;
+    OutputPublisher publisher(
+        config.channels, config.publish,
+        [&](const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
+          if (!out_log) return;
+          lcm::LogEvent event;
+          event.eventnum = event_number++;
+          event.timestamp = utime;
+          event.channel = channel;
+          event.datalen = static_cast<int32_t>(bytes.size());
+          event.data = const_cast<std::uint8_t*>(bytes.data());
+          out_log->writeEvent(&event);
+        });
+
+    FilterStatus final_status = FilterStatus::kInitializing;
+    std::int64_t first_log_utime = -1, last_log_utime = 0;
+    const auto start = std::chrono::steady_clock::now();
+    FrameScheduler scheduler(localizer, [&](const LocalizerOutput& out, std::int64_t event_utime) {
+      if (tum) tum << format_tum_line(out.utime, out.estimate.pose.T_map_cam) << '\n';
+      publisher.publish_frame(out, localizer.filter(), out.timings.total_ms(), event_utime);
+      if (publisher.status_due(event_utime))
+        publisher.publish_status(localizer.stats(), localizer.filter(), event_utime,
+                                 (event_utime - first_log_utime) * 1e-6);
+      final_status = out.estimate.status;
+    });
+
+    tools::ProgressBar progress("replay", static_cast<std::uint64_t>(st.st_size), !quiet);
+    while (const lcm::LogEvent* event = log.readNextEvent()) {
+      if (first_log_utime < 0) first_log_utime = event->timestamp;
+      last_log_utime = event->timestamp;
+      scheduler.on_message(event->channel, event->data, static_cast<std::size_t>(event->datalen),
+                           event->timestamp);
+      progress.update(static_cast<std::uint64_t>(std::ftell(log.getFilePtr())),
+                      std::to_string(localizer.stats().frames_processed) + " frames");
+    }
+    scheduler.finish();
+    progress.finish();
+    if (out_log)
+      publisher.publish_status(localizer.stats(), localizer.filter(), last_log_utime,
+                               (last_log_utime - std::max<std::int64_t>(first_log_utime, 0)) * 1e-6);
+
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const ServiceStats& s = localizer.stats();
+    if (!quiet) {
+      std::fprintf(stderr,
+                   "raymcl-replay: %lld frames processed (%lld received, %lld rejected, %lld "
+                   "dropped) in %.2f s, %.1f frames/s; VO %lld received, %lld rejected; final "
+                   "status %s, %zu particles\n",
+                   static_cast<long long>(s.frames_processed), static_cast<long long>(s.frames_received),
+                   static_cast<long long>(s.frames_rejected), static_cast<long long>(s.frames_dropped),
+                   seconds, seconds > 0 ? s.frames_processed / seconds : 0.0,
+                   static_cast<long long>(s.odometry_received),
+                   static_cast<long long>(s.odometry_rejected), to_string(final_status),
+                   localizer.filter().particles().size());
+      if (!s.last_error.empty()) std::fprintf(stderr, "raymcl-replay: last rejection: %s\n", s.last_error.c_str());
+    }
+    if (s.frames_received == 0) {
+      std::cerr << "raymcl-replay: " << log_path << ": no depth frames on "
+                << config.channels.kinect_frame << " or " << config.channels.openni_frame << "\n";
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "raymcl-replay: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
