@@ -26,6 +26,7 @@ file(GLOB RAYMCL_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_library(raymcl_test_support STATIC ${RAYMCL_TEST_SUPPORT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.hpp)
 target_include_directories(raymcl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(raymcl_test_support PUBLIC raymcl::core GTest::gtest)
+target_compile_definitions(raymcl_test_support PRIVATE RAYMCL_SHARED_DATA_DIR="${RAYMCL_TEST_DATA_DIR}")
 set_target_properties(raymcl_test_support PROPERTIES LINKER_LANGUAGE CXX)
 
 raymcl_add_test_dir(core raymcl::core)

@@ -58,8 +58,16 @@ double one_pixel(const InverseDepthLikelihood& model, double measured_m, double 
 
 // Values computed offline with mpmath at 40 digits from the SPEC §2 formula, defaults
 // σ² = 0.1, β = 0.01, z_max = 2 (d_min = 0.5), for a few (z, ẑ) pairs.
+/// The seed's parameters (σ² = 0.1, β = 0.01), which the reference values below were computed for.
+LikelihoodParams seed_params() {
+  LikelihoodParams p;
+  p.sigma2 = 0.1;
+  p.beta = 0.01;
+  return p;
+}
+
 TEST(Likelihood, MatchesHighPrecisionValues) {
-  const InverseDepthLikelihood model;
+  const InverseDepthLikelihood model(seed_params());
   struct Case {
     double z, z_hat, log_p, c_r;
   };
@@ -225,7 +233,7 @@ TEST(Likelihood, TemperingScalesTheSum) {
 }
 
 TEST(Likelihood, BetaExtremesUseExactPath) {
-  LikelihoodParams p;
+  LikelihoodParams p = seed_params();
   p.beta = 1.0;  // normal only
   const InverseDepthLikelihood normal_only(p);
   EXPECT_FALSE(normal_only.uses_lookup_table());

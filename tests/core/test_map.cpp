@@ -96,3 +96,16 @@ TEST(Map, ThreadSafeTracing) {
     ASSERT_TRUE(std::isfinite(serial[i]));  // A closed room: every ray hits.
   }
 }
+
+TEST(Map, RecordsEmbreeErrors) {
+  const Map map(test::box_room(1, 1, 1));
+  EXPECT_TRUE(map.last_embree_error().empty());
+  // Provoke an error on the map's device through the raw API: the callback records it.
+  RTCGeometry bad = rtcNewGeometry(map.device(), static_cast<RTCGeometryType>(12345));
+  EXPECT_EQ(bad, nullptr);
+  const std::string error = map.last_embree_error();
+  EXPECT_NE(error.find("Embree"), std::string::npos) << error;
+  EXPECT_NE(error.find("invalid"), std::string::npos) << error;
+  // Tracing still works.
+  EXPECT_NEAR(map.cast_ray({0.5f, 0.5f, 0.5f}, {0, 0, 1}, 10.f), 0.5f, 1e-6f);
+}

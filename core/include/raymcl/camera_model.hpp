@@ -38,6 +38,8 @@ struct DecimationOptions {
 /// The W×H rays shared by measured and simulated images.
 class DecimatedCamera {
  public:
+  /// Preconditions (else std::invalid_argument): positive full size and focal lengths,
+  /// 1 <= W <= full width, 1 <= H <= full height, window odd and >= 1.
   DecimatedCamera(const Intrinsics& full, const DecimationOptions& options = {});
 
   const Intrinsics& full() const { return full_; }
@@ -51,6 +53,7 @@ class DecimatedCamera {
   /// Decimates a full-resolution depth image (uint16 mm, row-major, full().width × full().height)
   /// to W×H optical depths in metres: per pixel the median of the valid (non-zero, within
   /// [d_min, d_max]) depths in the window around its full-resolution centre, NaN when none is valid.
+  /// An even count takes the lower median: always a measured depth, never a blend across an edge.
   void decimate(const std::uint16_t* depth_mm, double d_min, double d_max,
                 std::vector<float>& depth_m) const;
 

@@ -9,8 +9,10 @@ namespace raymcl {
 /// Preconditions, checked by InverseDepthLikelihood (std::invalid_argument): sigma2 > 0,
 /// 0 ≤ beta ≤ 1, 0 < d_min < d_max, tempering ≥ 0; all finite.
 struct LikelihoodParams {
-  double sigma2 = 0.1;      ///< Variance σ² of the inverse-depth normal, (1/m)². Seed value 0.1.
-  double beta = 0.01;       ///< Weight β of the normal against the uniform floor. Seed value 0.01.
+  double sigma2 = 0.01;     ///< Variance σ² of the inverse-depth normal, (1/m)². Seed: 0.1; 0.01 chosen
+                            ///< by measured accuracy on simulated data (README "Tuning").
+  double beta = 0.2;        ///< Weight β of the normal against the uniform floor. Seed: 0.01; 0.2
+                            ///< chosen with sigma2 (README "Tuning").
   double d_min = 0.5;       ///< Nearest valid depth (m); sets z_max = 1/d_min.
   double d_max = 8.0;       ///< Farthest valid depth (m); a simulated miss reads ẑ = 1/d_max.
   double tempering = 1.0;   ///< Exponent applied to the per-particle log-likelihood sum.

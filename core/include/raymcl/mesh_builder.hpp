@@ -18,15 +18,15 @@ struct OccupancyGrid {
   static constexpr std::int8_t kOccupied = 100;
   static constexpr std::int8_t kUnknown = -1;
 
-  int width = 0;                               ///< Cells along map x.
-  int height = 0;                              ///< Cells along map y.
-  double resolution = 0.05;                    ///< Cell edge length (m).
-  /// Map (x, y) of the outer corner of cell (0, 0) (default 0, 0).
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
-  double origin_yaw = 0.0;  ///< Rotation of the grid about `origin` (rad, map_server's origin yaw).
-  /// Row-major, row 0 = bottom (smallest map y), column 0 = smallest map x; each value is one of
-  /// kFree, kOccupied, kUnknown. Size width × height.
-  std::vector<std::int8_t> cells;
+  int width = 0;             ///< Cells along map x (default 0: set it).
+  int height = 0;            ///< Cells along map y (default 0: set it).
+  double resolution = 0.05;  ///< Cell edge length, m (default 0.05).
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< Map x, y of cell (0, 0)'s outer corner
+                                                     ///< (default 0, 0).
+  double origin_yaw = 0.0;  ///< Grid rotation about `origin`, rad, as map_server's origin yaw
+                            ///< (default 0).
+  std::vector<std::int8_t> cells;  ///< Row-major, row 0 = bottom (smallest map y), column 0 =
+                                   ///< smallest x; kFree/kOccupied/kUnknown (default empty).
 
   /// A grid of the given size with every cell set to `value`.
   static OccupancyGrid filled(int width, int height, double resolution, std::int8_t value);
@@ -38,24 +38,23 @@ struct OccupancyGrid {
   void fill(int x0, int y0, int x1, int y1, std::int8_t value);
 };
 
+/// How extrude_occupancy_grid builds the mesh. Unknown cells (and the outside of the grid) are
+/// empty space with neither floor nor walls unless `unknown_is_occupied`; walls facing them are
+/// still emitted, so occupied regions stay closed solids. Wall tops make the map look solid from
+/// above (top-down views, a camera above the walls of a ceiling-less map). With `colors`,
+/// vertices are not shared between surfaces of different kinds.
 struct ExtrudeOptions {
-  double wall_height = 2.5;  ///< Height of walls and of the ceiling above the floor (m).
-  double floor_z = 0.0;      ///< Map z of the floor (m).
-  bool floor = true;         ///< Emit a floor (normal +z) over the free cells.
-  bool ceiling = true;       ///< Emit a ceiling (normal -z) over the free cells at wall_height.
-  /// Cap occupied columns at wall_height (normal +z), so the map looks solid from above
-  /// (top-down views, a camera above the walls when there is no ceiling).
-  bool wall_tops = true;
-  /// Treat unknown cells (and the outside of the grid) as solid. Off: they are empty space with
-  /// neither floor nor walls, so walls facing them are still emitted (closed solids).
-  bool unknown_is_occupied = false;
-  /// Give every vertex an RGB colour per surface kind (for simulated RGB images); vertices are
-  /// then not shared between surfaces of different kinds.
-  bool colors = true;
-  Eigen::Matrix<std::uint8_t, 3, 1> floor_color{150, 140, 125};    ///< Floor (default warm grey).
-  Eigen::Matrix<std::uint8_t, 3, 1> wall_color{225, 220, 205};     ///< Wall sides (default off-white).
+  double wall_height = 2.5;  ///< Height of walls and ceiling above the floor, m (default 2.5).
+  double floor_z = 0.0;      ///< Map z of the floor, m (default 0).
+  bool floor = true;         ///< Floor (normal +z) over the free cells (default on).
+  bool ceiling = true;       ///< Ceiling (normal -z) over the free cells (default on).
+  bool wall_tops = true;     ///< Caps on occupied columns (normal +z) (default on).
+  bool unknown_is_occupied = false;  ///< Unknown cells and the outside are solid (default off).
+  bool colors = true;  ///< Per-vertex RGB by surface kind, for simulated RGB (default on).
+  Eigen::Matrix<std::uint8_t, 3, 1> floor_color{150, 140, 125};  ///< Floor (default warm grey).
+  Eigen::Matrix<std::uint8_t, 3, 1> wall_color{225, 220, 205};   ///< Walls (default off-white).
   Eigen::Matrix<std::uint8_t, 3, 1> ceiling_color{245, 245, 245};  ///< Ceiling (default white).
-  Eigen::Matrix<std::uint8_t, 3, 1> top_color{90, 90, 90};         ///< Wall tops (default dark grey).
+  Eigen::Matrix<std::uint8_t, 3, 1> top_color{90, 90, 90};  ///< Wall tops (default dark grey).
 };
 
 /// Extrudes a grid into a wall mesh. Occupied cells become solid columns of wall_height; only

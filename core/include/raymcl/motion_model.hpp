@@ -19,7 +19,8 @@ struct MotionNoiseParams {
   double constant_velocity_inflation = 3.0;  ///< Noise multiplier when predicting without VO.
   double max_speed = 3.0;                ///< VO deltas implying more than this (m/s) are rejected.
   double max_turn_rate = 3.0;            ///< VO deltas implying more than this (rad/s) are rejected.
-  double velocity_decay = 0.9;           ///< Per-step decay of the remembered velocity without VO.
+  double velocity_decay = 1.0;           ///< Per-step decay of the remembered velocity without VO
+                                         ///< (1 = constant velocity; measured best over 2 s dropouts).
   bool use_message_covariance = true;    ///< Add the VO message covariance when it is valid.
 };
 

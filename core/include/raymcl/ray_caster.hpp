@@ -11,13 +11,17 @@ namespace raymcl {
 struct RayCasterOptions {
   float max_range = 8.0f;   ///< Rays are traced to this optical depth (m); misses report +infinity.
   float min_range = 0.0f;   ///< tnear (m): hits closer than this are ignored.
-  int packet_width = 0;     ///< 4, 8 or 16; 0 = choose from the CPU (16 on AVX-512, 8 on AVX2, else 4).
+  int packet_width = 0;     ///< 4, 8 or 16; 0 = choose from the CPU (16 on AVX-512, 8 on AVX2, else 4),
+                            ///< capped at what the Embree build supports natively.
 };
 
 /// Casts a fixed set of optical-frame rays (z component 1, so the hit parameter is optical depth)
-/// from any camera pose. Stateless after construction; thread-safe.
+/// from any camera pose. Stateless after construction; thread-safe. Internally the rays are
+/// traced in a Z-order (compact 4×4-ish bundles per packet) and written back in input order.
 class RayCaster {
  public:
+  /// Preconditions (else std::invalid_argument): 0 <= min_range < max_range, packet_width in
+  /// {0, 4, 8, 16}, every ray finite with z > 0. The map must outlive the caster.
   RayCaster(const Map& map, std::vector<Eigen::Vector3f> rays_cam, const RayCasterOptions& options = {});
 
   /// Optical depth of every ray from camera pose T_map_cam into depth[0 .. ray_count()),
