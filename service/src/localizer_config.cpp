@@ -18,14 +18,19 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 /// Reads one YAML mapping, remembering which keys were used so that a misspelt key is an error
 /// instead of a silently ignored setting.
+/// A key that is absent, or present with no value ("key:"), is not set.
+bool present(const YAML::Node& node) { return node.IsDefined() && !node.IsNull(); }
+
 class Section {
  public:
   Section(const YAML::Node& node, std::string path, const std::string& origin)
-      : node_(node), path_(std::move(path)), origin_(origin) {
-    if (node_ && !node_.IsMap()) fail(path_, "expected a mapping");
+      : node_(present(node) ? node : YAML::Node(YAML::NodeType::Undefined)),
+        path_(std::move(path)),
+        origin_(origin) {
+    if (present(node_) && !node_.IsMap()) fail(path_, "expected a mapping");
   }
   ~Section() noexcept(false) {
-    if (std::uncaught_exceptions() > 0 || !node_) return;
+    if (std::uncaught_exceptions() > 0 || !present(node_)) return;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
       if (!used_.count(key)) fail(join(key), "unknown key");
@@ -35,9 +40,9 @@ class Section {
   template <class T>
   void get(const std::string& key, T& value) {
     used_.insert(key);
-    if (!node_ || !node_[key]) return;
+    if (!has(key)) return;
     try {
-      value = node_[key].as<T>();
+      value = lookup(key).as<T>();
     } catch (const YAML::Exception&) {
       fail(join(key), "bad value '" + scalar(key) + "'");
     }
@@ -57,9 +62,9 @@ class Section {
   std::vector<double> get_list(const std::string& key, std::size_t n_min, std::size_t n_max) {
     used_.insert(key);
     std::vector<double> v;
-    if (!node_ || !node_[key]) return v;
+    if (!has(key)) return v;
     try {
-      v = node_[key].as<std::vector<double>>();
+      v = lookup(key).as<std::vector<double>>();
     } catch (const YAML::Exception&) {
       fail(join(key), "expected a list of numbers");
     }
@@ -72,17 +77,22 @@ class Section {
   }
   Section child(const std::string& key) {
     used_.insert(key);
-    return Section(node_ ? node_[key] : YAML::Node(), join(key), origin_);
+    return Section(has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined), join(key), origin_);
   }
-  bool has(const std::string& key) const { return node_ && node_[key]; }
+  bool has(const std::string& key) const { return present(node_) && present(lookup(key)); }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw std::runtime_error(origin_ + ": " + key + ": " + what);
   }
   std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
  private:
+  /// Const lookup: yaml-cpp's non-const operator[] would insert the key.
+  YAML::Node lookup(const std::string& key) const {
+    const YAML::Node& node = node_;
+    return node[key];
+  }
   std::string scalar(const std::string& key) const {
-    const YAML::Node n = node_[key];
+    const YAML::Node n = lookup(key);
     if (n.IsScalar()) return n.Scalar();
     std::ostringstream out;
     out << n;

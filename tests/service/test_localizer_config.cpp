@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <boost/program_options.hpp>
+
+#include "raymcl/service/localizer_cli.hpp"
+#include "raymcl/service/localizer_config.hpp"
+
+using namespace raymcl;
+using namespace raymcl::service;
+namespace po = boost::program_options;
+
+namespace {
+std::string error_of(const std::string& yaml) {
+  LocalizerConfig c;
+  try {
+    apply_localizer_yaml(yaml, "test.yaml", "/base", c);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+po::variables_map parse(std::vector<std::string> args) {
+  po::options_description options;
+  add_localizer_options(options);
+  std::vector<const char*> argv = {"prog"};
+  for (auto& a : args) argv.push_back(a.c_str());
+  po::variables_map vm;
+  po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), options), vm);
+  return vm;
+}
+}  // namespace
+
+TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
+  for (const std::string name : {"office", "room"}) {
+    const auto c = load_localizer_config(std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name + "/raymcl.yaml");
+    EXPECT_EQ(c.map_file, std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name + "/" + name + ".ply");
+    EXPECT_TRUE(c.T_body_cam.linear().isApprox(R_body_optical(), 1e-12)) << name;
+    // The file documents the defaults: it must agree with the structs.
+    const LocalizerConfig d;
+    EXPECT_EQ(c.filter.likelihood.sigma2, d.filter.likelihood.sigma2);
+    EXPECT_EQ(c.filter.likelihood.beta, d.filter.likelihood.beta);
+    EXPECT_EQ(c.filter.kld.n_max, d.filter.kld.n_max);
+    EXPECT_EQ(c.decimation.width, 20);
+    EXPECT_EQ(c.decimation.height, 15);
+    EXPECT_EQ(c.intrinsics.width, 640);
+    EXPECT_NEAR(c.init.sigma[5], 5.0 * M_PI / 180.0, 1e-12);
+  }
+}
+
+TEST(LocalizerConfig, ErrorsNameFileAndKey) {
+  EXPECT_EQ(error_of("filter:\n  particlez: 10\n"), "test.yaml: filter.particlez: unknown key");
+  EXPECT_EQ(error_of("filter:\n  particles: many\n"), "test.yaml: filter.particles: bad value 'many'");
+  EXPECT_EQ(error_of("filter:\n  particles: -3\n"), "test.yaml: filter.particles: must be a positive integer");
+  EXPECT_EQ(error_of("likelihood:\n  window: 4\n"), "test.yaml: likelihood.window: must be odd");
+  EXPECT_EQ(error_of("init:\n  mode: lost\n"), "test.yaml: init.mode: expected none, pose or global, got 'lost'");
+  EXPECT_EQ(error_of("camera:\n  intrinsics: [1, 2]\n"), "test.yaml: camera.intrinsics: expected 6 numbers");
+  EXPECT_NE(error_of("filter: [1, 2\n").find("YAML syntax error"), std::string::npos);
+  EXPECT_EQ(error_of(""), "");
+}
+
+TEST(LocalizerConfig, MissingFileIsNamed) {
+  try {
+    load_localizer_config("/nonexistent/raymcl.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/raymcl.yaml: cannot open config file");
+  }
+}
+
+TEST(LocalizerConfig, RelativePathsResolveAgainstTheFile) {
+  LocalizerConfig c;
+  apply_localizer_yaml("map:\n  file: a/b.ply\ninit:\n  tum: gt.txt\n", "x", "/base", c);
+  EXPECT_EQ(c.map_file, "/base/a/b.ply");
+  EXPECT_EQ(c.init.tum_file, "/base/gt.txt");
+}
+
+TEST(LocalizerCli, FlagsOverrideTheConfig) {
+  const auto vm = parse({"--config", std::string(RAYMCL_SOURCE_DIR) + "/maps/room/raymcl.yaml",
+                         "--particles", "321", "--seed", "9", "--init-pose", "1,2,1.5,1,0,0,0",
+                         "--init-sigma", "0.1,0.2,0.3,1,2,3", "--intrinsics", "320,240,262.5,262.5,159.5,119.5"});
+  const auto c = localizer_config_from(vm);
+  EXPECT_EQ(c.filter.initial_particles, 321);
+  EXPECT_EQ(c.filter.seed, 9u);
+  EXPECT_EQ(c.init.mode, InitMode::kPose);
+  EXPECT_NEAR(c.init.T_map_cam.translation().y(), 2.0, 1e-12);
+  EXPECT_NEAR(c.init.sigma[1], 0.2, 1e-12);
+  EXPECT_NEAR(c.init.sigma[4], 2.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(c.intrinsics.width, 320);
+  EXPECT_NE(c.map_file.find("room.ply"), std::string::npos);
+}
+
+TEST(LocalizerCli, BadFlagsAreOneLineErrors) {
+  EXPECT_THROW(localizer_config_from(parse({"--init-pose", "1,2,3"})), std::invalid_argument);
+  EXPECT_THROW(localizer_config_from(parse({"--init-sigma", "a,b,c,d,e,f"})), std::invalid_argument);
+  EXPECT_THROW(localizer_config_from(parse({"--init-height", "2,1"})), std::invalid_argument);
+  EXPECT_THROW(localizer_config_from(parse({"--init-global", "--init-pose", "0,0,0,1,0,0,0"})),
+               std::invalid_argument);
+  try {
+    localizer_config_from(parse({"--init-height", "1,x"}));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--init-height: 'x' is not a number");
+  }
+  const auto c = localizer_config_from(parse({"--init-global", "--init-height", "1.2,1.6"}));
+  EXPECT_EQ(c.init.mode, InitMode::kGlobal);
+  EXPECT_EQ(c.init.height_min, 1.2);
+  EXPECT_EQ(c.init.height_max, 1.6);
+}
