@@ -15,7 +15,8 @@
 find_package(lcm CONFIG QUIET)
 if(TARGET lcm::lcm)
   get_target_property(_raymcl_lcm_imported lcm::lcm IMPORTED)
-  if(_raymcl_lcm_imported)
+  get_target_property(_raymcl_lcm_global lcm::lcm IMPORTED_GLOBAL)
+  if(_raymcl_lcm_imported AND NOT _raymcl_lcm_global)
     # The config's imported targets are local to this directory; service/ and tools/ need them.
     set_target_properties(lcm::lcm PROPERTIES IMPORTED_GLOBAL TRUE)
   endif()
@@ -24,7 +25,8 @@ else()
   find_library(LCM_LIBRARY NAMES lcm)
   find_path(LCM_INCLUDE_DIR NAMES lcm/lcm-cpp.hpp)
   if(NOT LCM_LIBRARY OR NOT LCM_INCLUDE_DIR)
-    message(FATAL_ERROR "LCM not found (install liblcm-dev, or set LCM_LIBRARY and LCM_INCLUDE_DIR)")
+    message(FATAL_ERROR
+      "LCM not found (install liblcm-dev, or set LCM_LIBRARY and LCM_INCLUDE_DIR)")
   endif()
   add_library(lcm::lcm UNKNOWN IMPORTED GLOBAL)
   set_target_properties(lcm::lcm PROPERTIES
@@ -72,11 +74,14 @@ endforeach()
 
 # One lcm-gen call for all files: Python's per-package __init__.py is shared between types.
 # The output dirs are wiped first so that a removed or renamed type leaves nothing stale.
+# --cpp-std c++11 makes constants `static constexpr` (implicitly inline in C++17), so ODR-using
+# one (e.g. binding it to a const& in EXPECT_EQ or std::max) links at -O0 too.
 add_custom_command(
   OUTPUT ${_outputs}
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${_cpp_dir} ${_py_dir}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_cpp_dir} ${_py_dir}
-  COMMAND ${RAYMCL_LCM_GEN} --cpp --cpp-hpath ${_cpp_dir} --python --ppath ${_py_dir}
+  COMMAND ${RAYMCL_LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${_cpp_dir}
+          --python --ppath ${_py_dir}
           ${RAYMCL_LCM_FILES}
   DEPENDS ${RAYMCL_LCM_FILES}
   COMMENT "lcm-gen: C++ and Python bindings for ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm"

@@ -56,3 +56,8 @@ endif()
 if(TARGET test_map_tool AND TARGET raymcl-map)
   add_dependencies(test_map_tool raymcl-map)
 endif()
+
+# tests/tools/test_bench runs the built raymcl-bench.
+if(TARGET test_bench AND TARGET raymcl-bench)
+  add_dependencies(test_bench raymcl-bench)
+endif()

@@ -185,7 +185,9 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   // Take coordinates as stored: the caller's up_axis says which axis is up (assimp would
   // otherwise rotate Z-up Collada files to Y-up behind our back).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_RemoveComponent |
+  // No aiProcess_JoinIdenticalVertices: it merges vertices that differ only in colour (the
+  // extruded maps give each surface kind its own colour), and Embree needs no shared vertices.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_RemoveComponent |
                          aiProcess_SortByPType;
   const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) throw std::runtime_error(path + ": " + importer.GetErrorString());
@@ -194,6 +196,9 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
 
   bool any_colors = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) any_colors |= scene->mMeshes[m]->HasVertexColors(0);
+  // Without colours, sharing vertices saves memory (STL stores three per face).
+  if (!any_colors) scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr) throw std::runtime_error(path + ": " + importer.GetErrorString());
 
   Eigen::Matrix4f file_to_map = Eigen::Matrix4f::Identity();
   file_to_map.topLeftCorner<3, 3>() = up_axis_rotation(options.up_axis) * static_cast<float>(options.scale);

@@ -59,7 +59,7 @@ long long inflate_capped(const std::uint8_t* src, std::size_t src_len, std::size
     message = "inflateInit failed";
     return -1;
   }
-  // zlib's avail_in/avail_out are 32-bit; our caps (4096² × 2 bytes) fit, larger input is refused.
+  // zlib's avail_in/avail_out are 32-bit; our caps (4096² × 2 bytes) fit, larger is refused.
   if (src_len > std::numeric_limits<uInt>::max() || cap > std::numeric_limits<uInt>::max()) {
     inflateEnd(&zs);
     message = "buffer too large for zlib";
@@ -164,7 +164,9 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
     std::string msg;
     const long long n =
         inflate_capped(d.depth_data.data(), d.depth_data.size(), expected, inflated, msg);
-    if (n < 0) return fail(why, "zlib", where(channel, "kinect.depth_msg_t.depth_data") + " " + msg);
+    if (n < 0) {
+      return fail(why, "zlib", where(channel, "kinect.depth_msg_t.depth_data") + " " + msg);
+    }
     if (static_cast<std::size_t>(n) != expected) {
       return fail(why, "zlib",
                   where(channel, "kinect.depth_msg_t.depth_data") + " inflated to " +
@@ -241,12 +243,14 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
   }
 
   const std::size_t packed_row = static_cast<std::size_t>(w) * 2;
-  if (img.row_stride != 0 && (img.row_stride < 0 || static_cast<std::size_t>(img.row_stride) < packed_row)) {
+  if (img.row_stride != 0 &&
+      (img.row_stride < 0 || static_cast<std::size_t>(img.row_stride) < packed_row)) {
     return fail(why, "bad_size",
                 where(channel, (field + ".row_stride").c_str()) + " " +
                     std::to_string(img.row_stride) + " < width·2 = " + std::to_string(packed_row));
   }
-  const std::size_t stride = img.row_stride == 0 ? packed_row : static_cast<std::size_t>(img.row_stride);
+  const std::size_t stride =
+      img.row_stride == 0 ? packed_row : static_cast<std::size_t>(img.row_stride);
   const std::size_t full = stride * static_cast<std::size_t>(h);
   const std::size_t minimal = stride * static_cast<std::size_t>(h - 1) + packed_row;
   // A huge row_stride on a thin image must not buy a huge inflate buffer.
@@ -281,7 +285,8 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
   }
   if (have != full && have != minimal) {
     return fail(why, zipped ? "zlib" : "bad_size",
-                where(channel, (field + ".data").c_str()) + std::string(zipped ? " inflated to " : " has ") +
+                where(channel, (field + ".data").c_str()) +
+                    std::string(zipped ? " inflated to " : " has ") +
                     std::to_string(have) + " bytes, expected row_stride·height = " +
                     std::to_string(full));
   }

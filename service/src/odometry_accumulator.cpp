@@ -88,7 +88,9 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
     return OdometryAddResult::kNotValid;
   }
   for (double v : m.translation) {
-    if (!std::isfinite(v)) return reject("non_finite", label(m) + " translation is not finite", why);
+    if (!std::isfinite(v)) {
+      return reject("non_finite", label(m) + " translation is not finite", why);
+    }
   }
   for (double v : m.rotation) {
     if (!std::isfinite(v)) return reject("non_finite", label(m) + " rotation is not finite", why);
@@ -96,8 +98,8 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
   Eigen::Quaterniond q(m.rotation[0], m.rotation[1], m.rotation[2], m.rotation[3]);  // w,x,y,z
   const double norm = q.norm();
   if (!(std::abs(norm - 1.0) <= config_.quaternion_tolerance)) {
-    return reject("bad_quaternion", label(m) + " rotation norm " + std::to_string(norm) + " is not 1",
-                  why);
+    return reject("bad_quaternion",
+                  label(m) + " rotation norm " + std::to_string(norm) + " is not 1", why);
   }
   q.coeffs() /= norm;
   if (m.timestamp <= m.prev_timestamp) {
@@ -105,7 +107,8 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
   }
   if (consumed_ && m.timestamp <= *consumed_) {
     return reject("stale",
-                  label(m) + " ends at or before the last processed frame " + std::to_string(*consumed_),
+                  label(m) + " ends at or before the last processed frame " +
+                      std::to_string(*consumed_),
                   why);
   }
   for (const Update& u : updates_) {

@@ -2,7 +2,8 @@
 
 namespace raymcl::service {
 
-ReasonCounter::ReasonCounter(std::size_t max_reasons) : max_reasons_(max_reasons < 1 ? 1 : max_reasons) {}
+ReasonCounter::ReasonCounter(std::size_t max_reasons)
+    : max_reasons_(max_reasons < 1 ? 1 : max_reasons) {}
 
 void ReasonCounter::add(std::string_view reason, std::int64_t n) {
   if (n <= 0) return;

@@ -331,3 +331,22 @@ TEST(Mesh, LoadsWillowGarage) {
   EXPECT_NEAR(b.min().z(), 0.0, 0.01);
   EXPECT_NEAR(b.max().z(), 2.84, 0.01);
 }
+
+TEST(Mesh, ColoursSurviveAtSharedPositions) {
+  // Two surfaces meeting at an edge, each with its own colour (as the extruded maps are): the
+  // loader must not merge their vertices and lose one colour.
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
+  mesh.triangles = {{0, 1, 2}, {3, 5, 4}};
+  mesh.colors = {{255, 0, 0}, {255, 0, 0}, {255, 0, 0}, {0, 0, 255}, {0, 0, 255}, {0, 0, 255}};
+  const std::string path = raymcl::test::temp_dir("mesh_colours") + "/two.ply";
+  write_ply(mesh, path);
+  const TriangleMesh loaded = load_mesh(path);
+  ASSERT_EQ(loaded.colors.size(), loaded.vertices.size());
+  ASSERT_EQ(loaded.triangles.size(), 2u);
+  for (const auto& tri : loaded.triangles) {
+    const auto& c0 = loaded.colors[tri[0]];
+    for (int k = 1; k < 3; ++k) EXPECT_EQ(loaded.colors[tri[k]], c0) << "a triangle mixes colours";
+  }
+  EXPECT_NE(loaded.colors[loaded.triangles[0][0]], loaded.colors[loaded.triangles[1][0]]);
+}

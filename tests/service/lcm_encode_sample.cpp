@@ -36,7 +36,9 @@ raymcl::estimate_t estimate() {
   e.orientation[2] = 0.5;
   e.orientation[3] = -0.5;
   for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < 6; ++c) e.covariance[r][c] = r == c ? 0.0625 * (r + 1) : 0.001953125 * (r - c);
+    for (int c = 0; c < 6; ++c) {
+      e.covariance[r][c] = r == c ? 0.0625 * (r + 1) : 0.001953125 * (r - c);
+    }
   }
   e.status = raymcl::estimate_t::TRACKING;
   e.particle_count = 1000;

@@ -39,7 +39,9 @@ std::vector<std::uint8_t> zlib_compress(const std::vector<std::uint8_t>& raw) {
 /// A w×h test pattern with a zero (no return) pixel.
 std::vector<std::uint16_t> pattern(int w, int h) {
   std::vector<std::uint16_t> px;
-  for (int i = 0; i < w * h; ++i) px.push_back(static_cast<std::uint16_t>(i == 1 ? 0 : 500 + 37 * i));
+  for (int i = 0; i < w * h; ++i) {
+    px.push_back(static_cast<std::uint16_t>(i == 1 ? 0 : 500 + 37 * i));
+  }
   return px;
 }
 
@@ -70,7 +72,8 @@ TEST(DepthDecoder, KinectMillimetres) {
   const auto px = pattern(4, 3);
   DepthImage img;
   Rejection why;
-  ASSERT_TRUE(decode_depth(kinect_frame(4, 3, to_le16(px), kMm, kNone, 0), img, why)) << why.message;
+  ASSERT_TRUE(decode_depth(kinect_frame(4, 3, to_le16(px), kMm, kNone, 0), img, why))
+      << why.message;
   EXPECT_EQ(img.utime, 1234567);
   EXPECT_EQ(img.width, 4);
   EXPECT_EQ(img.height, 3);
@@ -301,7 +304,8 @@ TEST(DepthDecoder, ImagesRejections) {
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
   EXPECT_EQ(why.reason, "bad_size");
-  EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, std::vector<std::uint8_t>(raw.begin() + 1, raw.end()),
+  const std::vector<std::uint8_t> short_raw(raw.begin() + 1, raw.end());
+  EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, short_raw,
                                          bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));

@@ -46,7 +46,8 @@ struct WireLimits {
 /// Defined for kinect.frame_msg_t, bot_core.images_t, bot_core.pose_t, fovis.update_t and the
 /// raymcl types; other types do not compile.
 template <class T>
-bool check_wire(const void* buf, std::size_t len, const WireLimits& limits, Rejection& why) = delete;
+bool check_wire(const void* buf, std::size_t len, const WireLimits& limits,
+                Rejection& why) = delete;
 
 template <>
 bool check_wire<kinect::frame_msg_t>(const void*, std::size_t, const WireLimits&, Rejection&);

@@ -1,0 +1,125 @@
+#pragma once
+/// \file bench.hpp
+/// raymcl-bench: per-stage timing of whole particle-filter steps (SPEC §5, seed figs 1.9/1.10).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "raymcl/camera_model.hpp"
+#include "raymcl/free_space.hpp"
+#include "raymcl/map.hpp"
+#include "raymcl/pose.hpp"
+
+namespace raymcl::bench {
+
+/// How the cloud is spread before each timed step.
+enum class Spread {
+  kTracking,  ///< Gaussian around the true pose: σ 0.5 m in x, y, 0.05 m in z, 10° in yaw.
+  kGlobal,    ///< Uniform over the map's free space (ParticleFilter::init_global).
+};
+
+const char* to_string(Spread spread);
+/// "tracking" or "global"; throws std::invalid_argument otherwise.
+Spread parse_spread(const std::string& text);
+
+struct ImageSize {
+  int width = 20;   ///< Likelihood image width W.
+  int height = 15;  ///< Likelihood image height H.
+};
+
+/// "WxH" with both positive; throws std::invalid_argument naming the text otherwise.
+ImageSize parse_image_size(const std::string& text);
+
+struct BenchOptions {
+  std::vector<std::string> maps;                        ///< Mesh files, in sweep order.
+  std::vector<int> particles{100, 1000, 10000};         ///< Fixed particle counts N.
+  std::vector<ImageSize> sizes{{20, 15}, {40, 30}, {80, 60}};  ///< Likelihood image sizes.
+  std::vector<int> threads{1, 2};                       ///< Thread limits (ThreadLimit).
+  std::vector<Spread> spreads{Spread::kTracking, Spread::kGlobal};  ///< Cloud spreads.
+  int repeat = 10;            ///< Timed steps per configuration (after one warm-up step).
+  int min_repeat = 3;         ///< Timed steps always run, whatever max_seconds says.
+  double max_seconds = 0.0;   ///< Stop a configuration's repeats once its timed steps took this
+                              ///< long (after min_repeat); 0 = always run `repeat` steps.
+  std::uint64_t seed = 1;     ///< Fixes the true pose, the noise and every filter draw.
+  int window = 5;             ///< Decimation window of the measured image (DecimationOptions).
+  double camera_height = 1.4;  ///< True camera height above the floor (m).
+};
+
+/// One map prepared for benchmarking: the Embree scene, its free space, a true camera pose and
+/// the full-resolution noisy depth image seen from it (the "measured" frame).
+struct Scene {
+  std::string path;                   ///< As given on the command line.
+  std::string name;                   ///< File name without directory and extension.
+  std::unique_ptr<Map> map;
+  std::unique_ptr<FreeSpace> free_space;
+  Intrinsics full;                    ///< Full-resolution camera (640×480 Kinect-class).
+  Pose3d true_pose = Pose3d::Identity();  ///< T_map_cam of the measured frame.
+  std::vector<std::uint16_t> depth_mm;    ///< Measured full-resolution depth, mm, 0 = no return.
+  double valid_fraction = 0.0;        ///< Share of full-resolution pixels with a return.
+  double setup_s = 0.0;               ///< Seconds spent loading and preparing the map.
+};
+
+/// Loads the mesh, builds the map and its free space, and picks a true pose in free space that
+/// sees mostly valid depth (deterministic in seed). Throws std::runtime_error naming the file.
+Scene prepare_scene(const std::string& path, const BenchOptions& options);
+
+/// Median milliseconds of one stage (and its extremes) over the timed repeats.
+struct StageStats {
+  double median = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+/// Stages in chart/table order; `total` is the median of the per-repeat sums of all five stages
+/// (not the sum of the stage medians), so median-of-stage ≤ total ≤ Σ stage maxima.
+struct StageTimes {
+  StageStats predict, raycast, score, resample, estimate, total;
+};
+
+struct ConfigResult {
+  std::string map;       ///< Path as given.
+  std::string map_name;  ///< Short name for labels.
+  std::size_t triangles = 0;
+  int particles = 0;
+  ImageSize size;
+  int threads = 0;
+  Spread spread = Spread::kTracking;
+  int repeats = 0;             ///< Timed steps actually run.
+  int resampled = 0;           ///< Timed steps in which the filter resampled (should be all).
+  int valid_pixels = 0;        ///< Valid pixels of the decimated measured image.
+  StageTimes ms;
+  double wall_ms = 0.0;        ///< Median wall time of predict() + update() measured outside.
+  double cores_used = 0.0;     ///< Process CPU time / wall time over the timed steps: below the
+                               ///< thread count when other processes took the cores.
+  double mrays_per_s = 0.0;    ///< particles·W·H / median raycast time.
+  long long particles_at_10hz = 0;  ///< floor(100 ms / (total / particles)).
+  double max_rss_mb = 0.0;     ///< Peak resident memory of the process so far (getrusage).
+  double load1 = 0.0;          ///< 1-minute load average when the configuration started.
+};
+
+/// Times one configuration: ThreadLimit(threads); filter with a fixed count (KLD off) that
+/// resamples every step; per repeat re-initialise, predict a 0.1 m forward VO delta, update.
+ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int threads,
+                        Spread spread, const BenchOptions& options);
+
+/// Output formats.
+std::string json_line(const ConfigResult& r);
+std::string table_header();
+std::string table_row(const ConfigResult& r);
+std::string markdown_header();
+std::string markdown_row(const ConfigResult& r);
+
+/// Stacked-bar chart, one bar per configuration (stages stacked), width × height PNG.
+/// y_max_ms ≤ 0: fit the tallest bar. Throws std::runtime_error naming the path on failure.
+void write_chart(const std::vector<ConfigResult>& results, const std::string& path, int width,
+                 int height, double y_max_ms);
+
+/// Peak resident set size of this process in MiB.
+double max_rss_mb();
+/// User + system CPU seconds of this process so far.
+double process_cpu_seconds();
+/// 1-minute load average, or -1 when unavailable.
+double load_average_1min();
+
+}  // namespace raymcl::bench

@@ -1,0 +1,105 @@
+// Text outputs of raymcl-bench: one JSON object per line, a terminal table, a Markdown table.
+#include <cstdio>
+#include <string>
+
+#include "bench.hpp"
+
+namespace raymcl::bench {
+namespace {
+
+std::string format(const char* fmt, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, fmt, args...);
+  return buffer;
+}
+
+// JSON string literal (paths may hold quotes, backslashes or control characters).
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          out += format("\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        else
+          out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// Enough digits that derived quantities (Mrays/s from raycast) can be checked from the text.
+std::string num(double v) { return format("%.9g", v); }
+
+std::string stage_object(const StageTimes& t, double StageStats::*field) {
+  return "{\"predict\":" + num(t.predict.*field) + ",\"raycast\":" + num(t.raycast.*field) +
+         ",\"score\":" + num(t.score.*field) + ",\"resample\":" + num(t.resample.*field) +
+         ",\"estimate\":" + num(t.estimate.*field) + ",\"total\":" + num(t.total.*field) + "}";
+}
+
+std::string size_text(const ConfigResult& r) {
+  return std::to_string(r.size.width) + "x" + std::to_string(r.size.height);
+}
+
+}  // namespace
+
+std::string json_line(const ConfigResult& r) {
+  std::string s = "{";
+  s += "\"map\":" + json_string(r.map);
+  s += ",\"triangles\":" + std::to_string(r.triangles);
+  s += ",\"particles\":" + std::to_string(r.particles);
+  s += ",\"width\":" + std::to_string(r.size.width);
+  s += ",\"height\":" + std::to_string(r.size.height);
+  s += ",\"threads\":" + std::to_string(r.threads);
+  s += ",\"spread\":" + json_string(to_string(r.spread));
+  s += ",\"repeats\":" + std::to_string(r.repeats);
+  s += ",\"resampled\":" + std::to_string(r.resampled);
+  s += ",\"valid_pixels\":" + std::to_string(r.valid_pixels);
+  s += ",\"ms\":" + stage_object(r.ms, &StageStats::median);
+  s += ",\"ms_min\":" + stage_object(r.ms, &StageStats::min);
+  s += ",\"ms_max\":" + stage_object(r.ms, &StageStats::max);
+  s += ",\"wall_ms\":" + num(r.wall_ms);
+  s += ",\"cores_used\":" + num(r.cores_used);
+  s += ",\"mrays_per_s\":" + num(r.mrays_per_s);
+  s += ",\"particles_at_10hz\":" + std::to_string(r.particles_at_10hz);
+  s += ",\"max_rss_mb\":" + num(r.max_rss_mb);
+  s += ",\"load1\":" + num(r.load1);
+  return s + "}";
+}
+
+std::string table_header() {
+  return format("%-14s %7s %6s %6s %3s %-8s %8s %9s %7s %8s %8s %9s %8s %9s %5s %7s", "map",
+                "tris", "N", "WxH", "thr", "spread", "predict", "raycast", "score", "resample",
+                "estimate", "total", "Mrays/s", "N@10Hz", "cores", "rss MB") +
+         "\n" + std::string(140, '-');
+}
+
+std::string table_row(const ConfigResult& r) {
+  return format(
+      "%-14.14s %7zu %6d %6s %3d %-8s %8.3f %9.3f %7.3f %8.3f %8.3f %9.3f %8.2f %9lld %5.2f %7.1f",
+      r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
+      to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
+      r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
+      r.particles_at_10hz, r.cores_used, r.max_rss_mb);
+}
+
+std::string markdown_header() {
+  return "| map | triangles | N | W×H | threads | spread | predict | raycast | score | resample | "
+         "estimate | total (ms) | Mrays/s | N @ 10 Hz | cores used |\n"
+         "|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|";
+}
+
+std::string markdown_row(const ConfigResult& r) {
+  return format(
+      "| %s | %zu | %d | %s | %d | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f | %.1f | %lld | %.2f |",
+      r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
+      to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
+      r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
+      r.particles_at_10hz, r.cores_used);
+}
+
+}  // namespace raymcl::bench

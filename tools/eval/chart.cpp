@@ -1,0 +1,223 @@
+#include "chart.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+namespace raymcl::eval {
+
+namespace {
+
+const cv::Scalar kInk(40, 40, 40);
+const cv::Scalar kGrid(225, 225, 225);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+std::string tick_text(double v) {
+  char buf[32];
+  if (v == 0.0) return "0";
+  const double a = std::abs(v);
+  if (a >= 1e5 || a < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.0e", v);
+  else if (a >= 10 || v == std::round(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else if (a >= 1)
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.2g", v);
+  return buf;
+}
+
+void put_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, const cv::Scalar& color,
+              int thickness, double align_x = 0.0, double align_y = 0.0) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, kFont, scale, thickness, &baseline);
+  at.x -= static_cast<int>(align_x * size.width);
+  at.y += static_cast<int>(align_y * size.height);
+  cv::putText(img, text, at, kFont, scale, color, thickness, cv::LINE_AA);
+}
+
+void dashed_line(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& color, int thickness, int dash) {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(length / dash));
+  for (int i = 0; i < n; i += 2) {
+    const double s0 = static_cast<double>(i) / n, s1 = std::min(1.0, static_cast<double>(i + 1) / n);
+    cv::line(img, a + (b - a) * s0, a + (b - a) * s1, color, thickness, cv::LINE_AA);
+  }
+}
+
+void triangle_marker(cv::Mat& img, cv::Point at, int r, const cv::Scalar& color, bool up, int thickness) {
+  const int s = up ? -1 : 1;
+  std::vector<cv::Point> tri{{at.x, at.y + s * r}, {at.x - r, at.y - s * r}, {at.x + r, at.y - s * r}};
+  cv::polylines(img, tri, true, color, thickness, cv::LINE_AA);
+}
+
+}  // namespace
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  std::vector<double> ticks;
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
+    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  return ticks;
+}
+
+void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
+                const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references) {
+  cv::Mat canvas = image(area);
+  canvas.setTo(cv::Scalar(255, 255, 255));
+  const double scale = std::clamp(std::min(area.width / 640.0, area.height / 480.0), 0.5, 3.0);
+  const double font = 0.5 * scale;
+  const int thin = std::max(1, static_cast<int>(std::lround(scale)));
+  const int text_h = cv::getTextSize("0", kFont, font, thin, nullptr).height;
+
+  // Data ranges.
+  double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+  for (const ChartSeries& s : series)
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (axes.log_x && s.x[i] <= 0)) continue;
+      x_lo = std::min(x_lo, s.x[i]);
+      x_hi = std::max(x_hi, s.x[i]);
+      y_lo = std::min(y_lo, s.y[i]);
+      y_hi = std::max(y_hi, s.y[i]);
+    }
+  for (const ChartReference& r : references) {
+    y_lo = std::min(y_lo, r.y);
+    y_hi = std::max(y_hi, r.y);
+  }
+  if (!std::isfinite(x_lo)) x_lo = 1, x_hi = 10;
+  if (!std::isfinite(y_lo)) y_lo = 0, y_hi = 1;
+  const auto fx = [&](double x) { return axes.log_x ? std::log10(x) : x; };
+  double u_lo = fx(std::isfinite(axes.x_min) ? axes.x_min : x_lo);
+  double u_hi = fx(std::isfinite(axes.x_max) ? axes.x_max : x_hi);
+  if (u_hi - u_lo < 1e-9) u_lo -= 0.5, u_hi += 0.5;
+  if (!std::isfinite(axes.x_min) || !std::isfinite(axes.x_max)) {
+    const double pad = 0.06 * (u_hi - u_lo);
+    if (!std::isfinite(axes.x_min)) u_lo -= pad;
+    if (!std::isfinite(axes.x_max)) u_hi += pad;
+  }
+  double v_lo = std::isfinite(axes.y_min) ? axes.y_min : (y_lo >= 0 ? 0.0 : y_lo);
+  double v_hi = std::isfinite(axes.y_max) ? axes.y_max : y_hi + 0.08 * (y_hi - v_lo);
+  if (v_hi - v_lo < 1e-12) v_hi = v_lo + 1.0;
+
+  // Plot rectangle inside the area: room for the title, tick labels and axis labels.
+  const int left = static_cast<int>(70 * scale), right = static_cast<int>(20 * scale);
+  const int top = static_cast<int>(3.2 * text_h + 10 * scale), bottom = static_cast<int>(5.5 * text_h + 10 * scale);
+  const cv::Rect plot(left, top, std::max(10, area.width - left - right), std::max(10, area.height - top - bottom));
+  const auto px = [&](double x) {
+    return plot.x + static_cast<int>(std::lround((fx(x) - u_lo) / (u_hi - u_lo) * plot.width));
+  };
+  const auto py = [&](double y) {
+    return plot.y + plot.height - static_cast<int>(std::lround((y - v_lo) / (v_hi - v_lo) * plot.height));
+  };
+
+  // Ticks and grid.
+  std::vector<double> xt = axes.x_ticks;
+  if (xt.empty()) {
+    if (axes.log_x) {
+      for (int e = static_cast<int>(std::floor(u_lo)); e <= static_cast<int>(std::ceil(u_hi)); ++e)
+        for (const double m : {1.0, 2.0, 5.0}) xt.push_back(m * std::pow(10.0, e));
+    } else {
+      xt = nice_ticks(u_lo, u_hi, 7);
+    }
+  }
+  for (const double t : xt) {
+    if ((axes.log_x && t <= 0) || fx(t) < u_lo - 1e-9 || fx(t) > u_hi + 1e-9) continue;
+    const int x = px(t);
+    cv::line(canvas, {x, plot.y}, {x, plot.y + plot.height}, kGrid, 1);
+    cv::line(canvas, {x, plot.y + plot.height}, {x, plot.y + plot.height + 5 * thin}, kInk, thin);
+    put_text(canvas, tick_text(t), {x, plot.y + plot.height + 6 * thin + text_h + 4}, font, kInk, thin, 0.5);
+  }
+  for (const double t : nice_ticks(v_lo, v_hi, 6)) {
+    const int y = py(t);
+    cv::line(canvas, {plot.x, y}, {plot.x + plot.width, y}, kGrid, 1);
+    cv::line(canvas, {plot.x - 5 * thin, y}, {plot.x, y}, kInk, thin);
+    put_text(canvas, tick_text(t), {plot.x - 8 * thin, y}, font, kInk, thin, 1.0, 0.5);
+  }
+  cv::rectangle(canvas, plot, kInk, thin);
+
+  // Reference lines.
+  for (const ChartReference& r : references) {
+    if (r.y < v_lo || r.y > v_hi) continue;
+    const int y = py(r.y);
+    dashed_line(canvas, {plot.x, y}, {plot.x + plot.width, y}, r.color, thin, static_cast<int>(8 * scale));
+    put_text(canvas, r.label, {plot.x + 6 * thin, y - 4 * thin}, 0.85 * font, r.color, thin);
+  }
+
+  // Series, clipped to the plot; out-of-range points pinned to the edge as hollow triangles.
+  cv::Mat inner = canvas;
+  for (const ChartSeries& s : series) {
+    const int thickness = std::max(1, static_cast<int>(std::lround(s.thickness * scale)));
+    const int radius = static_cast<int>(std::lround(s.marker_radius * scale));
+    std::vector<cv::Point> points;
+    std::vector<int> pinned;  // -1 below, 0 inside, +1 above
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (axes.log_x && s.x[i] <= 0)) continue;
+      const double y = std::clamp(s.y[i], v_lo, v_hi);
+      points.emplace_back(px(s.x[i]), py(y));
+      pinned.push_back(s.y[i] > v_hi ? 1 : s.y[i] < v_lo ? -1 : 0);
+    }
+    if (s.line && points.size() > 1) cv::polylines(inner, points, false, s.color, thickness, cv::LINE_AA);
+    if (radius > 0)
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (pinned[i] != 0)
+          triangle_marker(inner, points[i] + cv::Point(0, pinned[i] > 0 ? radius : -radius), radius,
+                          s.color, pinned[i] > 0, thin);
+        else
+          cv::circle(inner, points[i], radius, s.color, s.filled ? cv::FILLED : thin, cv::LINE_AA);
+      }
+  }
+
+  // Title and axis labels.
+  put_text(canvas, axes.title, {area.width / 2, static_cast<int>(6 * scale) + text_h + 4}, 1.15 * font, kInk,
+           thin + (scale > 1.2 ? 1 : 0), 0.5);
+  put_text(canvas, axes.x_label, {plot.x + plot.width / 2, area.height - static_cast<int>(8 * scale)}, font, kInk,
+           thin, 0.5);
+  {
+    // Rotated y label: draw horizontally into a strip, rotate it, paste it.
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(axes.y_label, kFont, font, thin, &baseline);
+    cv::Mat strip(size.height + baseline + 4, size.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(strip, axes.y_label, {2, size.height + 2}, kFont, font, kInk, thin, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int x0 = std::max(0, static_cast<int>(4 * scale));
+    const int y0 = std::clamp(plot.y + plot.height / 2 - rotated.rows / 2, 0, std::max(0, area.height - rotated.rows));
+    const int w = std::min(rotated.cols, area.width - x0), h = std::min(rotated.rows, area.height - y0);
+    if (w > 0 && h > 0) rotated(cv::Rect(0, 0, w, h)).copyTo(canvas(cv::Rect(x0, y0, w, h)));
+  }
+
+  // Legend, top right inside the plot.
+  std::vector<const ChartSeries*> entries;
+  for (const ChartSeries& s : series)
+    if (!s.label.empty()) entries.push_back(&s);
+  if (!entries.empty()) {
+    int width = 0;
+    for (const ChartSeries* s : entries)
+      width = std::max(width, cv::getTextSize(s->label, kFont, 0.9 * font, thin, nullptr).width);
+    const int row = static_cast<int>(text_h * 1.9), swatch = static_cast<int>(26 * scale);
+    const cv::Rect box(plot.x + plot.width - width - swatch - static_cast<int>(24 * scale), plot.y + static_cast<int>(8 * scale),
+                       width + swatch + static_cast<int>(16 * scale), row * static_cast<int>(entries.size()) + row / 2);
+    cv::rectangle(canvas, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(canvas, box, cv::Scalar(180, 180, 180), 1);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const ChartSeries& s = *entries[i];
+      const int y = box.y + row * static_cast<int>(i) + row * 3 / 4;
+      const cv::Point a(box.x + static_cast<int>(6 * scale), y), b(a.x + swatch - static_cast<int>(6 * scale), y);
+      if (s.line) cv::line(canvas, a, b, s.color, std::max(1, static_cast<int>(s.thickness * scale)), cv::LINE_AA);
+      if (s.marker_radius > 0)
+        cv::circle(canvas, (a + b) / 2, static_cast<int>(s.marker_radius * scale), s.color,
+                   s.filled ? cv::FILLED : thin, cv::LINE_AA);
+      put_text(canvas, s.label, {b.x + static_cast<int>(8 * scale), y}, 0.9 * font, kInk, thin, 0.0, 0.5);
+    }
+  }
+}
+
+}  // namespace raymcl::eval
