@@ -61,3 +61,38 @@ endif()
 if(TARGET test_bench AND TARGET raymcl-bench)
   add_dependencies(test_bench raymcl-bench)
 endif()
+
+# Pipeline tests run the programs.
+if(TARGET test_replay)
+  add_dependencies(test_replay raymcl-replay raymcl-sim)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(test_replay PRIVATE ZLIB::ZLIB)
+endif()
+if(TARGET test_daemon)
+  add_dependencies(test_daemon raymcl-daemon raymcl-sim)
+endif()
+if(TARGET raymcl-replay AND TARGET raymcl-sim)
+  add_test(NAME python_decodes_estimates
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service/python_estimate_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(python_decodes_estimates PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+endif()
+
+# tests/tools/test_sim runs the built raymcl-sim and reads what it writes (LCM log with the
+# project's types and depth decoder, TUM folder PNGs).
+if(TARGET test_sim AND TARGET raymcl-sim)
+  add_dependencies(test_sim raymcl-sim)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_link_libraries(test_sim PRIVATE raymcl::service opencv_core opencv_imgcodecs)
+endif()
+
+# tests/tools/test_eval_view runs the built raymcl-eval, raymcl-view and raymcl-replay on a log
+# made by raymcl-sim (or, without it, by the test itself); it reads the PNGs back with OpenCV.
+if(TARGET test_eval_view)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_include_directories(test_eval_view PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_eval_view PRIVATE raymcl::service ${OpenCV_LIBS})
+  add_dependencies(test_eval_view raymcl-eval raymcl-view raymcl-replay)
+  if(TARGET raymcl-sim)
+    add_dependencies(test_eval_view raymcl-sim)
+  endif()
+endif()

@@ -11,6 +11,15 @@
 
 namespace raymcl {
 
+namespace {
+
+/// Nearest byte of a colour channel value (inline: std::lround is a library call).
+inline std::uint8_t to_byte(float value) {
+  return static_cast<std::uint8_t>(std::clamp(value, 0.f, 255.f) + 0.5f);
+}
+
+}  // namespace
+
 DepthRenderer::DepthRenderer(const Map& map, const Intrinsics& intrinsics, const DepthRendererOptions& options)
     : map_(map), intrinsics_(intrinsics), options_(options) {
   if (intrinsics.width <= 0 || intrinsics.height <= 0)
@@ -26,15 +35,17 @@ DepthRenderer::DepthRenderer(const Map& map, const Intrinsics& intrinsics, const
   if (!(options.ambient >= 0.f && options.ambient <= 1.f))
     throw std::invalid_argument("DepthRenderer: ambient must be in [0, 1]");
   packet_width_ = detail::choose_packet_width(map.device(), options.packet_width);
-  // Square-ish tiles keep a packet's rays in the same BVH nodes (Wald et al. 2001, coherent packets).
-  switch (packet_width_) {
-    case 16: tile_w_ = 4, tile_h_ = 4; break;
-    case 8: tile_w_ = 4, tile_h_ = 2; break;
-    default: tile_w_ = 2, tile_h_ = 2; break;
-  }
+  // Square-ish tiles keep a packet's rays in the same BVH nodes (Wald et al. 2001, coherent
+  // packets): 4×4 for 16 lanes, 4×2 for 8, 2×2 for 4.
+  tile_h_ = packet_width_ == 4 ? 2 : packet_width_ / 4;
   rays_cam_.reserve(static_cast<std::size_t>(intrinsics.width) * intrinsics.height);
-  for (int v = 0; v < intrinsics.height; ++v)
-    for (int u = 0; u < intrinsics.width; ++u) rays_cam_.push_back(intrinsics.ray(u, v));
+  inv_ray_length_.reserve(rays_cam_.capacity());
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      rays_cam_.push_back(intrinsics.ray(u, v));
+      inv_ray_length_.push_back(1.f / rays_cam_.back().norm());
+    }
+  }
 }
 
 void DepthRenderer::render(const Pose3d& T_map_cam, RenderedImage& out) const {
@@ -63,6 +74,9 @@ void DepthRenderer::render(const Pose3d& T_map_cam, RenderedImage& out) const {
 
 template <int K>
 void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedImage& out) const {
+  // Tile shape per packet width, fixed at compile time so the lane loops unroll.
+  constexpr int kTileW = K == 4 ? 2 : 4;
+  constexpr int kTileH = K / kTileW;
   const int w = intrinsics_.width, h = intrinsics_.height;
   const Eigen::Matrix3f R = T_map_cam.linear().cast<float>();
   const Eigen::Matrix3f R_cam_map = R.transpose();
@@ -70,6 +84,7 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
   const float inf = std::numeric_limits<float>::infinity();
   const TriangleMesh& mesh = map_.mesh();
   const bool vertex_colors = !mesh.colors.empty() && mesh.colors.size() == mesh.vertices.size();
+  const float ambient = options_.ambient, diffuse = 1.f - options_.ambient;
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -80,15 +95,15 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
   int pixel[K];  // Row-major pixel index of each lane, -1 for lanes outside the image.
   detail::init_packet_lanes<K>(rh, o.x(), o.y(), o.z(), options_.min_range);
 
-  const int v0 = tile_row * tile_h_;
-  for (int u0 = 0; u0 < w; u0 += tile_w_) {
+  const int v0 = tile_row * kTileH;
+  for (int u0 = 0; u0 < w; u0 += kTileW) {
     for (int k = 0; k < K; ++k) {
-      const int u = u0 + k % tile_w_, v = v0 + k / tile_w_;
+      const int u = u0 + k % kTileW, v = v0 + k / kTileW;
       const bool inside = u < w && v < h;
       pixel[k] = inside ? v * w + u : -1;
       valid[k] = inside ? -1 : 0;
       // Outside lanes still get a sane direction: masked off, but loaded.
-      const Eigen::Vector3f& d = inside ? rays_cam_[static_cast<std::size_t>(pixel[k])] : rays_cam_[0];
+      const Eigen::Vector3f& d = rays_cam_[inside ? static_cast<std::size_t>(pixel[k]) : 0];
       // Same float arithmetic as RayCaster, so both paths give the same depths.
       rh.ray.dir_x[k] = R(0, 0) * d.x() + R(0, 1) * d.y() + R(0, 2) * d.z();
       rh.ray.dir_y[k] = R(1, 0) * d.x() + R(1, 1) * d.y() + R(1, 2) * d.z();
@@ -102,38 +117,44 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
     for (int k = 0; k < K; ++k) {
       if (pixel[k] < 0) continue;
       const std::size_t i = static_cast<std::size_t>(pixel[k]);
+      std::uint8_t* rgb = options_.colors ? &out.rgb[3 * i] : nullptr;
       if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
         out.depth_m[i] = inf;
         out.incidence_cos[i] = 0.f;
         if (options_.normals) out.normal_cam[i].setZero();
-        if (options_.colors)
-          for (int c = 0; c < 3; ++c) out.rgb[3 * i + c] = options_.background[c];
+        if (rgb)
+          for (int c = 0; c < 3; ++c) rgb[c] = options_.background[c];
         continue;
       }
       out.depth_m[i] = rh.ray.tfar[k];
-      const Eigen::Vector3f& d = rays_cam_[i];
-      Eigen::Vector3f n_cam = R_cam_map * Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
-      const float n_norm = n_cam.norm();
-      n_cam = n_norm > 0.f ? Eigen::Vector3f(n_cam / n_norm) : Eigen::Vector3f(-d.normalized());
-      if (n_cam.dot(d) > 0.f) n_cam = -n_cam;  // Two-sided: the side the camera sees.
-      const float cos_incidence = std::min(1.f, -n_cam.dot(d) / d.norm());
+      // Incidence in the map frame (no rotation needed): |Ng·dir| / (|Ng| |dir|).
+      const float ng_x = rh.hit.Ng_x[k], ng_y = rh.hit.Ng_y[k], ng_z = rh.hit.Ng_z[k];
+      const float dot = ng_x * rh.ray.dir_x[k] + ng_y * rh.ray.dir_y[k] + ng_z * rh.ray.dir_z[k];
+      const float ng_norm2 = ng_x * ng_x + ng_y * ng_y + ng_z * ng_z;
+      const float cos_incidence =
+          ng_norm2 > 0.f ? std::min(1.f, std::abs(dot) * inv_ray_length_[i] / std::sqrt(ng_norm2)) : 1.f;
       out.incidence_cos[i] = cos_incidence;
-      if (options_.normals) out.normal_cam[i] = n_cam;
-      if (!options_.colors) continue;
+      if (options_.normals) {
+        // Turned to the side the camera sees (meshes may be two-sided or wound either way).
+        const float sign = dot > 0.f ? -1.f : 1.f;
+        const Eigen::Vector3f n_cam = R_cam_map * Eigen::Vector3f(ng_x, ng_y, ng_z);
+        const float n_norm = n_cam.norm();
+        out.normal_cam[i] = n_norm > 0.f ? Eigen::Vector3f(sign / n_norm * n_cam)
+                                         : Eigen::Vector3f(-inv_ray_length_[i] * rays_cam_[i]);
+      }
+      if (!rgb) continue;
       if (vertex_colors) {
         // Embree's barycentrics: hit = (1 − u − v)·p0 + u·p1 + v·p2 on triangle primID.
         const Eigen::Vector3i& t = mesh.triangles[rh.hit.primID[k]];
         const float bu = rh.hit.u[k], bv = rh.hit.v[k], bw = 1.f - bu - bv;
-        for (int c = 0; c < 3; ++c) {
-          const float value = bw * mesh.colors[t[0]][c] + bu * mesh.colors[t[1]][c] + bv * mesh.colors[t[2]][c];
-          out.rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0l, 255l));
-        }
+        const auto& c0 = mesh.colors[t[0]];
+        const auto& c1 = mesh.colors[t[1]];
+        const auto& c2 = mesh.colors[t[2]];
+        for (int c = 0; c < 3; ++c) rgb[c] = to_byte(bw * c0[c] + bu * c1[c] + bv * c2[c]);
       } else {
         // Lambert with a headlight at the camera: brightness follows the incidence cosine.
-        const float shade = options_.ambient + (1.f - options_.ambient) * cos_incidence;
-        for (int c = 0; c < 3; ++c)
-          out.rgb[3 * i + c] = static_cast<std::uint8_t>(
-              std::clamp(std::lround(shade * options_.shading_albedo[c]), 0l, 255l));
+        const float shade = ambient + diffuse * cos_incidence;
+        for (int c = 0; c < 3; ++c) rgb[c] = to_byte(shade * options_.shading_albedo[c]);
       }
     }
   }

@@ -1,11 +1,13 @@
 #pragma once
 /// \file embree_packet.hpp
-/// Private to core/src: Embree ray-packet plumbing shared by the packet tracers (depth_renderer,
-/// and meant for ray_caster too): one trait per packet width, the packet width a device and CPU
-/// support best, and the per-lane fields that stay constant while a packet is re-used.
+/// Private to core/src: Embree ray-packet plumbing shared by the packet tracers (ray_caster,
+/// depth_renderer): one trait per packet width, the packet width a device and CPU support best,
+/// and the per-lane fields that stay constant while a packet is re-used.
 #include <embree3/rtcore.h>
 
 #include <cstddef>
+
+#include "raymcl/ray_caster.hpp"
 
 namespace raymcl::detail {
 
@@ -39,8 +41,7 @@ struct EmbreePacket<16> {
 /// on `device` (a CPU may offer wider SIMD than the library was compiled for).
 inline int choose_packet_width(RTCDevice device, int requested) {
   if (requested != 0) return requested;
-  __builtin_cpu_init();
-  int width = __builtin_cpu_supports("avx512f") ? 16 : __builtin_cpu_supports("avx2") ? 8 : 4;
+  int width = RayCaster::native_packet_width();
   if (width == 16 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) width = 8;
   if (width == 8 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) width = 4;
   return width;

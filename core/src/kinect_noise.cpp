@@ -6,8 +6,17 @@
 #include <stdexcept>
 
 #include "raymcl/parallel.hpp"
+#include "ziggurat_normal.hpp"
 
 namespace raymcl {
+
+namespace {
+
+/// Nearest integer of a positive number below 2^62, inline (std::round is a library call on
+/// baseline x86-64, and this runs twice per pixel).
+inline double round_positive(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
+
+}  // namespace
 
 DepthNoiseMode parse_depth_noise_mode(const std::string& text) {
   std::string lower = text;
@@ -39,13 +48,14 @@ double KinectNoise::sample_depth_m(double depth_m, double incidence_cos, RandomS
   if (params_.mode == DepthNoiseMode::kNone) return std::isfinite(depth_m) && depth_m > 0.0 ? depth_m : 0.0;
   // Draw first, unconditionally: each pixel consumes the same numbers whatever it sees.
   const double hole_draw = rng.uniform();
-  const double noise = rng.normal();
+  const double noise = detail::ZigguratNormal::instance()(rng);
   if (!std::isfinite(depth_m) || depth_m < params_.min_range_m || depth_m > params_.max_range_m) return 0.0;
   if (incidence_cos < min_incidence_cos_) return 0.0;
   if (hole_draw < params_.hole_fraction) return 0.0;
   double disparity = fb_ / depth_m + params_.disparity_sigma_px * noise;
+  if (!(disparity > 0.0)) return 0.0;
   if (params_.disparity_step_px > 0.0)
-    disparity = std::round(disparity / params_.disparity_step_px) * params_.disparity_step_px;
+    disparity = round_positive(disparity / params_.disparity_step_px) * params_.disparity_step_px;
   if (!(disparity > 0.0)) return 0.0;
   const double measured = fb_ / disparity;
   // The sensor reports nothing it could not have measured.
@@ -59,8 +69,8 @@ void KinectNoise::apply(const float* depth_m, const float* incidence_cos, int wi
   if (static_cast<std::uint64_t>(height) > kKinectNoiseRowStreams)
     throw std::invalid_argument("KinectNoise::apply: too many rows");
   const auto to_mm = [](double metres) -> std::uint16_t {
-    const double mm = std::round(metres * 1000.0);
-    return mm >= 1.0 && mm <= 65535.0 ? static_cast<std::uint16_t>(mm) : 0;
+    const double mm = metres * 1000.0;
+    return mm >= 0.5 && mm < 65535.5 ? static_cast<std::uint16_t>(round_positive(mm)) : 0;
   };
   parallel_for(static_cast<std::size_t>(height), 8, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "embree_packet.hpp"
 #include "raymcl/parallel.hpp"
 
 namespace raymcl {
@@ -15,28 +16,7 @@ namespace {
 constexpr std::size_t kMaxPacket = 16;
 
 template <int K>
-struct Packet;
-template <>
-struct Packet<4> {
-  using RayHit = RTCRayHit4;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
-    rtcIntersect4(valid, scene, context, rayhit);
-  }
-};
-template <>
-struct Packet<8> {
-  using RayHit = RTCRayHit8;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
-    rtcIntersect8(valid, scene, context, rayhit);
-  }
-};
-template <>
-struct Packet<16> {
-  using RayHit = RTCRayHit16;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
-    rtcIntersect16(valid, scene, context, rayhit);
-  }
-};
+using Packet = detail::EmbreePacket<K>;
 
 /// Interleaves the low 16 bits of v with zeros (for a 2D Morton code).
 std::uint32_t spread_bits(std::uint32_t v) {
@@ -111,16 +91,7 @@ RayCaster::RayCaster(const Map& map, std::vector<Eigen::Vector3f> rays_cam, cons
   for (const auto& r : rays_cam_)
     if (!(r.z() > 0.f) || !r.allFinite())
       throw std::invalid_argument("RayCaster: rays must be finite with positive z (optical depth parameter)");
-  packet_width_ = options.packet_width;
-  if (packet_width_ == 0) {
-    packet_width_ = native_packet_width();
-    // The CPU may offer wider SIMD than this Embree build was compiled for.
-    const RTCDevice device = map.device();
-    if (packet_width_ == 16 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED))
-      packet_width_ = 8;
-    if (packet_width_ == 8 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
-      packet_width_ = 4;
-  }
+  packet_width_ = detail::choose_packet_width(map.device(), options.packet_width);
 
   packet_order_ = coherent_order(rays_cam_);
   padded_count_ = (rays_cam_.size() + kMaxPacket - 1) / kMaxPacket * kMaxPacket;

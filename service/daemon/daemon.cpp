@@ -51,6 +51,10 @@ Daemon::~Daemon() = default;
 void Daemon::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   // LCM thread: decode, post, never block on the filter.
   BusInput input = decoder_.decode(channel, rbuf->data, rbuf->data_size);
+  if (auto* image = std::get_if<DepthImage>(&input)) {
+    // A frame that cannot be processed must not displace the newest good one.
+    if (auto problem = localizer_.frame_problem(*image)) input = *problem;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto* image = std::get_if<DepthImage>(&input)) {
     if (newest_frame_) ++frames_superseded_;
@@ -155,7 +159,7 @@ int Daemon::run() {
       break;
     const int rc = lcm_in_.handleTimeout(100);
     if (rc < 0) {
-      if (file_input) break;  // End of the log.
+      if (file_input || stop_requested_.load()) break;  // End of the log, or a signal.
       std::fprintf(stderr, "raymcl-daemon: LCM receive error\n");
       break;
     }

@@ -62,6 +62,11 @@ std::optional<DepthImage> route_input(BusInput&& input, const std::string& chann
   ServiceStats& stats = localizer.stats();
   if (auto* image = std::get_if<DepthImage>(&input)) {
     ++stats.frames_received;
+    if (auto problem = localizer.frame_problem(*image)) {
+      ++stats.frames_rejected;
+      stats.reject(*problem);
+      return std::nullopt;
+    }
     return std::move(*image);
   }
   if (auto* vo = std::get_if<fovis::update_t>(&input)) {
@@ -77,6 +82,7 @@ std::optional<DepthImage> route_input(BusInput&& input, const std::string& chann
     if (wire) {
       ++stats.messages_undecodable;
     } else if (channel == channels.kinect_frame || channel == channels.openni_frame) {
+      ++stats.frames_received;  // Decoded, then refused: received = processed + dropped + rejected.
       ++stats.frames_rejected;
     }
     if (channel == channels.odometry && wire) ++stats.odometry_rejected;

@@ -106,14 +106,20 @@ bool Localizer::handle_init(const raymcl::init_t& msg) {
   return true;
 }
 
-std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {
+std::optional<Rejection> Localizer::frame_problem(const DepthImage& image) const {
   const Intrinsics& k = config_.intrinsics;
-  if (image.width != k.width || image.height != k.height ||
-      image.depth_mm.size() != static_cast<std::size_t>(k.width) * k.height) {
-    ++stats_.frames_rejected;
-    stats_.reject({"wrong_size", "depth frame is " + std::to_string(image.width) + "x" +
+  if (image.width == k.width && image.height == k.height &&
+      image.depth_mm.size() == static_cast<std::size_t>(k.width) * k.height)
+    return std::nullopt;
+  return Rejection{"wrong_size", "depth frame is " + std::to_string(image.width) + "x" +
                                      std::to_string(image.height) + ", intrinsics say " +
-                                     std::to_string(k.width) + "x" + std::to_string(k.height)});
+                                     std::to_string(k.width) + "x" + std::to_string(k.height)};
+}
+
+std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {
+  if (auto problem = frame_problem(image)) {
+    ++stats_.frames_rejected;
+    stats_.reject(*problem);
     return std::nullopt;
   }
   if (!filter_->initialized()) {

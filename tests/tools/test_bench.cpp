@@ -299,6 +299,8 @@ TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
   ASSERT_EQ(md.code, 0) << md.err;
   const auto md_lines = lines_of(md.out);
   ASSERT_EQ(md_lines.size(), 4u) << md.out;
+  EXPECT_EQ(md_lines[0].rfind("raymcl-bench:", 0), 0u) << md_lines[0];
+  EXPECT_EQ(md_lines[1].rfind("| map |", 0), 0u) << md_lines[1];
   EXPECT_EQ(md_lines[3].rfind("| room | ", 0), 0u) << md_lines[3];
 }
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "bench.hpp"
 
@@ -66,9 +68,40 @@ void put_vertical_text(cv::Mat& canvas, const std::string& text, cv::Point ancho
   canvas(target).setTo(color, mask(source));
 }
 
-std::string bar_label(const ConfigResult& r) {
-  return format("%s %d %dx%d %dt %s", r.map_name.c_str(), r.particles, r.size.width, r.size.height,
-                r.threads, r.spread == Spread::kTracking ? "trk" : "glb");
+// The fields that tell configurations apart go under each bar; the rest into the subtitle.
+struct Labels {
+  std::vector<std::string> bars;
+  std::string constant;
+};
+
+Labels make_labels(const std::vector<ConfigResult>& results) {
+  const auto fields = [](const ConfigResult& r) {
+    return std::vector<std::string>{
+        r.map_name, format("N=%d", r.particles), format("%dx%d", r.size.width, r.size.height),
+        format("%dt", r.threads), r.spread == Spread::kTracking ? "tracking" : "global"};
+  };
+  const std::size_t count = 5;
+  std::vector<bool> varies(count, false);
+  for (const auto& r : results)
+    for (std::size_t f = 0; f < count; ++f) varies[f] = varies[f] || fields(r)[f] != fields(results[0])[f];
+  Labels labels;
+  for (const auto& r : results) {
+    const auto fs = fields(r);
+    std::string label;
+    for (std::size_t f = 0; f < count; ++f)
+      if (varies[f]) label += (label.empty() ? "" : " ") + fs[f];
+    labels.bars.push_back(label);
+  }
+  if (!results.empty()) {
+    const auto fs = fields(results[0]);
+    for (std::size_t f = 0; f < count; ++f)
+      if (!varies[f]) labels.constant += (labels.constant.empty() ? "" : ", ") + fs[f];
+  }
+  return labels;
+}
+
+std::string total_label(const ConfigResult& r) {
+  return format(r.ms.total.median < 10.0 ? "%.2f" : "%.0f", r.ms.total.median);
 }
 
 }  // namespace
@@ -77,9 +110,19 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
                  int height, double y_max_ms) {
   if (width < 200 || height < 200) throw std::runtime_error(path + ": chart must be at least 200x200");
   cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 70, right = 20, top = 60, bottom = 150;
+  const cv::Scalar black(0, 0, 0), grey(210, 210, 210), dark(90, 90, 90), red(0, 0, 200);
+  constexpr double kLabelScale = 0.35;
+
+  const Labels labels = make_labels(results);
+  int longest = 0;
+  for (const std::string& label : labels.bars) {
+    int baseline = 0;
+    longest = std::max(longest, cv::getTextSize(label, kFont, kLabelScale, 1, &baseline).width);
+  }
+  // Room under the plot for the turned labels, within reason.
+  const int left = 70, right = 20, top = 60;
+  const int bottom = std::clamp(longest + 14, 30, height / 2);
   const cv::Rect plot(left, top, width - left - right, height - top - bottom);
-  const cv::Scalar black(0, 0, 0), grey(210, 210, 210), dark(90, 90, 90);
 
   double stacked_max = 0.0;
   for (const auto& r : results) {
@@ -87,15 +130,33 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
     for (int s = 0; s < 5; ++s) sum += stage_ms(r, s);
     stacked_max = std::max({stacked_max, sum, r.ms.total.median});
   }
-  const double y_max = y_max_ms > 0.0 ? y_max_ms : std::max(stacked_max * 1.08, 1e-3);
+  // Headroom for the turned total printed above the tallest bar.
+  int total_text = 0;
+  for (const auto& r : results) {
+    int baseline = 0;
+    total_text = std::max(total_text, cv::getTextSize(total_label(r), kFont, kLabelScale, 1, &baseline).width);
+  }
+  const double headroom = std::min(0.5, (total_text + 8.0) / std::max(plot.height, 1));
+  const double y_max = y_max_ms > 0.0 ? y_max_ms : std::max(stacked_max / (1.0 - headroom), 1e-3);
   const auto y_of = [&](double ms) {
     return plot.y + plot.height - static_cast<int>(std::lround(std::min(ms, y_max) / y_max * plot.height));
   };
 
-  cv::putText(canvas, "raymcl-bench: median ms per filter step, stacked by stage", {left, 24}, kFont,
+  cv::putText(canvas, "raymcl-bench: median ms per filter step, stacked by stage", {left, 22}, kFont,
               0.6, black, 1, cv::LINE_AA);
-  // Legend, top right.
+  if (!labels.constant.empty())
+    cv::putText(canvas, labels.constant, {left, 46}, kFont, 0.45, dark, 1, cv::LINE_AA);
+  // Legend, top right: the stages, then the 10 Hz budget line.
   int x = width - right;
+  {
+    int baseline = 0;
+    const char* text = "100 ms (10 Hz)";
+    const int tw = cv::getTextSize(text, kFont, 0.45, 1, &baseline).width;
+    x -= tw + 26;
+    cv::line(canvas, {x, 42}, {x + 6, 42}, red, 1);
+    cv::line(canvas, {x + 10, 42}, {x + 16, 42}, red, 1);
+    cv::putText(canvas, text, {x + 20, 47}, kFont, 0.45, black, 1, cv::LINE_AA);
+  }
   for (int s = 4; s >= 0; --s) {
     int baseline = 0;
     const int tw = cv::getTextSize(kStageNames[s], kFont, 0.45, 1, &baseline).width;
@@ -119,9 +180,7 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
   if (y_max > 100.0) {
     const int y = y_of(100.0);
     for (int xd = plot.x; xd < plot.x + plot.width; xd += 12)
-      cv::line(canvas, {xd, y}, {std::min(xd + 6, plot.x + plot.width), y}, cv::Scalar(0, 0, 200), 1);
-    cv::putText(canvas, "10 Hz", {plot.x + 4, y - 4}, kFont, 0.4, cv::Scalar(0, 0, 200), 1,
-                cv::LINE_AA);
+      cv::line(canvas, {xd, y}, {std::min(xd + 6, plot.x + plot.width), y}, red, 1);
   }
 
   const int n = static_cast<int>(results.size());
@@ -137,15 +196,16 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
       for (int s = 0; s < 5; ++s) {
         const double ms = stage_ms(r, s);
         const int y0 = y_of(base), y1 = y_of(base + ms);
-        if (y0 > y1) cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), kStageColors[s], cv::FILLED);
+        if (y0 > y1)
+          cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), kStageColors[s], cv::FILLED);
         base += ms;
       }
       const bool clipped = base > y_max;
-      const std::string total = format(r.ms.total.median < 10.0 ? "%.2f" : "%.0f", r.ms.total.median) +
-                                (clipped ? " ^" : "");
-      put_vertical_text(canvas, total, {cx, y_of(base) - 3}, false, 0.35, clipped ? cv::Scalar(0, 0, 200) : dark);
+      const std::string total = total_label(r) + (clipped ? " ^" : "");
+      put_vertical_text(canvas, total, {cx, y_of(base) - 3}, false, kLabelScale, clipped ? red : dark);
       if (i % label_every == 0)
-        put_vertical_text(canvas, bar_label(r), {cx, plot.y + plot.height + 4}, true, 0.35, black);
+        put_vertical_text(canvas, labels.bars[static_cast<std::size_t>(i)],
+                          {cx, plot.y + plot.height + 6}, true, kLabelScale, black);
     }
   }
   cv::rectangle(canvas, plot, black, 1);

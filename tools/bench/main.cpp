@@ -114,14 +114,16 @@ BenchOptions options_from(const po::variables_map& vm, const BenchOptions& defau
   return o;
 }
 
-std::string header_line(const BenchOptions& o) {
+// Machine and run facts above the table ("# " comment in the terminal table; a plain paragraph
+// before a Markdown table, where "#" would make a heading).
+std::string header_line(const BenchOptions& o, bool markdown) {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer,
-                "# raymcl-bench: %d hardware threads, Embree packet width %d, load average %.2f, "
+                "%sraymcl-bench: %d hardware threads, Embree packet width %d, load average %.2f, "
                 "seed %llu, up to %d repeats (median) after 1 warm-up",
-                hardware_threads(), RayCaster::native_packet_width(), load_average_1min(),
-                static_cast<unsigned long long>(o.seed), o.repeat);
-  return buffer;
+                markdown ? "" : "# ", hardware_threads(), RayCaster::native_packet_width(),
+                load_average_1min(), static_cast<unsigned long long>(o.seed), o.repeat);
+  return std::string(buffer) + (markdown ? "\n" : "");
 }
 
 }  // namespace
@@ -204,7 +206,7 @@ int main(int argc, char** argv) {
 
   std::vector<ConfigResult> results;
   try {
-    if (!json) std::cout << header_line(options) << "\n";
+    if (!json) std::cout << header_line(options, markdown) << "\n";
     if (markdown) std::cout << markdown_header() << "\n";
     if (!json && !markdown) std::cout << table_header() << "\n";
     std::cout.flush();

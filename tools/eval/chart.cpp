@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
@@ -59,7 +60,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double step = mag;
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+  for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
     step = m * mag;
     if (step >= raw) break;
   }
@@ -73,7 +74,7 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
                 const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references) {
   cv::Mat canvas = image(area);
   canvas.setTo(cv::Scalar(255, 255, 255));
-  const double scale = std::clamp(std::min(area.width / 640.0, area.height / 480.0), 0.5, 3.0);
+  const double scale = std::clamp(std::min(area.width / 540.0, area.height / 420.0), 0.5, 3.0);
   const double font = 0.5 * scale;
   const int thin = std::max(1, static_cast<int>(std::lround(scale)));
   const int text_h = cv::getTextSize("0", kFont, font, thin, nullptr).height;
@@ -143,16 +144,20 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
   }
   cv::rectangle(canvas, plot, kInk, thin);
 
-  // Reference lines.
+  // Reference lines (their labels count as data for the legend placement).
+  std::vector<cv::Point> reference_labels;
   for (const ChartReference& r : references) {
     if (r.y < v_lo || r.y > v_hi) continue;
     const int y = py(r.y);
     dashed_line(canvas, {plot.x, y}, {plot.x + plot.width, y}, r.color, thin, static_cast<int>(8 * scale));
     put_text(canvas, r.label, {plot.x + 6 * thin, y - 4 * thin}, 0.85 * font, r.color, thin);
+    const int w = cv::getTextSize(r.label, kFont, 0.85 * font, thin, nullptr).width;
+    for (int k = 0; k <= 8; ++k) reference_labels.emplace_back(plot.x + 6 * thin + w * k / 8, y - 4 * thin - text_h / 2);
   }
 
   // Series, clipped to the plot; out-of-range points pinned to the edge as hollow triangles.
   cv::Mat inner = canvas;
+  std::vector<cv::Point> occupied = reference_labels;  // what the legend should not cover
   for (const ChartSeries& s : series) {
     const int thickness = std::max(1, static_cast<int>(std::lround(s.thickness * scale)));
     const int radius = static_cast<int>(std::lround(s.marker_radius * scale));
@@ -165,6 +170,11 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
       pinned.push_back(s.y[i] > v_hi ? 1 : s.y[i] < v_lo ? -1 : 0);
     }
     if (s.line && points.size() > 1) cv::polylines(inner, points, false, s.color, thickness, cv::LINE_AA);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      occupied.push_back(points[i]);
+      if (s.line && i + 1 < points.size())
+        for (int k = 1; k < 16; ++k) occupied.push_back(points[i] + (points[i + 1] - points[i]) * (k / 16.0));
+    }
     if (radius > 0)
       for (std::size_t i = 0; i < points.size(); ++i) {
         if (pinned[i] != 0)
@@ -203,8 +213,20 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
     for (const ChartSeries* s : entries)
       width = std::max(width, cv::getTextSize(s->label, kFont, 0.9 * font, thin, nullptr).width);
     const int row = static_cast<int>(text_h * 1.9), swatch = static_cast<int>(26 * scale);
-    const cv::Rect box(plot.x + plot.width - width - swatch - static_cast<int>(24 * scale), plot.y + static_cast<int>(8 * scale),
-                       width + swatch + static_cast<int>(16 * scale), row * static_cast<int>(entries.size()) + row / 2);
+    const int pad = static_cast<int>(8 * scale);
+    const cv::Size box_size(width + swatch + static_cast<int>(16 * scale), row * static_cast<int>(entries.size()) + row / 2);
+    // The corner that hides the fewest data (ties: top right, top left, bottom right, bottom left).
+    const int x_right = plot.x + plot.width - box_size.width - pad, x_left = plot.x + pad;
+    const int y_top = plot.y + pad, y_bottom = plot.y + plot.height - box_size.height - pad;
+    cv::Rect box;
+    std::size_t best = SIZE_MAX;
+    for (const cv::Point corner : {cv::Point(x_right, y_top), cv::Point(x_left, y_top), cv::Point(x_right, y_bottom),
+                                   cv::Point(x_left, y_bottom)}) {
+      const cv::Rect candidate(corner, box_size);
+      const std::size_t hidden = static_cast<std::size_t>(std::count_if(
+          occupied.begin(), occupied.end(), [&](const cv::Point& q) { return candidate.contains(q); }));
+      if (hidden < best) best = hidden, box = candidate;
+    }
     cv::rectangle(canvas, box, cv::Scalar(255, 255, 255), cv::FILLED);
     cv::rectangle(canvas, box, cv::Scalar(180, 180, 180), 1);
     for (std::size_t i = 0; i < entries.size(); ++i) {

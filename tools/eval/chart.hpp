@@ -42,7 +42,7 @@ struct ChartAxes {
 void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
                 const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references = {});
 
-/// "Nice" tick values (1, 2, 5 × 10^k steps) covering [lo, hi], about `target` of them.
+/// "Nice" tick values (1, 2, 2.5, 5 × 10^k steps) covering [lo, hi], about `target` of them.
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
 }  // namespace raymcl::eval

@@ -72,7 +72,10 @@ std::optional<EvalOptions> parse_eval_options(int argc, const char* const* argv,
                "(KLD adaptation off unless --adaptive) and its own seed, in its own process, and\n"
                "is scored against --gt: median/RMS position error, median rotation error, share\n"
                "of estimates whose position covariance covers the truth (d^2 <= chi2_3 quantile\n"
-               "of 99.73 %, the 3-sigma mass), lost (error > --lost-error for > --lost-time).\n";
+               "of 99.73 %, the 3-sigma mass), lost (error > --lost-error for > --lost-time).\n"
+               "ms/frame is the filter step (predict, ray cast + score, resample, estimate); with\n"
+               "--jobs > 1 every run is limited to one thread, so it is one core's time.\n"
+               "Without --init-*, every run starts at the first ground-truth pose.\n";
     help_out = out.str();
     return std::nullopt;
   }

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <thread>
+#include <type_traits>
 
 #include "eval_options.hpp"
 #include "eval_plots.hpp"
@@ -26,7 +27,9 @@ using namespace raymcl::eval;
 
 namespace {
 
+// Records a child sends: frames done (int64), its RunResult (raw bytes: same binary), an error.
 constexpr char kProgress = 'P', kResult = 'R', kError = 'E';
+static_assert(std::is_trivially_copyable_v<RunResult>, "RunResult goes through a pipe as bytes");
 
 int fail(const std::string& what, int code) {
   std::cerr << "raymcl-eval: " << what << (code == 2 ? " (see --help)" : "") << "\n";

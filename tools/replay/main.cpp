@@ -13,6 +13,7 @@
 #include "raymcl/service/frame_scheduler.hpp"
 #include "raymcl/service/localizer_cli.hpp"
 #include "raymcl/service/output_publisher.hpp"
+#include "raymcl/service/trajectory_metrics.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 
 namespace po = boost::program_options;
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
       ("log", po::value<std::string>(), "input LCM log (KINECT_FRAME/OPENNI_FRAME, KINECT_REL_ODOMETRY)")
       ("tum-out", po::value<std::string>(), "write one TUM line per processed frame (camera pose)")
       ("out-log", po::value<std::string>(), "write RAYMCL_* outputs to this LCM log, input timestamps")
+      ("gt", po::value<std::string>(), "ground truth (TUM): print median/RMS error and % within 3 sigma")
       ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
       ("quiet,q", "no progress bar, no summary");
   add_localizer_options(options);
@@ -76,6 +78,15 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  std::vector<StampedPose> ground_truth;
+  if (vm.count("gt")) {
+    try {
+      ground_truth = read_tum(vm["gt"].as<std::string>());
+    } catch (const std::exception& e) {
+      std::cerr << "raymcl-replay: " << e.what() << "\n";
+      return 1;
+    }
+  }
   try {
     ThreadLimit threads(vm["threads"].as<int>());
     Localizer localizer(config);
@@ -109,7 +120,10 @@ int main(int argc, char** argv) {
     FilterStatus final_status = FilterStatus::kInitializing;
     std::int64_t first_log_utime = -1, last_log_utime = 0;
     const auto start = std::chrono::steady_clock::now();
+    std::vector<StampedEstimate> estimates;
     FrameScheduler scheduler(localizer, [&](const LocalizerOutput& out, std::int64_t event_utime) {
+      estimates.push_back({out.utime, out.estimate.pose.T_map_cam, out.estimate.pose.covariance,
+                           out.timings.total_ms()});
       if (tum) tum << format_tum_line(out.utime, out.estimate.pose.T_map_cam) << '\n';
       publisher.publish_frame(out, localizer.filter(), out.timings.total_ms(), event_utime);
       if (publisher.status_due(event_utime))
@@ -148,6 +162,14 @@ int main(int argc, char** argv) {
                    static_cast<long long>(s.odometry_rejected), to_string(final_status),
                    localizer.filter().particles().size());
       if (!s.last_error.empty()) std::fprintf(stderr, "raymcl-replay: last rejection: %s\n", s.last_error.c_str());
+    }
+    if (!ground_truth.empty()) {
+      const RunMetrics m = evaluate_run(estimates, ground_truth);
+      // On stdout: the result a user asked for with --gt.
+      std::printf("error vs ground truth over %d frames: median %.3f m, RMS %.3f m, median rotation "
+                  "%.2f deg, %.1f%% within 3 sigma, %s, %.2f ms/frame\n",
+                  m.matched, m.median_error_m, m.rms_error_m, m.median_rot_deg,
+                  100.0 * m.within_3sigma, m.lost ? "LOST" : "not lost", m.ms_per_frame);
     }
     if (s.frames_received == 0) {
       std::cerr << "raymcl-replay: " << log_path << ": no depth frames on "

@@ -86,8 +86,6 @@ Trajectory from_tum(const SimOptions& o) {
       t.T_map_cam.push_back(poses[k].T_map_cam);
     }
   }
-  for (std::size_t k = 1; k < t.T_map_cam.size(); ++k)
-    t.length_m += (t.T_map_cam[k].translation() - t.T_map_cam[k - 1].translation()).norm();
   return t;
 }
 
@@ -128,7 +126,6 @@ Trajectory generated(const SimOptions& o, const Map& map) {
   }
   Trajectory t;
   t.T_map_cam = std::move(path.T_map_cam);
-  t.length_m = path.length_m;
   for (std::size_t k = 0; k < t.T_map_cam.size(); ++k)
     t.utimes.push_back(o.start_utime + static_cast<std::int64_t>(std::llround(k * 1e6 / o.rate_hz)));
   return t;
@@ -157,8 +154,10 @@ int run(int argc, char** argv) {
     const std::string what = e.what();
     throw FileError(what.rfind(o.map_path, 0) == 0 ? what : o.map_path + ": " + what);
   }
-  const Trajectory trajectory = o.trajectory_path.empty() ? generated(o, *map) : from_tum(o);
+  Trajectory trajectory = o.trajectory_path.empty() ? generated(o, *map) : from_tum(o);
   const int frames = static_cast<int>(trajectory.T_map_cam.size());
+  for (int k = 1; k < frames; ++k)
+    trajectory.length_m += (trajectory.T_map_cam[k].translation() - trajectory.T_map_cam[k - 1].translation()).norm();
   if (frames == 0) throw FileError(o.trajectory_path + ": no poses to render");
 
   // Outputs, opened before the work so that a bad path fails at once.

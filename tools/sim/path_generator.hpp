@@ -21,14 +21,16 @@ struct PathOptions {
   double speed_mps = 0.6;         ///< Walking speed (m/s).
   double turn_rate_rad = 1.0;     ///< Turning rate at waypoints (rad/s).
   double min_goal_distance_m = 2.0;  ///< Random goals at least this far away, where possible (m).
-  WobbleOptions wobble;           ///< Hand-held wobble (its heights bound the camera height).
+  WobbleOptions wobble;           ///< Hand-held wobble (its heights bound the camera height; its
+                                  ///< seed is replaced by `seed`).
   std::uint64_t seed = 1;         ///< Chooses the start, the goals and the wobble phases.
 };
 
 struct GeneratedPath {
   std::vector<Pose3d> T_map_cam;            ///< Camera optical frame in the map, one per frame.
   std::vector<Eigen::Vector2d> waypoints;   ///< The walk's corners (map x, y), in order.
-  double length_m = 0.0;                    ///< Distance walked (m).
+  double length_m = 0.0;                    ///< Length of the planned walk (m); with frames > 0 it
+                                            ///< may run on past the last frame.
 };
 
 /// Plans a path with `planner` and samples it at rate_hz. Throws std::runtime_error when the

@@ -7,7 +7,8 @@
 namespace raymcl::sim {
 
 namespace {
-constexpr int kStationRays = 16;
+// 32 directions: a wall corner can hide between rays by at most ~10 % of the margin.
+constexpr int kStationRays = 32;
 }  // namespace
 
 SegmentClearance::SegmentClearance(const Map& map, const FreeSpace& free_space, const ClearanceOptions& options)

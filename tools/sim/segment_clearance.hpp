@@ -24,7 +24,7 @@ class SegmentClearance {
   /// True when the straight move from a to b (map x, y) stays in free cells over one floor
   /// (grid samples every quarter cell), rays swept along it at the lowest, middle and highest
   /// camera height, at lateral offsets 0, ±margin/2 and ±margin, hit nothing, and stations every
-  /// half margin along it have nothing within the margin in 16 horizontal directions.
+  /// half margin along it have nothing within the margin in 32 horizontal directions.
   bool clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
 
   /// Distance (m) from p (map frame) to the nearest surface along `rays` horizontal directions,

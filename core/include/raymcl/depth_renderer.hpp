@@ -67,8 +67,9 @@ class DepthRenderer {
   Intrinsics intrinsics_;
   DepthRendererOptions options_;
   int packet_width_ = 4;
-  int tile_w_ = 2, tile_h_ = 2;  ///< A packet is one tile_w × tile_h block of pixels.
+  int tile_h_ = 2;  ///< Pixel rows per packet tile (tiles are 4 wide, 2 for 4-lane packets).
   std::vector<Eigen::Vector3f> rays_cam_;
+  std::vector<float> inv_ray_length_;  ///< 1 / |ray| per pixel.
 };
 
 }  // namespace raymcl

@@ -57,8 +57,9 @@ class KinectNoise {
   explicit KinectNoise(const KinectNoiseParams& params = {});
 
   /// One measurement of a surface at exact optical depth `depth_m` (+inf/NaN = miss) seen with
-  /// incidence cosine `incidence_cos`, drawing exactly one uniform and one normal from `rng`
-  /// (kinect mode; none draws nothing). Returns the measured depth (m), or 0 for no return.
+  /// incidence cosine `incidence_cos`, drawing one uniform and then one standard normal (by the
+  /// ziggurat method) from `rng` whatever the outcome (kinect mode; none draws nothing). Returns
+  /// the measured depth (m), or 0 for no return.
   double sample_depth_m(double depth_m, double incidence_cos, RandomStream& rng) const;
 
   /// A whole image: exact depths (m) and incidence cosines, row-major width × height, into

@@ -75,6 +75,11 @@ class Localizer {
   /// Initialises as the config's `init` section says (done by the constructor).
   void initialize_from_config();
 
+  /// Why a decoded frame cannot be processed at all (its size does not match the intrinsics),
+  /// or nothing. Reads only the config: safe from any thread. Callers reject such frames before
+  /// they can displace a good frame waiting for its VO.
+  std::optional<Rejection> frame_problem(const DepthImage& image) const;
+
   /// One filter step on a depth frame: decimate, predict with the VO since the last frame (or
   /// constant velocity), update, estimate. Nothing (and the frame counted as rejected or
   /// dropped with its reason) when the frame has the wrong size, goes back in time, or the

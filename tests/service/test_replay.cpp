@@ -1,0 +1,224 @@
+// raymcl-replay over simulated logs (issue 4): accuracy, determinism, outputs, bad messages.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+
+#include "bot_core/pose_t.hpp"
+#include "fovis/update_t.hpp"
+#include "kinect/frame_msg_t.hpp"
+#include "pipeline_test_support.hpp"
+#include "raymcl/estimate_t.hpp"
+#include "raymcl/particles_t.hpp"
+#include "raymcl/status_t.hpp"
+
+using namespace raymcl;
+using namespace raymcl::test;
+
+namespace {
+
+constexpr int kFrames = 80;
+
+/// One simulated log shared by the tests of this file.
+const std::string& sim_dir() {
+  static const std::string dir = [] {
+    const std::string d = fresh_dir("replay_test");
+    const auto r = simulate_office(d, kFrames);
+    if (r.exit_code != 0) ADD_FAILURE() << "raymcl-sim failed: " << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+std::string replay_command(const std::string& log, const std::string& out_prefix,
+                           const std::string& extra = "") {
+  return bin("raymcl-replay") + " --config " + source("maps/office/raymcl.yaml") +
+         " --intrinsics " + kTestIntrinsics + " --log " + log + " --init-tum " + sim_dir() +
+         "/gt.txt --particles 500 --tum-out " + out_prefix + ".txt --out-log " + out_prefix +
+         ".lcm " + extra;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::uint8_t> encode(const auto& msg) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+kinect::frame_msg_t depth_frame(std::int64_t utime, int w, int h, std::vector<std::uint8_t> payload,
+                                std::int8_t compression, std::int32_t uncompressed) {
+  kinect::frame_msg_t f{};
+  f.timestamp = utime;
+  f.image.timestamp = utime;
+  f.image.image_data_nbytes = 0;
+  f.image.image_data_format = kinect::image_msg_t::VIDEO_NONE;
+  f.depth.timestamp = utime;
+  f.depth.width = static_cast<std::int16_t>(w);
+  f.depth.height = static_cast<std::int16_t>(h);
+  f.depth.depth_data_nbytes = static_cast<std::int32_t>(payload.size());
+  f.depth.depth_data = std::move(payload);
+  f.depth.depth_data_format = kinect::depth_msg_t::DEPTH_MM;
+  f.depth.compression = compression;
+  f.depth.uncompressed_size = uncompressed;
+  return f;
+}
+
+}  // namespace
+
+TEST(Replay, MedianErrorUnder15cmWith500Particles) {
+  const std::string out = sim_dir() + "/est";
+  const auto r = run(replay_command(sim_dir() + "/sim.lcm", out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto estimates = service::read_tum(out + ".txt");
+  EXPECT_EQ(estimates.size(), static_cast<std::size_t>(kFrames));
+  const auto errors = position_errors(estimates, service::read_tum(sim_dir() + "/gt.txt"));
+  ASSERT_EQ(errors.size(), estimates.size());
+  EXPECT_LT(median_of(errors), 0.15);
+  EXPECT_NE(r.output.find("80 frames processed"), std::string::npos) << r.output;
+}
+
+TEST(Replay, DeterministicForAnyThreadCount) {
+  const auto a = run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det1", "--threads 1 --quiet"));
+  const auto b = run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det2", "--threads 2 --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const std::string t1 = file_text(sim_dir() + "/det1.txt");
+  EXPECT_GT(t1.size(), 1000u);
+  EXPECT_EQ(t1, file_text(sim_dir() + "/det2.txt"));
+}
+
+TEST(Replay, OutLogCarriesEveryOutputWithInputTimestamps) {
+  const std::string out = sim_dir() + "/outlog";
+  const auto r = run(replay_command(sim_dir() + "/sim.lcm", out, "--quiet"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto input = read_log(sim_dir() + "/sim.lcm");
+  const auto output = read_log(out + ".lcm");
+  std::vector<std::int64_t> frame_times;
+  for (const auto& e : input)
+    if (e.channel == "KINECT_FRAME") frame_times.push_back(e.timestamp);
+  const auto estimates = decode_channel<raymcl::estimate_t>(output, "RAYMCL_ESTIMATE");
+  const auto poses = decode_channel<bot_core::pose_t>(output, "RAYMCL_POSE");
+  const auto particles = decode_channel<raymcl::particles_t>(output, "RAYMCL_PARTICLES");
+  const auto status = decode_channel<raymcl::status_t>(output, "RAYMCL_STATUS");
+  ASSERT_EQ(estimates.size(), frame_times.size());
+  ASSERT_EQ(poses.size(), frame_times.size());
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    EXPECT_EQ(estimates[i].frame_index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(estimates[i].utime, poses[i].utime);
+    const double qn = std::hypot(std::hypot(estimates[i].orientation[0], estimates[i].orientation[1]),
+                                 std::hypot(estimates[i].orientation[2], estimates[i].orientation[3]));
+    EXPECT_NEAR(qn, 1.0, 1e-9);
+    EXPECT_GT(estimates[i].particle_count, 0);
+    EXPECT_GE(estimates[i].covariance[0][0], 0.0);
+  }
+  // Output events carry the input frames' log timestamps.
+  std::vector<std::int64_t> estimate_times;
+  for (const auto& e : output)
+    if (e.channel == "RAYMCL_ESTIMATE") estimate_times.push_back(e.timestamp);
+  EXPECT_EQ(estimate_times, frame_times);
+  // Particles throttled to 2 Hz over an 8 s log, capped at 2000.
+  EXPECT_GE(particles.size(), 14u);
+  EXPECT_LE(particles.size(), 18u);
+  for (const auto& p : particles) {
+    EXPECT_LE(p.n, 2000);
+    EXPECT_EQ(p.n, static_cast<int>(p.x.size()));
+  }
+  ASSERT_FALSE(status.empty());
+  EXPECT_EQ(status.back().frames_processed, kFrames);
+  EXPECT_EQ(status.back().frames_received, kFrames);
+  EXPECT_EQ(status.back().odometry_received, kFrames - 1);
+}
+
+TEST(Replay, BadMessagesAreCountedAndSkipped) {
+  auto events = read_log(sim_dir() + "/sim.lcm");
+  std::vector<LoggedEvent> corrupted;
+  int frame_no = 0;
+  for (const auto& e : events) {
+    corrupted.push_back(e);
+    if (e.channel != "KINECT_FRAME") continue;
+    ++frame_no;
+    if (frame_no % 10 != 5) continue;
+    const std::int64_t t = e.timestamp + 1;
+    // Truncated frame.
+    corrupted.push_back({t, "KINECT_FRAME", {e.data.begin(), e.data.begin() + e.data.size() / 2}});
+    // Wrong fingerprint.
+    auto wrong_hash = e.data;
+    wrong_hash[0] ^= 0x5a;
+    corrupted.push_back({t, "KINECT_FRAME", wrong_hash});
+    // A depth payload claiming 2^31-1 bytes in a tiny message.
+    auto claim = encode(depth_frame(t, 320, 240, std::vector<std::uint8_t>(16, 0), 0, 320 * 240 * 2));
+    const std::size_t nbytes_offset = 8 + 8 + (8 + 2 + 2 + 4 + 0 + 1) + (8 + 2 + 2);
+    claim[nbytes_offset] = 0x7f;
+    claim[nbytes_offset + 1] = claim[nbytes_offset + 2] = claim[nbytes_offset + 3] = 0xff;
+    corrupted.push_back({t, "KINECT_FRAME", claim});
+    // A zlib bomb: 4 MiB of zeros where 150 KiB are claimed.
+    std::vector<std::uint8_t> zeros(4u << 20, 0), packed(compressBound(zeros.size()));
+    uLongf packed_size = packed.size();
+    compress(packed.data(), &packed_size, zeros.data(), zeros.size());
+    packed.resize(packed_size);
+    corrupted.push_back({t, "KINECT_FRAME",
+                         encode(depth_frame(t, 320, 240, packed, kinect::depth_msg_t::COMPRESSION_ZLIB,
+                                            320 * 240 * 2))});
+    // A frame of the wrong size for the intrinsics.
+    corrupted.push_back({t, "KINECT_FRAME",
+                         encode(depth_frame(t, 100, 100, std::vector<std::uint8_t>(100 * 100 * 2, 1), 0,
+                                            100 * 100 * 2))});
+    // NaN visual odometry.
+    fovis::update_t vo{};
+    vo.timestamp = t + 5;
+    vo.prev_timestamp = t + 4;
+    vo.translation[0] = NAN;
+    vo.rotation[0] = 1.0;
+    vo.estimate_status = fovis::update_t::ESTIMATE_VALID;
+    corrupted.push_back({t, "KINECT_REL_ODOMETRY", encode(vo)});
+  }
+  write_log(sim_dir() + "/corrupted.lcm", corrupted);
+  const std::string out = sim_dir() + "/bad";
+  const auto r = run(replay_command(sim_dir() + "/corrupted.lcm", out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto status = decode_channel<raymcl::status_t>(read_log(out + ".lcm"), "RAYMCL_STATUS");
+  ASSERT_FALSE(status.empty());
+  const auto& s = status.back();
+  const int injected = kFrames / 10;
+  EXPECT_EQ(s.frames_processed, kFrames);
+  EXPECT_EQ(s.messages_undecodable, 3 * injected);  // truncated, wrong hash, claimed size
+  EXPECT_EQ(s.frames_rejected, 2 * injected);       // zlib bomb, wrong size
+  EXPECT_GE(s.odometry_rejected, injected);         // NaN
+  std::map<std::string, std::int64_t> reasons;
+  for (int i = 0; i < s.n_reasons; ++i) reasons[s.reason[i]] = s.reason_count[i];
+  // A frame cut in half ends inside its depth payload: its claimed size is beyond the data.
+  EXPECT_EQ(reasons["truncated"] + reasons["claimed_size"], 2 * injected);
+  EXPECT_EQ(reasons["bad_hash"], injected);
+  EXPECT_EQ(reasons["stale"], 0) << "a bad frame made a good one go without its VO";
+  EXPECT_EQ(reasons["zlib"], injected);
+  EXPECT_EQ(reasons["wrong_size"], injected);
+  EXPECT_EQ(reasons["non_finite"], injected);
+  // And it kept localizing.
+  const auto errors = position_errors(service::read_tum(out + ".txt"), service::read_tum(sim_dir() + "/gt.txt"));
+  EXPECT_LT(median_of(errors), 0.15);
+}
+
+TEST(Replay, BadArgumentsAndFiles) {
+  auto r = run(bin("raymcl-replay") + " --bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("raymcl-replay: "), std::string::npos);
+  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--log is required"), std::string::npos) << r.output;
+  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") + " --log /nonexistent.lcm");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent.lcm"), std::string::npos) << r.output;
+  r = run(bin("raymcl-replay") + " --map /nonexistent.ply --log " + sim_dir() + "/sim.lcm");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent.ply"), std::string::npos) << r.output;
+  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") + " --log " +
+          sim_dir() + "/sim.lcm --init-pose 1,2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--init-pose"), std::string::npos) << r.output;
+}

@@ -1,0 +1,473 @@
+// Runs the built raymcl-sim on a small map and checks what it writes: the LCM log decodes with
+// the project's types and depth decoder, depth equals the engine's rendering under --noise none,
+// ground truth agrees with --gt-tum and the TUM folder, VO noise / drift / dropout statistics,
+// generated paths keep to free space, runs are deterministic, bad input is one line + exit code.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bot_core/pose_t.hpp"
+#include "fovis/update_t.hpp"
+#include "kinect/frame_msg_t.hpp"
+#include "raymcl/depth_renderer.hpp"
+#include "raymcl/free_space.hpp"
+#include "raymcl/map.hpp"
+#include "raymcl/mesh.hpp"
+#include "raymcl/service/depth_decoder.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
+#include "test_support.hpp"
+
+using namespace raymcl;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = RAYMCL_BINARY_DIR "/bin/raymcl-sim";
+// 80×60: the default Kinect camera decimated by 8 (fx 525/8, principal point moved accordingly).
+const std::string kSmall = "--intrinsics 80,60,65.625,65.625,39.5,29.5";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Non-comment lines of a text file.
+std::vector<std::string> data_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  return lines;
+}
+
+/// The camera (optical frame) pose of a GROUND_TRUTH body pose: T_map_cam = T_map_body · T_body_cam.
+Pose3d camera_from_body(const bot_core::pose_t& msg) {
+  const Pose3d T_map_body = make_pose(Eigen::Vector3d(msg.pos[0], msg.pos[1], msg.pos[2]),
+                                      Eigen::Quaterniond(msg.orientation[0], msg.orientation[1],
+                                                         msg.orientation[2], msg.orientation[3]));
+  Pose3d T_body_cam = Pose3d::Identity();
+  T_body_cam.linear() = R_body_optical();
+  return T_map_body * T_body_cam;
+}
+
+Pose3d vo_delta(const fovis::update_t& msg) {
+  return make_pose(Eigen::Vector3d(msg.translation[0], msg.translation[1], msg.translation[2]),
+                   Eigen::Quaterniond(msg.rotation[0], msg.rotation[1], msg.rotation[2], msg.rotation[3]));
+}
+
+/// Everything of interest in a simulator log, in order.
+struct Log {
+  std::vector<std::string> channels;
+  std::vector<std::int64_t> event_times;
+  std::vector<kinect::frame_msg_t> frames;
+  std::vector<fovis::update_t> vo;
+  std::vector<bot_core::pose_t> truth;
+};
+
+Log read_log(const std::string& path) {
+  Log log;
+  lcm::LogFile file(path, "r");
+  EXPECT_TRUE(file.good()) << path;
+  if (!file.good()) return log;
+  for (const lcm::LogEvent* e = file.readNextEvent(); e != nullptr; e = file.readNextEvent()) {
+    log.channels.push_back(e->channel);
+    log.event_times.push_back(e->timestamp);
+    if (e->channel == "KINECT_FRAME") {
+      kinect::frame_msg_t m;
+      EXPECT_GT(m.decode(e->data, 0, e->datalen), 0);
+      log.frames.push_back(std::move(m));
+    } else if (e->channel == "KINECT_REL_ODOMETRY") {
+      fovis::update_t m;
+      EXPECT_GT(m.decode(e->data, 0, e->datalen), 0);
+      log.vo.push_back(m);
+    } else if (e->channel == "GROUND_TRUTH") {
+      bot_core::pose_t m;
+      EXPECT_GT(m.decode(e->data, 0, e->datalen), 0);
+      log.truth.push_back(m);
+    } else {
+      ADD_FAILURE() << "unexpected channel " << e->channel;
+    }
+  }
+  return log;
+}
+
+class Sim : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(kTool)) << kTool << " not built";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = test::temp_dir(std::string("sim_") + info->name());
+    map_ = RAYMCL_SOURCE_DIR "/maps/room/room.ply";
+    if (!fs::exists(map_)) {
+      // The bundled map is not there: a plain 6 × 5 × 2.5 m room serves.
+      map_ = path("room.ply");
+      write_ply(test::box_room(6, 5, 2.5), map_);
+    }
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+  Result run(const std::string& args) const {
+    const std::string out = path("stdout.txt"), err = path("stderr.txt");
+    const int status = std::system((kTool + " " + args + " >" + out + " 2>" + err).c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  /// A run that must succeed.
+  void run_ok(const std::string& args) const {
+    const Result r = run("--map " + map_ + " --quiet " + args);
+    ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
+  }
+
+  void expect_error(const std::string& args, int code, const std::string& needle) const {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("raymcl-sim: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+  }
+
+  std::string dir_, map_;
+};
+
+}  // namespace
+
+TEST_F(Sim, LogDecodesWithTheProjectsTypesInLiveOrder) {
+  run_ok(kSmall + " --frames 20 --out-log " + path("sim.lcm"));
+  const Log log = read_log(path("sim.lcm"));
+  ASSERT_EQ(log.frames.size(), 20u);
+  ASSERT_EQ(log.truth.size(), 20u);
+  ASSERT_EQ(log.vo.size(), 19u);  // none before the first frame
+  // Per frame: the frame, then (from the second on) its VO update, then ground truth; event
+  // time = frame time, 10 Hz from the fixed start 1e9 µs.
+  std::size_t e = 0;
+  for (int k = 0; k < 20; ++k) {
+    const std::int64_t utime = 1'000'000'000 + 100'000 * k;
+    ASSERT_EQ(log.channels[e], "KINECT_FRAME");
+    EXPECT_EQ(log.event_times[e++], utime);
+    if (k > 0) {
+      ASSERT_EQ(log.channels[e], "KINECT_REL_ODOMETRY");
+      EXPECT_EQ(log.event_times[e++], utime);
+      EXPECT_EQ(log.vo[k - 1].timestamp, utime);
+      EXPECT_EQ(log.vo[k - 1].prev_timestamp, utime - 100'000);
+      EXPECT_EQ(log.vo[k - 1].estimate_status, fovis::update_t::ESTIMATE_VALID);
+    }
+    ASSERT_EQ(log.channels[e], "GROUND_TRUTH");
+    EXPECT_EQ(log.event_times[e++], utime);
+    EXPECT_EQ(log.truth[k].utime, utime);
+
+    const kinect::frame_msg_t& f = log.frames[k];
+    EXPECT_EQ(f.timestamp, utime);
+    EXPECT_EQ(f.depth.depth_data_format, kinect::depth_msg_t::DEPTH_MM);
+    EXPECT_EQ(f.depth.compression, kinect::depth_msg_t::COMPRESSION_ZLIB);
+    EXPECT_EQ(f.depth.uncompressed_size, 80 * 60 * 2);
+    EXPECT_EQ(f.image.image_data_format, kinect::image_msg_t::VIDEO_RGB);
+    EXPECT_EQ(f.image.image_data_nbytes, 80 * 60 * 3);
+    service::DepthImage depth;
+    service::Rejection why;
+    ASSERT_TRUE(service::decode_depth(f, depth, why)) << why.message;
+    EXPECT_EQ(depth.width, 80);
+    EXPECT_EQ(depth.height, 60);
+    EXPECT_EQ(depth.utime, utime);
+    const auto valid = std::count_if(depth.depth_mm.begin(), depth.depth_mm.end(), [](auto d) { return d > 0; });
+    EXPECT_GT(valid, 80 * 60 / 2) << "frame " << k;
+  }
+  EXPECT_EQ(e, log.channels.size());
+
+  // Without colour: VIDEO_NONE and no image bytes.
+  run_ok(kSmall + " --frames 2 --no-rgb --out-log " + path("depth_only.lcm"));
+  const Log depth_only = read_log(path("depth_only.lcm"));
+  ASSERT_EQ(depth_only.frames.size(), 2u);
+  EXPECT_EQ(depth_only.frames[0].image.image_data_format, kinect::image_msg_t::VIDEO_NONE);
+  EXPECT_EQ(depth_only.frames[0].image.image_data_nbytes, 0);
+}
+
+TEST_F(Sim, NoiseNoneDepthIsTheEnginesRenderingOfTheTrajectory) {
+  // A given trajectory: the sim must render exactly these poses.
+  std::vector<service::StampedPose> input;
+  for (int k = 0; k < 5; ++k) {
+    Pose3d T = Pose3d::Identity();
+    T.linear() = rpy_to_rotation(0.02 * k, 0.1, 0.4 + 0.3 * k) * R_body_optical();
+    T.translation() = Eigen::Vector3d(1.5 + 0.2 * k, 1.2 + 0.1 * k, 1.4);
+    input.push_back({2'000'000 + 50'000 * k, T});
+  }
+  service::write_tum(path("in.tum"), input);
+  run_ok(kSmall + " --noise none --trajectory " + path("in.tum") + " --out-log " + path("sim.lcm") + " --gt-tum " +
+         path("gt.tum"));
+  const auto poses = service::read_tum(path("in.tum"));  // the same parsed doubles the sim used
+  const Log log = read_log(path("sim.lcm"));
+  ASSERT_EQ(log.frames.size(), poses.size());
+
+  const Map map(load_mesh(map_));
+  DepthRendererOptions options;
+  options.max_range = 65.f;
+  const DepthRenderer renderer(map, Intrinsics::parse("80,60,65.625,65.625,39.5,29.5"), options);
+  RenderedImage image;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(log.frames[k].timestamp, poses[k].utime);  // the file's own times
+    service::DepthImage depth;
+    service::Rejection why;
+    ASSERT_TRUE(service::decode_depth(log.frames[k], depth, why)) << why.message;
+    renderer.render(poses[k].T_map_cam, image);
+    for (std::size_t i = 0; i < depth.depth_mm.size(); ++i) {
+      const float z = image.depth_m[i];
+      const std::uint16_t expected = std::isfinite(z) ? static_cast<std::uint16_t>(std::lround(z * 1000.0)) : 0;
+      ASSERT_EQ(depth.depth_mm[i], expected) << "frame " << k << " pixel " << i;
+    }
+    // The RGB payload is the renderer's colour image.
+    ASSERT_EQ(log.frames[k].image.image_data.size(), image.rgb.size());
+    EXPECT_TRUE(std::equal(image.rgb.begin(), image.rgb.end(), log.frames[k].image.image_data.begin()));
+  }
+  // --gt-tum repeats the input poses.
+  const auto gt = service::read_tum(path("gt.tum"));
+  ASSERT_EQ(gt.size(), poses.size());
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    EXPECT_EQ(gt[k].utime, poses[k].utime);
+    EXPECT_LT((gt[k].T_map_cam.translation() - poses[k].T_map_cam.translation()).norm(), 1e-5);
+  }
+
+  // --rate resamples the file at the sensor rate: 200 ms of poses at 20 Hz = 5 frames.
+  run_ok(kSmall + " --noise none --rate 20 --trajectory " + path("in.tum") + " --gt-tum " + path("gt20.tum"));
+  const auto gt20 = service::read_tum(path("gt20.tum"));
+  ASSERT_EQ(gt20.size(), 5u);
+  EXPECT_EQ(gt20[1].utime - gt20[0].utime, 50'000);
+}
+
+TEST_F(Sim, GroundTruthIsTheBodyOfTheGtTumCameraAndTheTumFolderAgrees) {
+  run_ok(kSmall + " --frames 20 --out-log " + path("sim.lcm") + " --gt-tum " + path("gt.tum") + " --tum-dir " +
+         path("tum") + " --cloud-dir " + path("clouds"));
+  const Log log = read_log(path("sim.lcm"));
+  const auto gt = service::read_tum(path("gt.tum"));
+  ASSERT_EQ(gt.size(), 20u);
+  ASSERT_EQ(log.truth.size(), 20u);
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    EXPECT_EQ(gt[k].utime, log.truth[k].utime);
+    const Pose3d T_map_cam = camera_from_body(log.truth[k]);
+    EXPECT_LT((T_map_cam.translation() - gt[k].T_map_cam.translation()).norm(), 2e-6) << k;
+    EXPECT_LT(Eigen::AngleAxisd(T_map_cam.linear().transpose() * gt[k].T_map_cam.linear()).angle(), 1e-6) << k;
+    // The body's X axis is the camera's viewing direction, its Z axis the camera's "up".
+    const Eigen::Matrix3d R_map_body = T_map_cam.linear() * R_body_optical().transpose();
+    EXPECT_LT((R_map_body.col(0) - T_map_cam.linear().col(2)).norm(), 1e-9);
+    EXPECT_GT(R_map_body(2, 2), 0.9);  // a hand-held camera stays roughly upright
+  }
+
+  // TUM RGB-D folder: lists, groundtruth and 16-bit depth at 5000 per metre.
+  const std::string tum = path("tum");
+  const auto depth_list = data_lines(tum + "/depth.txt"), rgb_list = data_lines(tum + "/rgb.txt");
+  const auto gt_list = data_lines(tum + "/groundtruth.txt");
+  ASSERT_EQ(depth_list.size(), 20u);
+  ASSERT_EQ(rgb_list.size(), 20u);
+  ASSERT_EQ(gt_list.size(), 20u);
+  EXPECT_EQ(depth_list[3], "1000.300000 depth/1000.300000.png");
+  EXPECT_EQ(rgb_list[3], "1000.300000 rgb/1000.300000.png");
+  EXPECT_EQ(gt_list[3], service::format_tum_line(gt[3].utime, gt[3].T_map_cam));
+  for (std::size_t k = 0; k < depth_list.size(); ++k) {
+    const cv::Mat png = cv::imread(tum + "/" + depth_list[k].substr(depth_list[k].find(' ') + 1), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(png.type(), CV_16UC1);
+    ASSERT_EQ(png.cols, 80);
+    ASSERT_EQ(png.rows, 60);
+    service::DepthImage depth;
+    service::Rejection why;
+    ASSERT_TRUE(service::decode_depth(log.frames[k], depth, why));
+    for (int v = 0; v < 60; ++v)
+      for (int u = 0; u < 80; ++u)
+        ASSERT_EQ(png.at<std::uint16_t>(v, u) / 5000.0, depth.at(u, v) / 1000.0) << k << " " << u << "," << v;
+    const cv::Mat rgb = cv::imread(tum + "/" + rgb_list[k].substr(rgb_list[k].find(' ') + 1), cv::IMREAD_COLOR);
+    ASSERT_EQ(rgb.type(), CV_8UC3);
+    // OpenCV reads BGR; the frame carries RGB.
+    const auto& data = log.frames[k].image.image_data;
+    EXPECT_EQ(rgb.at<cv::Vec3b>(30, 40)[2], data[3 * (30 * 80 + 40)]);
+    EXPECT_EQ(rgb.at<cv::Vec3b>(30, 40)[0], data[3 * (30 * 80 + 40) + 2]);
+  }
+
+  // PCD clouds: PCL's binary layout, organised, camera frame, NaN for no return.
+  const std::string pcd = slurp(path("clouds") + "/1000.000000.pcd");
+  const std::string header_end = "DATA binary\n";
+  const std::size_t data_at = pcd.find(header_end);
+  ASSERT_NE(data_at, std::string::npos);
+  const std::string header = pcd.substr(0, data_at);
+  EXPECT_NE(header.find("VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 80\n"
+                        "HEIGHT 60\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4800\n"),
+            std::string::npos)
+      << header;
+  ASSERT_EQ(pcd.size() - data_at - header_end.size(), 4800u * 16u);
+  const float* points = reinterpret_cast<const float*>(pcd.data() + data_at + header_end.size());
+  service::DepthImage depth0;
+  service::Rejection why;
+  ASSERT_TRUE(service::decode_depth(log.frames[0], depth0, why));
+  for (int i = 0; i < 4800; ++i) {
+    const float z = points[4 * i + 2];
+    if (depth0.depth_mm[i] == 0) {
+      EXPECT_TRUE(std::isnan(z));
+    } else {
+      EXPECT_FLOAT_EQ(z, depth0.depth_mm[i] / 1000.f);
+      EXPECT_NEAR(points[4 * i], ((i % 80) - 39.5) / 65.625 * z, 1e-5);
+    }
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("clouds")), fs::directory_iterator{}), 20);
+}
+
+TEST_F(Sim, VoNoiseMatchesItsSigmaAndCovariance) {
+  // Tiny images: only the VO matters here.
+  run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 400 --vo-noise-trans 0.01 --vo-noise-rot 0.5 --seed 3 --out-log " +
+         path("sim.lcm"));
+  const Log log = read_log(path("sim.lcm"));
+  ASSERT_EQ(log.vo.size(), 399u);
+  std::vector<Vector6d> errors;
+  for (std::size_t k = 0; k < log.vo.size(); ++k) {
+    const Pose3d T_true = camera_from_body(log.truth[k]).inverse() * camera_from_body(log.truth[k + 1]);
+    errors.push_back(log_twist(T_true.inverse() * vo_delta(log.vo[k])));  // noise in the current frame
+    EXPECT_DOUBLE_EQ(log.vo[k].covariance[0][0], 0.01 * 0.01);
+    EXPECT_NEAR(log.vo[k].covariance[5][5], std::pow(0.5 * M_PI / 180.0, 2), 1e-15);
+    EXPECT_EQ(log.vo[k].covariance[0][1], 0.0);
+  }
+  const double sigmas[6] = {0.01, 0.01, 0.01, 0.5 * M_PI / 180, 0.5 * M_PI / 180, 0.5 * M_PI / 180};
+  const double n = static_cast<double>(errors.size());
+  for (int a = 0; a < 6; ++a) {
+    double sum = 0, sum2 = 0;
+    for (const auto& e : errors) sum += e[a], sum2 += e[a] * e[a];
+    const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
+    EXPECT_NEAR(mean, 0.0, 4.0 * sigmas[a] / std::sqrt(n)) << "axis " << a;
+    EXPECT_NEAR(sigma, sigmas[a], 0.15 * sigmas[a]) << "axis " << a;
+  }
+}
+
+TEST_F(Sim, VoDriftIsASlowBiasAndDropoutsFollowTheirProbability) {
+  // No noise, 5 % long and 2°/m heading drift: every step is exactly biased.
+  run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 60 --vo-noise-trans 0 --vo-noise-rot 0 --vo-drift 0.05,2 "
+         "--out-log " + path("drift.lcm"));
+  const Log drift = read_log(path("drift.lcm"));
+  ASSERT_EQ(drift.vo.size(), 59u);
+  int moving = 0;
+  for (std::size_t k = 0; k < drift.vo.size(); ++k) {
+    const Pose3d T_true = camera_from_body(drift.truth[k]).inverse() * camera_from_body(drift.truth[k + 1]);
+    const Pose3d T_vo = vo_delta(drift.vo[k]);
+    const double travelled = T_true.translation().norm();
+    EXPECT_NEAR(T_vo.translation().norm(), 1.05 * travelled, 1e-6);
+    // The extra turn is about the current camera's −Y (up), 2° per metre.
+    const Vector6d error = log_twist(T_true.inverse() * T_vo);
+    EXPECT_NEAR(error[4], -2.0 * M_PI / 180.0 * travelled, 1e-6);
+    EXPECT_NEAR(error[3], 0.0, 1e-9);
+    EXPECT_NEAR(error[5], 0.0, 1e-9);
+    moving += travelled > 0.01 ? 1 : 0;
+  }
+  EXPECT_GT(moving, 30);
+
+  // Dropouts published as invalid (default status) ...
+  run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 301 --vo-dropout 0.3 --out-log " + path("invalid.lcm"));
+  const Log invalid = read_log(path("invalid.lcm"));
+  ASSERT_EQ(invalid.vo.size(), 300u);
+  int bad = 0;
+  for (const auto& u : invalid.vo) {
+    if (u.estimate_status == fovis::update_t::ESTIMATE_VALID) continue;
+    ++bad;
+    EXPECT_EQ(u.estimate_status, fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES);
+    EXPECT_EQ(u.translation[0], 0.0);
+    EXPECT_EQ(u.rotation[0], 1.0);
+  }
+  const double spread = 4.0 * std::sqrt(300 * 0.3 * 0.7);
+  EXPECT_NEAR(bad, 90, spread);
+  // ... or missing: fewer messages, the rest still linking consecutive frames.
+  run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 301 --vo-dropout 0.3 --vo-dropout-status missing --out-log " +
+         path("missing.lcm"));
+  const Log missing = read_log(path("missing.lcm"));
+  EXPECT_NEAR(static_cast<double>(missing.vo.size()), 210, spread);
+  for (const auto& u : missing.vo) {
+    EXPECT_EQ(u.estimate_status, fovis::update_t::ESTIMATE_VALID);
+    EXPECT_EQ(u.timestamp - u.prev_timestamp, 100'000);
+  }
+}
+
+TEST_F(Sim, GeneratedPathsKeepToFreeSpaceWithTheirMargin) {
+  const Map map(load_mesh(map_));
+  FreeSpaceOptions fs_options;
+  fs_options.min_height = 1.1;
+  fs_options.max_height = 1.5;
+  fs_options.wall_margin = 0.45;
+  const FreeSpace free_space(map, fs_options);
+  for (const std::string kind : {"random", "tour"}) {
+    run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --path " + kind +
+           " --length 25 --speed 0.8 --camera-height 1.1,1.5 --margin 0.45 --seed 5 --gt-tum " + path(kind + ".tum"));
+    const auto poses = service::read_tum(path(kind + ".tum"));
+    ASSERT_GT(poses.size(), 25 / 0.8 * 10 * 0.9) << kind;  // 25 m at 0.8 m/s, 10 Hz, plus turns
+    double walked = 0.0;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const Eigen::Vector3d p = poses[k].T_map_cam.translation();
+      ASSERT_TRUE(free_space.contains(p.x(), p.y())) << kind << " frame " << k << " at " << p.transpose();
+      const double height = p.z() - free_space.floor_at(p.x(), p.y());
+      EXPECT_GE(height, 1.1 - 1e-5) << kind << " frame " << k;
+      EXPECT_LE(height, 1.5 + 1e-5) << kind << " frame " << k;
+      // Nothing within the margin, in 64 horizontal directions.
+      for (int j = 0; j < 64; ++j) {
+        const double a = 2.0 * M_PI * j / 64;
+        const float d = map.cast_ray(p.cast<float>(), Eigen::Vector3f(std::cos(a), std::sin(a), 0.f), 10.f);
+        ASSERT_GE(d, 0.45f * 0.97f) << kind << " frame " << k << " direction " << j;
+      }
+      if (k > 0) {
+        const double step = (p - poses[k - 1].T_map_cam.translation()).head<2>().norm();
+        EXPECT_LE(step, 0.8 / 10 + 1e-5) << kind << " frame " << k;  // walking speed
+        walked += step;
+        const double turn = Eigen::AngleAxisd(poses[k - 1].T_map_cam.linear().transpose() *
+                                              poses[k].T_map_cam.linear()).angle();
+        EXPECT_LT(turn, 0.2) << kind << " frame " << k;  // 60°/s turns plus wobble, at 10 Hz
+      }
+    }
+    EXPECT_NEAR(walked, 25.0, 0.1) << kind;
+  }
+}
+
+TEST_F(Sim, DeterministicForASeedAndAnyThreadCount) {
+  run_ok(kSmall + " --frames 20 --seed 9 --threads 1 --out-log " + path("a.lcm"));
+  run_ok(kSmall + " --frames 20 --seed 9 --threads 2 --out-log " + path("b.lcm"));
+  run_ok(kSmall + " --frames 20 --seed 10 --out-log " + path("c.lcm"));
+  const std::string a = slurp(path("a.lcm")), b = slurp(path("b.lcm")), c = slurp(path("c.lcm"));
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "same seed, different thread counts: logs differ";
+  EXPECT_FALSE(a == c) << "different seeds: identical logs";
+}
+
+TEST_F(Sim, BadArgumentsAndFilesGiveOneLineAndAnExitCode) {
+  expect_error("--map " + map_ + " --bogus", 2, "bogus");
+  expect_error("--map " + map_ + " --length -3", 2, "--length");
+  expect_error("--map " + map_ + " --noise gaussian", 2, "--noise");
+  expect_error("--map " + map_ + " --intrinsics 1,2,3", 2, "--intrinsics");
+  expect_error("--map " + map_ + " --camera-height 1.8,1.0", 2, "--camera-height");
+  expect_error("--map " + map_ + " --vo-dropout 2", 2, "--vo-dropout");
+  expect_error("--map " + map_ + " --path spiral", 2, "--path");
+  expect_error("--frames 3", 2, "--map");
+  expect_error("--map " + path("missing.ply") + " --frames 3", 1, "missing.ply");
+  expect_error("--map " + map_ + " --trajectory " + path("missing.tum"), 1, "missing.tum");
+  expect_error("--map " + map_ + " " + kSmall + " --frames 2 --out-log " + path("no/such/dir/x.lcm"), 1,
+               "no/such/dir/x.lcm");
+  // A camera that cannot fit: no free space.
+  expect_error("--map " + map_ + " --camera-height 5,6 --frames 3", 1, "free space");
+  const Result help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--vo-drift"), std::string::npos);
+}
