@@ -1,6 +1,7 @@
 #pragma once
 /// \file pipeline_test_support.hpp
 /// Helpers for tests that run the programs: shell commands, simulated logs, LCM log reading.
+#include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
@@ -37,6 +38,12 @@ inline CommandResult run(const std::string& command) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+/// ctest runs every test case as its own process, in parallel: each gets its own directory.
+inline std::string unique_test_dir_name(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return prefix + "_" + (info ? std::string(info->test_suite_name()) + "_" + info->name() : "main");
 }
 
 inline std::string fresh_dir(const std::string& name) {

@@ -16,7 +16,7 @@ constexpr int kFrames = 60;
 
 const std::string& sim_dir() {
   static const std::string dir = [] {
-    const std::string d = fresh_dir("daemon_test");
+    const std::string d = fresh_dir(unique_test_dir_name("daemon_test"));
     const auto r = simulate_office(d, kFrames, 5);
     if (r.exit_code != 0) ADD_FAILURE() << "raymcl-sim failed: " << r.output;
     return d;

@@ -22,7 +22,7 @@ constexpr int kFrames = 80;
 /// One simulated log shared by the tests of this file.
 const std::string& sim_dir() {
   static const std::string dir = [] {
-    const std::string d = fresh_dir("replay_test");
+    const std::string d = fresh_dir(unique_test_dir_name("replay_test"));
     const auto r = simulate_office(d, kFrames);
     if (r.exit_code != 0) ADD_FAILURE() << "raymcl-sim failed: " << r.output;
     return d;
