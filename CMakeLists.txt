@@ -5,6 +5,7 @@ option(RAYMCL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAYMCL_BUILD_TOOLS "Build the programs in tools/" ON)
 option(RAYMCL_WERROR "Treat warnings as errors" OFF)
 option(RAYMCL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RAYMCL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see `make fuzz`)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +34,16 @@ if(RAYMCL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(RAYMCL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAYMCL_FUZZ needs clang (-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Coverage feedback for libFuzzer in every library, plus ASan and UBSan; the fuzz binaries
+  # themselves link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -51,4 +62,7 @@ endif()
 if(RAYMCL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(RAYMCL_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)  # Without the GoogleTest suite (tests/ adds it otherwise).
 endif()

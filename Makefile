@@ -32,6 +32,17 @@ demo: build
 test-sanitize:
 	$(MAKE) test BUILD_DIR=build-sanitize CMAKE_FLAGS="-DRAYMCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
 
+# libFuzzer targets (tests/fuzz/README.md), built with clang + ASan + UBSan in FUZZ_DIR, each run
+# for FUZZ_SECONDS; `make fuzz FUZZ_TARGETS="mesh config"` runs a subset.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+fuzz: deps
+	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DRAYMCL_FUZZ=ON -DRAYMCL_BUILD_TESTS=OFF -DRAYMCL_BUILD_TOOLS=OFF
+	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 format:
 	find core service tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 

@@ -11,6 +11,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libyaml-cpp-dev zlib1g-dev
   python3 python3-venv iproute2
+  clang libclang-rt-14-dev   # make fuzz: libFuzzer (-fsanitize=fuzzer) with ASan/UBSan
 )
 missing=()
 for p in "${PKGS[@]}"; do

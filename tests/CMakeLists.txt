@@ -63,13 +63,14 @@ if(TARGET test_bench AND TARGET raymcl-bench)
 endif()
 
 # Pipeline tests run the programs.
+find_package(ZLIB REQUIRED)
 if(TARGET test_replay)
   add_dependencies(test_replay raymcl-replay raymcl-sim)
-  find_package(ZLIB REQUIRED)
   target_link_libraries(test_replay PRIVATE ZLIB::ZLIB)
 endif()
 if(TARGET test_daemon)
   add_dependencies(test_daemon raymcl-daemon raymcl-sim)
+  target_link_libraries(test_daemon PRIVATE ZLIB::ZLIB)
 endif()
 if(TARGET raymcl-replay AND TARGET raymcl-sim)
   add_test(NAME python_decodes_estimates
@@ -96,3 +97,6 @@ if(TARGET test_eval_view)
     add_dependencies(test_eval_view raymcl-sim)
   endif()
 endif()
+
+# Fuzz targets' corpus replays (and, with RAYMCL_FUZZ, the libFuzzer binaries): tests/fuzz/.
+add_subdirectory(fuzz)

@@ -118,3 +118,36 @@ TEST(Daemon, BadArguments) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("/nonexistent.yaml"), std::string::npos) << r.output;
 }
+
+TEST(Daemon, CountsBadMessagesAndKeepsLocalizing) {
+  if (!have_netns()) GTEST_SKIP() << "cannot create a network namespace here";
+  const std::string dir = sim_dir();
+  const int injected = write_corrupted_log(dir + "/sim.lcm", dir + "/corrupted.lcm");
+  ASSERT_GT(injected, 0);
+  const std::string out_url = "udpm://239.255.76.69:7669?ttl=0";
+  const std::string script =
+      "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
+      "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/bad_out.lcm & LOGGER=$!; sleep 0.5; "
+      "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir +
+      "/corrupted.lcm?speed=1' --lcm-out-url '" + out_url +
+      "'; DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
+  const auto r = run_in_netns(dir, "bad_messages", script);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto out = read_log(dir + "/bad_out.lcm");
+  const auto status = decode_channel<raymcl::status_t>(out, "RAYMCL_STATUS");
+  ASSERT_FALSE(status.empty());
+  const auto& s = status.back();
+  EXPECT_EQ(s.messages_undecodable, 3 * injected);
+  EXPECT_EQ(s.frames_rejected, 2 * injected);
+  EXPECT_GE(s.odometry_rejected, injected);
+  EXPECT_EQ(s.frames_received, kFrames + 2 * injected);
+  EXPECT_EQ(s.frames_received, s.frames_processed + s.frames_dropped + s.frames_rejected);
+  EXPECT_NE(std::string(s.last_error), "");
+  std::vector<service::StampedPose> estimated;
+  for (const auto& e : decode_channel<raymcl::estimate_t>(out, "RAYMCL_ESTIMATE"))
+    estimated.push_back({e.utime, make_pose({e.pos[0], e.pos[1], e.pos[2]},
+                                            Eigen::Quaterniond(e.orientation[0], e.orientation[1],
+                                                               e.orientation[2], e.orientation[3]))});
+  EXPECT_GE(estimated.size(), static_cast<std::size_t>(kFrames * 0.8));
+  EXPECT_LT(median_of(position_errors(estimated, service::read_tum(dir + "/gt.txt"))), 0.2);
+}

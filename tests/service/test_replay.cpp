@@ -1,12 +1,9 @@
 // raymcl-replay over simulated logs (issue 4): accuracy, determinism, outputs, bad messages.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 
 #include "bot_core/pose_t.hpp"
-#include "fovis/update_t.hpp"
-#include "kinect/frame_msg_t.hpp"
 #include "pipeline_test_support.hpp"
 #include "raymcl/estimate_t.hpp"
 #include "raymcl/particles_t.hpp"
@@ -43,30 +40,6 @@ std::string file_text(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::vector<std::uint8_t> encode(const auto& msg) {
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  return bytes;
-}
-
-kinect::frame_msg_t depth_frame(std::int64_t utime, int w, int h, std::vector<std::uint8_t> payload,
-                                std::int8_t compression, std::int32_t uncompressed) {
-  kinect::frame_msg_t f{};
-  f.timestamp = utime;
-  f.image.timestamp = utime;
-  f.image.image_data_nbytes = 0;
-  f.image.image_data_format = kinect::image_msg_t::VIDEO_NONE;
-  f.depth.timestamp = utime;
-  f.depth.width = static_cast<std::int16_t>(w);
-  f.depth.height = static_cast<std::int16_t>(h);
-  f.depth.depth_data_nbytes = static_cast<std::int32_t>(payload.size());
-  f.depth.depth_data = std::move(payload);
-  f.depth.depth_data_format = kinect::depth_msg_t::DEPTH_MM;
-  f.depth.compression = compression;
-  f.depth.uncompressed_size = uncompressed;
-  return f;
 }
 
 }  // namespace
@@ -136,56 +109,14 @@ TEST(Replay, OutLogCarriesEveryOutputWithInputTimestamps) {
 }
 
 TEST(Replay, BadMessagesAreCountedAndSkipped) {
-  auto events = read_log(sim_dir() + "/sim.lcm");
-  std::vector<LoggedEvent> corrupted;
-  int frame_no = 0;
-  for (const auto& e : events) {
-    corrupted.push_back(e);
-    if (e.channel != "KINECT_FRAME") continue;
-    ++frame_no;
-    if (frame_no % 10 != 5) continue;
-    const std::int64_t t = e.timestamp + 1;
-    // Truncated frame.
-    corrupted.push_back({t, "KINECT_FRAME", {e.data.begin(), e.data.begin() + e.data.size() / 2}});
-    // Wrong fingerprint.
-    auto wrong_hash = e.data;
-    wrong_hash[0] ^= 0x5a;
-    corrupted.push_back({t, "KINECT_FRAME", wrong_hash});
-    // A depth payload claiming 2^31-1 bytes in a tiny message.
-    auto claim = encode(depth_frame(t, 320, 240, std::vector<std::uint8_t>(16, 0), 0, 320 * 240 * 2));
-    const std::size_t nbytes_offset = 8 + 8 + (8 + 2 + 2 + 4 + 0 + 1) + (8 + 2 + 2);
-    claim[nbytes_offset] = 0x7f;
-    claim[nbytes_offset + 1] = claim[nbytes_offset + 2] = claim[nbytes_offset + 3] = 0xff;
-    corrupted.push_back({t, "KINECT_FRAME", claim});
-    // A zlib bomb: 4 MiB of zeros where 150 KiB are claimed.
-    std::vector<std::uint8_t> zeros(4u << 20, 0), packed(compressBound(zeros.size()));
-    uLongf packed_size = packed.size();
-    compress(packed.data(), &packed_size, zeros.data(), zeros.size());
-    packed.resize(packed_size);
-    corrupted.push_back({t, "KINECT_FRAME",
-                         encode(depth_frame(t, 320, 240, packed, kinect::depth_msg_t::COMPRESSION_ZLIB,
-                                            320 * 240 * 2))});
-    // A frame of the wrong size for the intrinsics.
-    corrupted.push_back({t, "KINECT_FRAME",
-                         encode(depth_frame(t, 100, 100, std::vector<std::uint8_t>(100 * 100 * 2, 1), 0,
-                                            100 * 100 * 2))});
-    // NaN visual odometry.
-    fovis::update_t vo{};
-    vo.timestamp = t + 5;
-    vo.prev_timestamp = t + 4;
-    vo.translation[0] = NAN;
-    vo.rotation[0] = 1.0;
-    vo.estimate_status = fovis::update_t::ESTIMATE_VALID;
-    corrupted.push_back({t, "KINECT_REL_ODOMETRY", encode(vo)});
-  }
-  write_log(sim_dir() + "/corrupted.lcm", corrupted);
+  const int injected = write_corrupted_log(sim_dir() + "/sim.lcm", sim_dir() + "/corrupted.lcm");
+  EXPECT_EQ(injected, kFrames / 10);
   const std::string out = sim_dir() + "/bad";
   const auto r = run(replay_command(sim_dir() + "/corrupted.lcm", out));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto status = decode_channel<raymcl::status_t>(read_log(out + ".lcm"), "RAYMCL_STATUS");
   ASSERT_FALSE(status.empty());
   const auto& s = status.back();
-  const int injected = kFrames / 10;
   EXPECT_EQ(s.frames_processed, kFrames);
   EXPECT_EQ(s.messages_undecodable, 3 * injected);  // truncated, wrong hash, claimed size
   EXPECT_EQ(s.frames_rejected, 2 * injected);       // zlib bomb, wrong size

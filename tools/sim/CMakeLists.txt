@@ -12,7 +12,6 @@ add_executable(raymcl-sim
   path_generator.cpp
   vo_simulator.cpp
   ground_truth.cpp
-  kinect_frame_encoder.cpp
   lcm_output.cpp
   tum_dataset_writer.cpp
   pcd_writer.cpp

@@ -17,7 +17,6 @@
 
 #include "free_space_planner.hpp"
 #include "ground_truth.hpp"
-#include "kinect_frame_encoder.hpp"
 #include "lcm_output.hpp"
 #include "path_generator.hpp"
 #include "pcd_writer.hpp"
@@ -28,6 +27,7 @@
 #include "raymcl/map.hpp"
 #include "raymcl/mesh.hpp"
 #include "raymcl/parallel.hpp"
+#include "raymcl/service/kinect_frame_encoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 #include "segment_clearance.hpp"
 #include "sim_options.hpp"
@@ -228,7 +228,7 @@ int run(int argc, char** argv) {
       std::this_thread::sleep_until(wall_start + std::chrono::microseconds(utime - trajectory.utimes.front()));
     }
     if (!lcm_outputs.empty()) {
-      const auto frame_bytes = encode_message(encode_kinect_frame(utime, image.width, image.height, depth_mm.data(), rgb));
+      const auto frame_bytes = encode_message(service::encode_kinect_frame(utime, image.width, image.height, depth_mm.data(), rgb));
       std::vector<std::uint8_t> vo_bytes;
       if (k > 0) {
         const auto update = vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1], utime,

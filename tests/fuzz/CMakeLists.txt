@@ -1,0 +1,40 @@
+# Fuzz targets (tests/fuzz/README.md). Every target fuzz_<name>.cpp is built
+#  - as a libFuzzer binary fuzz_<name> when RAYMCL_FUZZ is ON (clang only; `make fuzz`), and
+#  - always, with replay_main.cpp, as fuzz_replay_<name>: ctest test fuzz_corpus_<name> replays
+#    the committed seed corpus corpus/<name>/ and every crash input kept in regression/<name>/.
+# fuzz_make_corpus regenerates the seed corpora (valid encoded messages, meshes, configs).
+set(RAYMCL_FUZZ_SERVICE_TARGETS kinect_frame openni_images fovis_update init bus_pipeline config)
+set(RAYMCL_FUZZ_CORE_TARGETS mesh)
+
+foreach(name IN LISTS RAYMCL_FUZZ_SERVICE_TARGETS RAYMCL_FUZZ_CORE_TARGETS)
+  if(name IN_LIST RAYMCL_FUZZ_CORE_TARGETS)
+    set(libs raymcl::core)
+  else()
+    set(libs raymcl::service)
+  endif()
+  set(variants fuzz_replay_${name})
+  if(RAYMCL_FUZZ)
+    list(APPEND variants fuzz_${name})
+  endif()
+  foreach(exe IN LISTS variants)
+    if(exe STREQUAL "fuzz_${name}")
+      add_executable(${exe} fuzz_${name}.cpp)
+      target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    else()
+      add_executable(${exe} fuzz_${name}.cpp replay_main.cpp)
+    endif()
+    target_link_libraries(${exe} PRIVATE ${libs})
+    target_compile_definitions(${exe} PRIVATE RAYMCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endforeach()
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name})
+  endif()
+  add_test(NAME fuzz_corpus_${name} COMMAND fuzz_replay_${name} ${inputs})
+  set_tests_properties(fuzz_corpus_${name} PROPERTIES TIMEOUT 300)
+endforeach()
+
+add_executable(fuzz_make_corpus make_corpus.cpp)
+target_link_libraries(fuzz_make_corpus PRIVATE raymcl::service)
+find_package(ZLIB REQUIRED)
+target_link_libraries(fuzz_make_corpus PRIVATE ZLIB::ZLIB)
