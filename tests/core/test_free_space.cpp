@@ -12,15 +12,14 @@ using namespace raymcl;
 
 namespace {
 
-/// The shared Willow Garage mesh, or empty when absent. RAYMCL_SHARED_DATA_DIR is defined for
-/// test executables only (test::shared_data_dir() is compiled in a library without it).
-std::string willow_path() {
-#ifdef RAYMCL_SHARED_DATA_DIR
-  const std::string path = RAYMCL_SHARED_DATA_DIR "/willow_garage.ply";
-  if (std::filesystem::exists(path)) return path;
-#endif
-  return {};
+/// Removes the horizontal faces lying at height z (a floor or a ceiling of a box room).
+void drop_faces_at_height(TriangleMesh& mesh, float z) {
+  std::erase_if(mesh.triangles, [&](const Eigen::Vector3i& t) {
+    return mesh.vertices[t[0]].z() == z && mesh.vertices[t[1]].z() == z && mesh.vertices[t[2]].z() == z;
+  });
 }
+
+std::string willow_path() { return test::shared_data_file("willow_garage.ply"); }
 
 /// Closed, outward-wound axis-aligned box solid [lo, hi] (a pillar, a table top, a thick wall).
 TriangleMesh solid_box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
@@ -100,7 +99,8 @@ TEST(FreeSpace, LowRoomAndNoFloorAreEmpty) {
   EXPECT_TRUE(FreeSpace(Map(test::box_room(4, 3, 1.5))).empty());
   // Walls and ceiling only: nothing to stand on.
   TriangleMesh no_floor = test::box_room(4, 3, 2.5);
-  no_floor.triangles.erase(no_floor.triangles.begin(), no_floor.triangles.begin() + 2);
+  drop_faces_at_height(no_floor, 0.0f);
+  ASSERT_EQ(no_floor.triangles.size(), 10u);
   const FreeSpace fs{Map(std::move(no_floor))};
   EXPECT_TRUE(fs.empty());
   RandomStream rng(1);
@@ -141,7 +141,7 @@ TEST(FreeSpace, TableIsNeitherFloorNorOverhead) {
   // Without a ceiling, a 0.4 m table top is too small to stand a camera on (the floor must be
   // flat within ±0.21 m), while the floor around it stays free.
   TriangleMesh open = test::box_room(4, 3, 2.5);
-  open.triangles.erase(open.triangles.begin() + 2, open.triangles.begin() + 4);  // Drop the ceiling.
+  drop_faces_at_height(open, 2.5f);  // Drop the ceiling.
   open.append(solid_box({1.8f, 1.3f, 0.72f}, {2.2f, 1.7f, 0.75f}));
   const FreeSpace fs_open{Map(std::move(open))};
   EXPECT_FALSE(fs_open.contains(2.0, 1.5));
@@ -154,7 +154,7 @@ TEST(FreeSpace, ExtrudedOfficeWithThickWallAndDoor) {
   // leaving a 1.2 m door at y = 2.8–4.0. Built both with and without the ceiling.
   for (const bool ceiling : {true, false}) {
     TriangleMesh mesh = test::box_room(6, 4, 2.6);
-    if (!ceiling) mesh.triangles.erase(mesh.triangles.begin() + 2, mesh.triangles.begin() + 4);
+    if (!ceiling) drop_faces_at_height(mesh, 2.6f);
     mesh.append(solid_box({2.9f, 0.f, 0.f}, {3.1f, 2.8f, 2.6f}));
     const FreeSpace fs{Map(std::move(mesh))};
     SCOPED_TRACE(ceiling ? "with ceiling" : "open");

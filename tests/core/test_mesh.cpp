@@ -11,15 +11,7 @@ using namespace raymcl;
 
 namespace {
 
-/// The shared Willow Garage mesh, or empty when absent. RAYMCL_SHARED_DATA_DIR is defined for
-/// test executables only (test::shared_data_dir() is compiled in a library without it).
-std::string willow_path() {
-#ifdef RAYMCL_SHARED_DATA_DIR
-  const std::string path = RAYMCL_SHARED_DATA_DIR "/willow_garage.ply";
-  if (std::filesystem::exists(path)) return path;
-#endif
-  return {};
-}
+std::string willow_path() { return test::shared_data_file("willow_garage.ply"); }
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

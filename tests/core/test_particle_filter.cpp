@@ -150,7 +150,9 @@ TEST(ParticleFilter, ConstantVelocityWithoutVo) {
     const auto depth_mm = test::render_depth_mm(s.map, s.sensor, truth[k], 0.01, 0.05, rng);
     s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
     const auto& est = filter.update(measured);
-    if (k > 0) EXPECT_EQ(est.odometry_used, k < 15 || k >= 35) << k;
+    if (k > 0) {
+      EXPECT_EQ(est.odometry_used, k < 15 || k >= 35) << k;
+    }
     errors.push_back((est.pose.T_map_cam.translation() - truth[k].translation()).norm());
   }
   EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.5);

@@ -17,32 +17,15 @@
 
 #include "fovis/update_t.hpp"
 #include "kinect/frame_msg_t.hpp"
+#include "program_runner.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 
 namespace raymcl::test {
 
-inline std::string bin(const std::string& program) {
-  return std::string(RAYMCL_BINARY_DIR) + "/bin/" + program;
-}
-inline std::string source(const std::string& path) { return std::string(RAYMCL_SOURCE_DIR) + "/" + path; }
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr.
-};
-
-/// Runs a shell command, capturing its output.
-inline CommandResult run(const std::string& command) {
-  CommandResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) result.output.append(buf, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+inline std::string bin(const std::string& program) { return program_path(program); }
+inline std::string source(const std::string& path) { return source_path(path); }
+/// Runs a shell command, capturing its output (stdout and stderr together).
+inline CommandResult run(const std::string& command) { return run_command(command); }
 
 /// ctest runs every test case as its own process, in parallel: each gets its own directory.
 inline std::string unique_test_dir_name(const std::string& prefix) {

@@ -1,22 +1,15 @@
 #include "test_support.hpp"
 
+#include "raymcl/mesh_builder.hpp"
+
 #include <filesystem>
 
 namespace raymcl::test {
 
 TriangleMesh box_room(double sx, double sy, double sz) {
-  TriangleMesh mesh;
-  const float x = static_cast<float>(sx), y = static_cast<float>(sy), z = static_cast<float>(sz);
-  mesh.vertices = {{0, 0, 0}, {x, 0, 0}, {x, y, 0}, {0, y, 0},
-                   {0, 0, z}, {x, 0, z}, {x, y, z}, {0, y, z}};
-  // Faces wound to point into the room.
-  mesh.triangles = {{0, 1, 2}, {0, 2, 3},   // floor (normal +z)
-                    {4, 6, 5}, {4, 7, 6},   // ceiling (normal -z)
-                    {0, 4, 5}, {0, 5, 1},   // y = 0 wall (normal +y)
-                    {3, 2, 6}, {3, 6, 7},   // y = sy wall (normal -y)
-                    {0, 3, 7}, {0, 7, 4},   // x = 0 wall (normal +x)
-                    {1, 5, 6}, {1, 6, 2}};  // x = sx wall (normal -x)
-  return mesh;
+  return make_box_room(Eigen::AlignedBox3f(
+      Eigen::Vector3f::Zero(),
+      Eigen::Vector3f(static_cast<float>(sx), static_cast<float>(sy), static_cast<float>(sz))));
 }
 
 std::string shared_data_dir() {
@@ -24,6 +17,13 @@ std::string shared_data_dir() {
   if (std::filesystem::is_directory(RAYMCL_SHARED_DATA_DIR)) return RAYMCL_SHARED_DATA_DIR;
 #endif
   return {};
+}
+
+std::string shared_data_file(const std::string& name) {
+  const std::string dir = shared_data_dir();
+  if (dir.empty()) return {};
+  const std::string path = dir + "/" + name;
+  return std::filesystem::exists(path) ? path : std::string();
 }
 
 std::string temp_dir(const std::string& name) {

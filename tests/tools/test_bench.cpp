@@ -19,13 +19,13 @@
 #include <vector>
 
 #include "raymcl/mesh.hpp"
+#include "program_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTool = RAYMCL_BINARY_DIR "/bin/raymcl-bench";
 const std::string kRoom = RAYMCL_SOURCE_DIR "/maps/room/room.ply";
 
 // ---- A minimal JSON reader: objects, strings, numbers, true/false/null (no arrays needed). ----
@@ -139,17 +139,8 @@ class JsonParser {
 };
 
 // ---- Running the tool. ----
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using raymcl::test::ProgramResult;
+using raymcl::test::read_file;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -172,38 +163,15 @@ std::pair<int, int> png_size(const std::string& bytes) {
   return {be32(16), be32(20)};
 }
 
-class BenchTool : public ::testing::Test {
+class BenchTool : public raymcl::test::ProgramTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(kTool)) << kTool << " not built";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = raymcl::test::temp_dir(std::string("bench_tool_") + info->name());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  BenchTool() : ProgramTest("raymcl-bench") {}
 
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
-  Result run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kTool + " " + args + " >" + out + " 2>" + err).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-
-  // A failing run: the exit code and exactly one stderr line "raymcl-bench: ..." with `needle`.
+  // A failing run: also nothing on stdout (no half-written JSON).
   void expect_error(const std::string& args, int code, const std::string& needle) const {
-    const Result r = run(args);
-    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind("raymcl-bench: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
+    ProgramTest::expect_error(args, code, needle);
+    EXPECT_TRUE(run(args).out.empty()) << args;
   }
-
-  std::string dir_;
 };
 
 const char* const kStages[] = {"predict", "raycast", "score", "resample", "estimate", "total"};
@@ -211,7 +179,7 @@ const char* const kStages[] = {"predict", "raycast", "score", "resample", "estim
 TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
   const std::string png = path("chart.png");
   // 2 maps × 2 particle counts × 2 sizes × 1 thread count × 2 spreads = 16 configurations.
-  const Result r = run("--map " + kRoom + " --map " + kRoom + " --particles 100,200 --size 20x15,8x6"
+  const ProgramResult r = run("--map " + kRoom + " --map " + kRoom + " --particles 100,200 --size 20x15,8x6"
                        " --threads 1 --repeat 2 --json --png " + png + " --png-size 800x500");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
@@ -276,13 +244,13 @@ TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
       for (const char* spread : {"tracking", "global"})
         EXPECT_EQ(configs.count(std::string(n) + " " + size + " " + spread), 2u) << n << size << spread;
 
-  const std::string bytes = slurp(png);
+  const std::string bytes = read_file(png);
   ASSERT_FALSE(bytes.empty()) << png;
   EXPECT_EQ(png_size(bytes), std::make_pair(800, 500));
 }
 
 TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
-  const Result r = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1,2 --spread tracking"
+  const ProgramResult r = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1,2 --spread tracking"
                        " --repeat 1 --png " + path("default.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
@@ -292,9 +260,9 @@ TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
   EXPECT_NE(lines[1].find("raycast"), std::string::npos);
   EXPECT_NE(lines[1].find("rss MB"), std::string::npos);
   EXPECT_EQ(lines[3].rfind("room", 0), 0u) << lines[3];
-  EXPECT_EQ(png_size(slurp(path("default.png"))), std::make_pair(1000, 600));
+  EXPECT_EQ(png_size(read_file(path("default.png"))), std::make_pair(1000, 600));
 
-  const Result md = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1 --spread global"
+  const ProgramResult md = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1 --spread global"
                         " --repeat 1 --markdown");
   ASSERT_EQ(md.code, 0) << md.err;
   const auto md_lines = lines_of(md.out);

@@ -20,6 +20,7 @@
 #include "raymcl/depth_renderer.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
+#include "program_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -33,17 +34,8 @@ const std::string kRoom = kSource + "/maps/room/room.ply";
 const std::string kConfig = kSource + "/maps/room/raymcl.yaml";
 constexpr int kFrames = 30;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::ProgramResult;
+using test::read_file;
 
 // Without raymcl-sim: the same kind of log made here, noise-free — a straight walk through the
 // room's free space with exact VO (kinect.frame_msg_t DEPTH_MM, fovis.update_t).
@@ -121,7 +113,7 @@ class EvalView : public ::testing::Test {
       const std::string cmd = kBin + "raymcl-sim --map " + kRoom + " --path tour --frames " + std::to_string(kFrames) +
                               " --no-rgb --seed 5 --quiet --out-log " + log_ + " --gt-tum " + gt_ + " >" + dir_ +
                               "/sim.txt 2>&1";
-      ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ + "/sim.txt");
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir_ + "/sim.txt");
     } else {
       write_synthetic_log(log_, gt_);
     }
@@ -136,25 +128,13 @@ class EvalView : public ::testing::Test {
 
   static std::string path(const std::string& name) { return dir_ + "/" + name; }
 
-  static Result run(const std::string& tool, const std::string& args) {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kBin + tool + " " + args + " >" + out + " 2>" + err).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+  static ProgramResult run(const std::string& tool, const std::string& args) {
+    return test::run_program(tool, args, dir_);
   }
 
   // A failing run: the exit code and exactly one stderr line naming the tool.
   static void expect_error(const std::string& tool, const std::string& args, int code, const std::string& needle = "") {
-    const Result r = run(tool, args);
-    EXPECT_EQ(r.code, code) << tool << " " << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind(tool + ": ", 0), 0u) << r.err;
-    if (!needle.empty()) {
-      EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-    }
+    test::expect_one_line_error(run(tool, args), tool, code, needle, tool + " " + args);
   }
 
   static void expect_png(const std::string& file, int width, int height) {
@@ -179,7 +159,7 @@ class EvalView : public ::testing::Test {
 
 TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
   const std::string json = path("runs.json"), plots = path("plots");
-  const Result r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
+  const ProgramResult r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
                                           " --particles 25,50 --runs 2 --jobs 2 --seed 7 --json " + json +
                                           " --plot-dir " + plots + " --plot-size 800,500 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -189,7 +169,7 @@ TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
   EXPECT_NE(r.out.find("\n| 50 | 2 |"), std::string::npos) << r.out;
 
   // One object per run, every key, values in range.
-  const std::string text = slurp(json);
+  const std::string text = read_file(json);
   const std::regex object(R"(\{[^{}]*\})");
   std::vector<std::string> runs;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), object); it != std::sregex_iterator(); ++it)
@@ -229,11 +209,11 @@ TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
 TEST_F(EvalView, EvalRunsAreDeterministicPerSeed) {
   // Same seed, jobs 1 vs 2 (single- vs multi-threaded runs): the same accuracy numbers.
   const auto errors = [&](const std::string& jobs) {
-    const Result r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
+    const ProgramResult r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
                                             " --particles 20 --runs 2 --jobs " + jobs + " --quiet --json " +
                                             path("det" + jobs + ".json"));
     EXPECT_EQ(r.code, 0) << r.err;
-    std::string text = slurp(path("det" + jobs + ".json"));
+    std::string text = read_file(path("det" + jobs + ".json"));
     // Drop the timing fields, which differ run to run.
     text = std::regex_replace(text, std::regex(R"re("(ms_per_frame|wall_ms_per_frame)": [^,}]*)re"), "");
     return text;
@@ -262,12 +242,12 @@ TEST_F(EvalView, EvalErrors) {
 
 TEST_F(EvalView, ViewMapWritesAPictureOfTheStatedSize) {
   const std::string est = path("est.txt"), out_log = path("out.lcm");
-  const Result replay = run("raymcl-replay", "--log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
+  const ProgramResult replay = run("raymcl-replay", "--log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
                                                  " --tum-out " + est + " --out-log " + out_log + " --quiet");
   ASSERT_EQ(replay.code, 0) << replay.err;
 
   const std::string png = path("map.png");
-  Result r = run("raymcl-view", "map --config " + kConfig + " --tum " + est + " --gt " + gt_ + " --particles-log " +
+  ProgramResult r = run("raymcl-view", "map --config " + kConfig + " --tum " + est + " --gt " + gt_ + " --particles-log " +
                                     out_log + " --out " + png + " --size 640");
   ASSERT_EQ(r.code, 0) << r.err;
   const cv::Mat image = cv::imread(png);
@@ -294,7 +274,7 @@ TEST_F(EvalView, ViewMapWritesAPictureOfTheStatedSize) {
 
 TEST_F(EvalView, ViewDepthWritesAPictureOfTheStatedSize) {
   const std::string png = path("depth.png");
-  Result r = run("raymcl-view", "depth --log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
+  ProgramResult r = run("raymcl-view", "depth --log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
                                     " --frame 10 --out " + png + " --size 800");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_png(png, 800, 0);

@@ -12,63 +12,24 @@
 #include <string>
 
 #include "raymcl/mesh.hpp"
+#include "program_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTool = RAYMCL_BINARY_DIR "/bin/raymcl-map";
 const std::string kSource = RAYMCL_SOURCE_DIR;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using raymcl::test::ProgramResult;
+using raymcl::test::read_file;
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-class MapTool : public ::testing::Test {
+class MapTool : public raymcl::test::ProgramTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(kTool)) << kTool << " not built";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = raymcl::test::temp_dir(std::string("map_tool_") + info->name());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
-  // Runs raymcl-map with shell-quoted-free arguments (our paths have no spaces).
-  Result run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kTool + " " + args + " >" + out + " 2>" + err).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-
-  // A failing run: the given exit code and exactly one stderr line starting "raymcl-map: ".
-  void expect_error(const std::string& args, int code, const std::string& needle) const {
-    const Result r = run(args);
-    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind("raymcl-map: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-  }
-
-  std::string dir_;
+  MapTool() : ProgramTest("raymcl-map") {}
 };
 
 // The bundled maps, made exactly as maps/README.md says.
@@ -86,11 +47,11 @@ TEST_F(MapTool, RegeneratesBundledMapsByteForByte) {
     std::string args = m.args;
     args = std::regex_replace(args, std::regex("maps/"), kSource + "/maps/");
     const std::string out = path(fs::path(m.name).filename().string());
-    const Result r = run("extrude " + args + " " + out);
+    const ProgramResult r = run("extrude " + args + " " + out);
     ASSERT_EQ(r.code, 0) << r.err;
-    const std::string committed = slurp(kSource + "/maps/" + m.name);
+    const std::string committed = read_file(kSource + "/maps/" + m.name);
     ASSERT_FALSE(committed.empty()) << m.name;
-    EXPECT_TRUE(slurp(out) == committed)
+    EXPECT_TRUE(read_file(out) == committed)
         << "maps/" << m.name << " is stale: regenerate it with the command in maps/README.md";
   }
 }
@@ -98,7 +59,7 @@ TEST_F(MapTool, RegeneratesBundledMapsByteForByte) {
 TEST_F(MapTool, InfoPrintsTriangleCountAndFreeSpace) {
   const std::string office = kSource + "/maps/office/office.ply";
   const auto mesh = raymcl::load_mesh(office);
-  Result r = run("info " + office);
+  ProgramResult r = run("info " + office);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("triangles:  " + std::to_string(mesh.triangles.size()) + "\n"),
             std::string::npos)
@@ -119,19 +80,19 @@ TEST_F(MapTool, InfoPrintsTriangleCountAndFreeSpace) {
 
 TEST_F(MapTool, ConvertRewritesAsBinaryPly) {
   const std::string room = kSource + "/maps/room/room.ply";
-  const Result r = run("convert " + room + " " + path("room.ply") + " --scale 2");
+  const ProgramResult r = run("convert " + room + " " + path("room.ply") + " --scale 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto a = raymcl::load_mesh(room), b = raymcl::load_mesh(path("room.ply"));
   EXPECT_EQ(a.triangles.size(), b.triangles.size());
   EXPECT_TRUE(b.bounds().max().isApprox(2.0f * a.bounds().max()));
-  EXPECT_EQ(slurp(path("room.ply")).rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_EQ(read_file(path("room.ply")).rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
 }
 
 TEST_F(MapTool, ExtrudesAsciiPgmWithRowOrderAndNegate) {
   // 4 × 3 pixels, P2 with comments. Top image row black = occupied = the largest map y.
   write(path("top.pgm"), "P2\n# a comment\n4 3\n# another\n255\n0 0 0 0\n254 254 254 254\n254 254 254 254\n");
   write(path("top.yaml"), "image: top.pgm\nresolution: 1.0\norigin: [10.0, 20.0, 0.0]\n");
-  Result r = run("extrude " + path("top.yaml") + " " + path("top.ply") + " --no-floor --no-ceiling");
+  ProgramResult r = run("extrude " + path("top.yaml") + " " + path("top.ply") + " --no-floor --no-ceiling");
   ASSERT_EQ(r.code, 0) << r.err;
   auto mesh = raymcl::load_mesh(path("top.ply"));
   // One 4 × 1 wall block: 4 sides + top.
@@ -166,11 +127,11 @@ TEST_F(MapTool, ExtrudesWillowGarageSlamMap) {
   write(path("willow.yaml"), "image: " + pgm +
                                  "\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  const Result r = run("extrude " + path("willow.yaml") + " " + path("willow.ply"));
+  const ProgramResult r = run("extrude " + path("willow.yaml") + " " + path("willow.ply"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto mesh = raymcl::load_mesh(path("willow.ply"));
   // Count cells as map_server classifies them, to compare with unmerged geometry.
-  const std::string image = slurp(pgm);
+  const std::string image = read_file(pgm);
   const std::string pixels = image.substr(image.size() - 540 * 587);
   std::size_t occupied = 0, free_cells = 0;
   for (const unsigned char v : pixels) {
@@ -193,7 +154,7 @@ TEST_F(MapTool, ExtrudesWillowGarageSlamMap) {
 
 TEST_F(MapTool, HelpForEachCommand) {
   for (const char* command : {"--help", "info --help", "convert --help", "extrude --help"}) {
-    const Result r = run(command);
+    const ProgramResult r = run(command);
     EXPECT_EQ(r.code, 0) << command;
     EXPECT_NE(r.out.find("usage: raymcl-map"), std::string::npos) << command << "\n" << r.out;
   }

@@ -28,6 +28,7 @@
 #include "raymcl/mesh.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
+#include "program_runner.hpp"
 #include "test_support.hpp"
 
 using namespace raymcl;
@@ -36,21 +37,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTool = RAYMCL_BINARY_DIR "/bin/raymcl-sim";
 // 80×60: the default Kinect camera decimated by 8 (fx 525/8, principal point moved accordingly).
 const std::string kSmall = "--intrinsics 80,60,65.625,65.625,39.5,29.5";
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::ProgramResult;
+using test::read_file;
 
 /// Non-comment lines of a text file.
 std::vector<std::string> data_lines(const std::string& path) {
@@ -112,12 +103,11 @@ Log read_log(const std::string& path) {
   return log;
 }
 
-class Sim : public ::testing::Test {
+class Sim : public test::ProgramTest {
  protected:
+  Sim() : ProgramTest("raymcl-sim") {}
   void SetUp() override {
-    ASSERT_TRUE(fs::exists(kTool)) << kTool << " not built";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = test::temp_dir(std::string("sim_") + info->name());
+    ProgramTest::SetUp();
     map_ = RAYMCL_SOURCE_DIR "/maps/room/room.ply";
     if (!fs::exists(map_)) {
       // The bundled map is not there: a plain 6 × 5 × 2.5 m room serves.
@@ -125,35 +115,14 @@ class Sim : public ::testing::Test {
       write_ply(test::box_room(6, 5, 2.5), map_);
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
-  Result run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const int status = std::system((kTool + " " + args + " >" + out + " 2>" + err).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
 
   /// A run that must succeed.
   void run_ok(const std::string& args) const {
-    const Result r = run("--map " + map_ + " --quiet " + args);
+    const ProgramResult r = run("--map " + map_ + " --quiet " + args);
     ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
   }
 
-  void expect_error(const std::string& args, int code, const std::string& needle) const {
-    const Result r = run(args);
-    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind("raymcl-sim: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-  }
-
-  std::string dir_, map_;
+  std::string map_;
 };
 
 }  // namespace
@@ -307,7 +276,7 @@ TEST_F(Sim, GroundTruthIsTheBodyOfTheGtTumCameraAndTheTumFolderAgrees) {
   }
 
   // PCD clouds: PCL's binary layout, organised, camera frame, NaN for no return.
-  const std::string pcd = slurp(path("clouds") + "/1000.000000.pcd");
+  const std::string pcd = read_file(path("clouds") + "/1000.000000.pcd");
   const std::string header_end = "DATA binary\n";
   const std::size_t data_at = pcd.find(header_end);
   ASSERT_NE(data_at, std::string::npos);
@@ -446,7 +415,7 @@ TEST_F(Sim, DeterministicForASeedAndAnyThreadCount) {
   run_ok(kSmall + " --frames 20 --seed 9 --threads 1 --out-log " + path("a.lcm"));
   run_ok(kSmall + " --frames 20 --seed 9 --threads 2 --out-log " + path("b.lcm"));
   run_ok(kSmall + " --frames 20 --seed 10 --out-log " + path("c.lcm"));
-  const std::string a = slurp(path("a.lcm")), b = slurp(path("b.lcm")), c = slurp(path("c.lcm"));
+  const std::string a = read_file(path("a.lcm")), b = read_file(path("b.lcm")), c = read_file(path("c.lcm"));
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "same seed, different thread counts: logs differ";
   EXPECT_FALSE(a == c) << "different seeds: identical logs";
@@ -467,7 +436,7 @@ TEST_F(Sim, BadArgumentsAndFilesGiveOneLineAndAnExitCode) {
                "no/such/dir/x.lcm");
   // A camera that cannot fit: no free space.
   expect_error("--map " + map_ + " --camera-height 5,6 --frames 3", 1, "free space");
-  const Result help = run("--help");
+  const ProgramResult help = run("--help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--vo-drift"), std::string::npos);
 }
