@@ -24,27 +24,9 @@ int main(int argc, char** argv) {
       ("quiet,q", "no status line on stderr");
   add_localizer_options(options);
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "raymcl-daemon: " << e.what() << " (see --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
   LocalizerConfig config;
-  try {
-    config = localizer_config_from(vm);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "raymcl-daemon: " << e.what() << " (see --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "raymcl-daemon: " << e.what() << "\n";
-    return 1;
-  }
+  if (auto exit_code = parse_localizer_command_line(argc, argv, options, "raymcl-daemon", {}, vm, config))
+    return *exit_code;
   if (vm.count("lcm-url")) config.lcm_url = vm["lcm-url"].as<std::string>();
   if (vm.count("lcm-out-url")) config.lcm_out_url = vm["lcm-out-url"].as<std::string>();
   DaemonOptions daemon_options;

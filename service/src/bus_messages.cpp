@@ -1,6 +1,7 @@
 #include "raymcl/service/bus_messages.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "bot_core/images_t.hpp"
 #include "kinect/frame_msg_t.hpp"
@@ -21,36 +22,35 @@ Rejection named(const std::string& channel, Rejection why) {
   why.message = channel + ": " + (why.message.empty() ? why.reason : why.message);
   return why;
 }
+
+/// Wire check and LCM decode of a T; frames are then decoded to a DepthImage.
+template <class T>
+BusInput decode_as(const std::string& channel, const void* data, std::size_t size,
+                   const WireLimits& wire_limits, const DecodeLimits& decode_limits) {
+  Rejection why;
+  T msg;
+  if (!safe_decode(data, size, msg, why, wire_limits)) return named(channel, why);
+  if constexpr (std::is_same_v<T, kinect::frame_msg_t> || std::is_same_v<T, bot_core::images_t>) {
+    DepthImage image;
+    if (!decode_depth(msg, image, why, decode_limits, channel)) return why;
+    return image;
+  } else {
+    return msg;
+  }
+}
 }  // namespace
 
 BusInput BusDecoder::decode(const std::string& channel, const void* data,
                             std::size_t size) const noexcept {
   try {
-    Rejection why;
-    if (channel == channels_.kinect_frame) {
-      kinect::frame_msg_t msg;
-      if (!safe_decode(data, size, msg, why, wire_limits_)) return named(channel, why);
-      DepthImage image;
-      if (!decode_depth(msg, image, why, decode_limits_, channel)) return why;
-      return image;
-    }
-    if (channel == channels_.openni_frame) {
-      bot_core::images_t msg;
-      if (!safe_decode(data, size, msg, why, wire_limits_)) return named(channel, why);
-      DepthImage image;
-      if (!decode_depth(msg, image, why, decode_limits_, channel)) return why;
-      return image;
-    }
-    if (channel == channels_.odometry) {
-      fovis::update_t msg;
-      if (!safe_decode(data, size, msg, why, wire_limits_)) return named(channel, why);
-      return msg;
-    }
-    if (channel == channels_.init) {
-      raymcl::init_t msg;
-      if (!safe_decode(data, size, msg, why, wire_limits_)) return named(channel, why);
-      return msg;
-    }
+    if (channel == channels_.kinect_frame)
+      return decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits_, decode_limits_);
+    if (channel == channels_.openni_frame)
+      return decode_as<bot_core::images_t>(channel, data, size, wire_limits_, decode_limits_);
+    if (channel == channels_.odometry)
+      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_);
+    if (channel == channels_.init)
+      return decode_as<raymcl::init_t>(channel, data, size, wire_limits_, decode_limits_);
     return Ignored{};
   } catch (...) {
     return Rejection{"internal", channel + ": unexpected failure while decoding"};

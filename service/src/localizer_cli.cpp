@@ -1,6 +1,7 @@
 #include "raymcl/service/localizer_cli.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,6 +45,38 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
                                 (n_alt ? " or " + std::to_string(n_alt) : std::string()) +
                                 " comma-separated numbers, got '" + text + "'");
   return v;
+}
+
+std::optional<int> parse_localizer_command_line(int argc, char** argv,
+                                                const po::options_description& options,
+                                                const std::string& program,
+                                                const std::vector<std::string>& required,
+                                                po::variables_map& vm, LocalizerConfig& config) {
+  const auto usage_error = [&](const std::string& what) {
+    std::cerr << program << ": " << what << " (see --help)\n";
+    return 2;
+  };
+  try {
+    po::store(po::parse_command_line(argc, argv, options), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    return usage_error(e.what());
+  }
+  if (vm.count("help")) {
+    std::cout << options << "\n";
+    return 0;
+  }
+  for (const std::string& flag : required)
+    if (!vm.count(flag)) return usage_error("--" + flag + " is required");
+  try {
+    config = localizer_config_from(vm);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return std::nullopt;
 }
 
 LocalizerConfig localizer_config_from(const po::variables_map& vm) {

@@ -20,14 +20,6 @@ namespace po = boost::program_options;
 using namespace raymcl;
 using namespace raymcl::service;
 
-namespace {
-
-int usage_error(const std::string& what) {
-  std::cerr << "raymcl-replay: " << what << " (see --help)\n";
-  return 2;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   po::options_description options("raymcl-replay --log IN.lcm [options]");
@@ -40,29 +32,11 @@ int main(int argc, char** argv) {
       ("quiet,q", "no progress bar, no summary");
   add_localizer_options(options);
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    return usage_error(e.what());
-  }
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  if (!vm.count("log")) return usage_error("--log is required");
+  LocalizerConfig config;
+  if (auto exit_code = parse_localizer_command_line(argc, argv, options, "raymcl-replay", {"log"}, vm, config))
+    return *exit_code;
   const std::string log_path = vm["log"].as<std::string>();
   const bool quiet = vm.count("quiet") > 0;
-
-  LocalizerConfig config;
-  try {
-    config = localizer_config_from(vm);
-  } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
-  } catch (const std::exception& e) {
-    std::cerr << "raymcl-replay: " << e.what() << "\n";
-    return 1;
-  }
   if (config.init.mode == InitMode::kNone && !quiet)
     std::cerr << "raymcl-replay: no initial pose given (--init-pose, --init-tum, --init-global);"
                  " waiting for RAYMCL_INIT in the log\n";
