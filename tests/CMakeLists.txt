@@ -26,7 +26,10 @@ file(GLOB RAYMCL_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_library(raymcl_test_support STATIC ${RAYMCL_TEST_SUPPORT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.hpp)
 target_include_directories(raymcl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(raymcl_test_support PUBLIC raymcl::core GTest::gtest)
-target_compile_definitions(raymcl_test_support PRIVATE RAYMCL_SHARED_DATA_DIR="${RAYMCL_TEST_DATA_DIR}")
+target_compile_definitions(raymcl_test_support PRIVATE
+  RAYMCL_SHARED_DATA_DIR="${RAYMCL_TEST_DATA_DIR}"
+  RAYMCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  RAYMCL_BINARY_DIR="${CMAKE_BINARY_DIR}")
 set_target_properties(raymcl_test_support PROPERTIES LINKER_LANGUAGE CXX)
 
 raymcl_add_test_dir(core raymcl::core)
@@ -100,3 +103,32 @@ endif()
 
 # Fuzz targets' corpus replays (and, with RAYMCL_FUZZ, the libFuzzer binaries): tests/fuzz/.
 add_subdirectory(fuzz)
+if(TARGET test_faults)
+  add_dependencies(test_faults raymcl-replay raymcl-sim raymcl-daemon)
+endif()
+
+# tests/tools/test_openni2 runs the built raymcl-openni2 on OpenNI2's Dummy device (skips where
+# the tool or the driver is absent); test_openni2_parts unit-tests its device-independent parts.
+if(TARGET test_openni2)
+  if(TARGET raymcl-openni2)
+    add_dependencies(test_openni2 raymcl-openni2)
+  endif()
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_include_directories(test_openni2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/service)
+  target_include_directories(test_openni2 SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_openni2 PRIVATE raymcl::service opencv_core opencv_imgcodecs)
+endif()
+if(TARGET test_openni2_parts)
+  target_sources(test_openni2_parts PRIVATE
+    ${CMAKE_SOURCE_DIR}/tools/openni2/frame_pairer.cpp
+    ${CMAKE_SOURCE_DIR}/tools/openni2/rate_throttle.cpp
+    ${CMAKE_SOURCE_DIR}/tools/openni2/timestamp_mapper.cpp)
+  target_include_directories(test_openni2_parts PRIVATE ${CMAKE_SOURCE_DIR}/tools/openni2)
+endif()
+
+# tests/tools/test_vo runs the built raymcl-vo (and raymcl-sim, raymcl-replay) on simulated logs.
+if(TARGET test_vo AND TARGET raymcl-vo)
+  add_dependencies(test_vo raymcl-vo raymcl-sim raymcl-replay)
+  target_include_directories(test_vo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/service)
+  target_link_libraries(test_vo PRIVATE raymcl::service)
+endif()

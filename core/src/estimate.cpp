@@ -6,7 +6,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+
+#include "raymcl/parallel.hpp"
 
 namespace raymcl {
 namespace {
@@ -48,6 +49,53 @@ std::uint64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iyaw) {
          ((static_cast<std::uint64_t>(iy) & kXyMask) << kYawBits) | static_cast<std::uint64_t>(iyaw);
 }
 
+/// Particles per parallel task in the estimate's per-particle conversions.
+constexpr std::size_t kEstimateGrain = 1024;
+
+/// A cluster grid cell.
+struct Cell {
+  std::int64_t ix, iy, iyaw;
+};
+
+/// Open-addressing hash map from packed cell keys to dense ids, sized for `capacity` keys
+/// (linear probing, load ≤ 1/2, Fibonacci hashing).
+class CellTable {
+ public:
+  explicit CellTable(std::size_t capacity) {
+    std::size_t size = 16;
+    while (size < 2 * capacity) size *= 2;
+    mask_ = size - 1;
+    keys_.resize(size);
+    ids_.assign(size, -1);
+  }
+  /// The id of `key`, inserting it with `id` if absent.
+  int insert(std::uint64_t key, int id) {
+    for (std::size_t slot = home(key);; slot = (slot + 1) & mask_) {
+      if (ids_[slot] < 0) {
+        keys_[slot] = key;
+        ids_[slot] = id;
+        return id;
+      }
+      if (keys_[slot] == key) return ids_[slot];
+    }
+  }
+  /// The id of `key`, or -1.
+  int find(std::uint64_t key) const {
+    for (std::size_t slot = home(key);; slot = (slot + 1) & mask_) {
+      if (ids_[slot] < 0) return -1;
+      if (keys_[slot] == key) return ids_[slot];
+    }
+  }
+
+ private:
+  std::size_t home(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_;
+  }
+  std::size_t mask_ = 0;
+  std::vector<std::uint64_t> keys_;
+  std::vector<int> ids_;
+};
+
 std::int64_t cell_index(double v, double cell) {
   return static_cast<std::int64_t>(std::clamp(std::floor(v / cell), -0x1p40, 0x1p40));
 }
@@ -80,23 +128,30 @@ PoseEstimate weighted_mean(const std::vector<Pose3d>& poses, const std::vector<d
   const double total = checked_weight_sum(weights, poses.size(), "weighted_mean");
   const std::size_t n = poses.size();
 
+  // The per-particle conversions run in parallel; every sum stays a sequential loop in index
+  // order, so the result is the same bits for any thread count.
   Eigen::Vector3d mean_position = Eigen::Vector3d::Zero();
   std::vector<Eigen::Quaterniond> rotations(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_position += weights[i] * poses[i].translation();
-    rotations[i] = Eigen::Quaterniond(poses[i].linear());
-  }
+  parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) rotations[i] = Eigen::Quaterniond(poses[i].linear());
+  });
+  for (std::size_t i = 0; i < n; ++i) mean_position += weights[i] * poses[i].translation();
   mean_position /= total;
   const Eigen::Matrix3d R_mean = average_quaternions(rotations, weights).toRotationMatrix();
 
   // Tangent-space spread at the mean: δ = (p − p̄, log(R R̄ᵀ)), the rotation part a map-frame
   // rotation vector (small-angle roll, pitch, yaw about map x, y, z).
+  std::vector<Eigen::Vector3d> rotation_deltas(n);
+  parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (weights[i] != 0.0) rotation_deltas[i] = rotation_log(poses[i].linear() * R_mean.transpose());
+  });
   Matrix6d covariance = Matrix6d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     if (weights[i] == 0.0) continue;
     Vector6d delta;
     delta.head<3>() = poses[i].translation() - mean_position;
-    delta.tail<3>() = rotation_log(poses[i].linear() * R_mean.transpose());
+    delta.tail<3>() = rotation_deltas[i];
     covariance.noalias() += weights[i] * (delta * delta.transpose());
   }
 
@@ -119,58 +174,69 @@ int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& par
   }
   const std::int64_t yaw_cells = static_cast<std::int64_t>(std::ceil(360.0 / params.cell_yaw_deg));
 
-  // Cell coordinates of every particle, and a dense id per occupied cell.
-  struct Cell {
-    std::int64_t ix, iy, iyaw;
-  };
+  // Cell coordinates of every particle, and a dense id per occupied cell (first-appearance
+  // order) from a flat open-addressing table: no allocation per cell, one probe per lookup.
+  const std::size_t n = poses.size();
+  for (const Pose3d& pose : poses)
+    if (!pose.translation().allFinite()) throw std::invalid_argument("cluster_particles: non-finite pose");
+  std::vector<Cell> cell_of_particle(n);  // in parallel: the headings' atan2 dominates
+  parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d p = poses[i].translation();
+      double yaw_deg = camera_yaw(poses[i]) * (180.0 / M_PI);
+      if (yaw_deg < 0.0) yaw_deg += 360.0;
+      if (yaw_deg >= 360.0) yaw_deg -= 360.0;
+      cell_of_particle[i] = {cell_index(p.x(), params.cell_xy), cell_index(p.y(), params.cell_xy),
+                             std::min<std::int64_t>(static_cast<std::int64_t>(yaw_deg / params.cell_yaw_deg),
+                                                    yaw_cells - 1)};
+    }
+  });
   std::vector<Cell> cells;
-  std::vector<int> cell_of(poses.size());
-  std::unordered_map<std::uint64_t, int> cell_id;
-  cell_id.reserve(poses.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const Eigen::Vector3d p = poses[i].translation();
-    if (!p.allFinite()) throw std::invalid_argument("cluster_particles: non-finite pose");
-    double yaw_deg = camera_yaw(poses[i]) * (180.0 / M_PI);
-    if (yaw_deg < 0.0) yaw_deg += 360.0;
-    if (yaw_deg >= 360.0) yaw_deg -= 360.0;
-    const Cell c{cell_index(p.x(), params.cell_xy), cell_index(p.y(), params.cell_xy),
-                 std::min<std::int64_t>(static_cast<std::int64_t>(yaw_deg / params.cell_yaw_deg),
-                                        yaw_cells - 1)};
-    const auto [it, inserted] = cell_id.try_emplace(pack_cell(c.ix, c.iy, c.iyaw),
-                                                    static_cast<int>(cells.size()));
-    if (inserted) cells.push_back(c);
-    cell_of[i] = it->second;
+  std::vector<int> cell_of(n);
+  CellTable table(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Cell c = cell_of_particle[i];
+    const int id = table.insert(pack_cell(c.ix, c.iy, c.iyaw), static_cast<int>(cells.size()));
+    if (id == static_cast<int>(cells.size())) cells.push_back(c);
+    cell_of[i] = id;
   }
 
-  // Connected components by breadth-first search, seeded in particle order so that the
-  // cluster numbers depend on the poses only (never on hash-table iteration order).
-  std::vector<int> cluster_of_cell(cells.size(), -1);
-  std::vector<int> queue;
-  int clusters = 0;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const int seed = cell_of[i];
-    if (cluster_of_cell[seed] >= 0) continue;
-    const int label = clusters++;
-    cluster_of_cell[seed] = label;
-    queue.assign(1, seed);
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const Cell c = cells[queue[head]];
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dyaw = -1; dyaw <= 1; ++dyaw) {
-            const std::int64_t iyaw = (c.iyaw + dyaw + yaw_cells) % yaw_cells;  // yaw wraps
-            const auto it = cell_id.find(pack_cell(c.ix + dx, c.iy + dy, iyaw));
-            if (it == cell_id.end() || cluster_of_cell[it->second] >= 0) continue;
-            cluster_of_cell[it->second] = label;
-            queue.push_back(it->second);
-          }
+  // Connected components by union-find over touching cells. Each touching pair is one cell plus
+  // one of the 13 "forward" offsets from the other (the other 13 are their negatives), so only
+  // those are probed. The components, hence the labels, do not depend on the union order.
+  std::vector<int> parent(cells.size());
+  for (std::size_t c = 0; c < cells.size(); ++c) parent[c] = static_cast<int>(c);
+  const auto find = [&parent](int c) {
+    while (parent[c] != c) {
+      parent[c] = parent[parent[c]];  // path halving
+      c = parent[c];
+    }
+    return c;
+  };
+  for (std::size_t id = 0; id < cells.size(); ++id) {
+    const Cell c = cells[id];
+    for (int dx = 0; dx <= 1; ++dx) {
+      for (int dy = -dx; dy <= 1; ++dy) {
+        for (int dyaw = (dx == 0 && dy == 0) ? 1 : -1; dyaw <= 1; ++dyaw) {
+          const std::int64_t iyaw = (c.iyaw + dyaw + yaw_cells) % yaw_cells;  // yaw wraps
+          const int other = table.find(pack_cell(c.ix + dx, c.iy + dy, iyaw));
+          if (other < 0) continue;
+          const int a = find(static_cast<int>(id)), b = find(other);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
         }
       }
     }
   }
 
-  cluster_of.resize(poses.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) cluster_of[i] = cluster_of_cell[cell_of[i]];
+  // Clusters numbered in the order of their first particle, as documented.
+  std::vector<int> label(cells.size(), -1);
+  int clusters = 0;
+  cluster_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int root = find(cell_of[i]);
+    if (label[root] < 0) label[root] = clusters++;
+    cluster_of[i] = label[root];
+  }
   return clusters;
 }
 

@@ -90,6 +90,10 @@ InverseDepthLikelihood::InverseDepthLikelihood(const LikelihoodParams& params) :
   log_uniform_term_ = std::log1p(-params_.beta) - std::log(z_max_);
   log_normal_peak_ = std::log(params_.beta) - std::log(sigma_) - kLogSqrtTwoPi;
 
+  inv_sigma_ = 1.0 / sigma_;
+  near_bound_w_ = std::min(z_max_ / sigma_, 1.0);
+  near_bound_const_ = log_normal_peak_ - log_uniform_term_ + kLogSqrtTwoPi - std::log(near_bound_w_);
+
   // The table needs a finite g; β ∈ {0, 1} makes g ±inf, so those take the exact path.
   const bool finite_gain = params_.beta > 0.0 && params_.beta < 1.0;
   const double range = z_max_ - z_hat_miss_;
@@ -135,16 +139,6 @@ double InverseDepthLikelihood::log_gain_exact(double z_hat) const {
   return log_normal_peak_ + log_truncation_normaliser(z_hat, sigma_, z_max_) - log_uniform_term_;
 }
 
-double InverseDepthLikelihood::log_gain(double z_hat) const {
-  if (!(z_hat >= table_lo_ && z_hat <= table_hi_)) return log_gain_exact(z_hat);
-  const double x = (z_hat - table_lo_) * table_inv_step_;
-  const int last = static_cast<int>(log_gain_table_.size()) - 1;
-  const int i = std::min(static_cast<int>(x), last);
-  const double t = x - i;
-  const CubicSegment& s = log_gain_table_[static_cast<std::size_t>(i)];
-  return s.c0 + t * (s.c1 + t * (s.c2 + t * s.c3));
-}
-
 double InverseDepthLikelihood::pixel_log_likelihood(double z, double z_hat) const {
   // SPEC §2: log(β c_r N + (1 − β) U) as a log-sum-exp of the two terms' logs.
   const double d = z - z_hat;
@@ -171,8 +165,88 @@ struct CompensatedSum {
 
 /// Pixels per partial product in the fast path: each factor is ≤ 2, so 2⁵¹² stays finite.
 constexpr int kProductBlock = 512;
+/// Pixels scored per pass of score_block (stack buffers).
+constexpr int kBlock = 256;
+/// Beyond |δ| = 37, e^{−|δ|} < 2⁻⁵³ and 1 + e^{−|δ|} rounds to exactly 1: the exp is skipped
+/// without changing a bit of the product.
+constexpr double kNegligibleDelta = 37.0;
+/// A near hit whose bound on δ is below this is certainly negligible (δ < −37 with room for the
+/// rounding of the bound itself): its exact log c_r (two erfc, several logs) is not needed.
+constexpr double kNegligibleBound = -45.0;
 
 }  // namespace
+
+struct InverseDepthLikelihood::Accumulator {
+  CompensatedSum total, positive_parts;
+  double product = 1.0;
+  int scored = 0, in_block = 0;
+};
+
+void InverseDepthLikelihood::score_block(const double* z, const float* s, int m,
+                                         Accumulator& acc) const {
+  // log p_i = log_uniform_term_ + softplus(δ_i), δ_i = g(ẑ_i) − (z_i − ẑ_i)²/(2σ²), and
+  // softplus(δ) = max(δ, 0) + log(1 + e^{−|δ|}). The logs of the factors (1 + e^{−|δ|}) ∈ (1, 2]
+  // are taken once per block of their product: one exp per pixel and one log per block,
+  // with the product's rounding (~n ulp relative) far below the 1e-9 budget.
+  // Three passes: δ per pixel (independent), the exps (independent), then the order-dependent
+  // sums in pixel order, so the result does not depend on how the passes are scheduled.
+  const double d_max = params_.d_max;
+  const CubicSegment* table = log_gain_table_.data();
+  const int last = static_cast<int>(log_gain_table_.size()) - 1;
+  double delta[kBlock], factor[kBlock];
+  for (int j = 0; j < m; ++j) {
+    const double simulated = s[j];
+    const double z_hat = (simulated > 0.0 && simulated <= d_max) ? 1.0 / simulated : z_hat_miss_;
+    const double d = z[j] - z_hat;
+    const double misfit = d * d * inv_two_sigma2_;
+    if (z_hat >= table_lo_ && z_hat <= table_hi_) {
+      // g(ẑ) from the cubic table (written out here: this loop is the hot path).
+      const double x = (z_hat - table_lo_) * table_inv_step_;
+      const int i = std::min(static_cast<int>(x), last);
+      const double t = x - i;
+      const CubicSegment& c = table[i];
+      delta[j] = c.c0 + t * (c.c1 + t * (c.c2 + t * c.c3)) - misfit;
+    } else {
+      // A hit nearer than d_min (ẑ > z_max; ẑ ≥ 1/d_max always). With a = (ẑ − z_max)/σ,
+      // b = ẑ/σ and w = min(b − a, 1): Φ((z_max−ẑ)/σ) − Φ(−ẑ/σ) = Q(a) − Q(b) ≥ w·φ(a + w), so
+      // log c_r ≤ (a + w)²/2 + log √(2π) − log w, which bounds δ. Far from the measurement the
+      // bound is hugely negative and the pixel contributes exactly log_uniform_term_.
+      const double a = (z_hat - z_max_) * inv_sigma_ + near_bound_w_;
+      const double bound = near_bound_const_ + 0.5 * a * a - misfit;
+      delta[j] = bound < kNegligibleBound ? -std::numeric_limits<double>::infinity()
+                                          : log_gain_exact(z_hat) - misfit;
+    }
+  }
+  for (int j = 0; j < m; ++j) {
+    const double magnitude = std::abs(delta[j]);
+    factor[j] = magnitude < kNegligibleDelta ? std::exp(-magnitude) : 0.0;
+  }
+  // Locals, not acc's members: the compiler cannot keep those in registers across the stores.
+  CompensatedSum positive_parts = acc.positive_parts;
+  double product = acc.product;
+  int in_block = acc.in_block;
+  for (int j = 0; j < m; ++j) {
+    positive_parts.add(std::max(delta[j], 0.0));
+    product *= 1.0 + factor[j];
+    if (++in_block == kProductBlock) {
+      acc.total.add(std::log(product));
+      product = 1.0;
+      in_block = 0;
+    }
+  }
+  acc.positive_parts = positive_parts;
+  acc.product = product;
+  acc.in_block = in_block;
+  acc.scored += m;
+}
+
+double InverseDepthLikelihood::finish(Accumulator& acc) const {
+  acc.total.add(std::log(acc.product));
+  acc.total.add(acc.positive_parts.value());
+  acc.total.add(log_uniform_term_ * acc.scored);
+  const double sum = acc.total.value();
+  return params_.tempering == 1.0 ? sum : params_.tempering * sum;
+}
 
 double InverseDepthLikelihood::log_likelihood(const float* measured_depth_m,
                                               const float* simulated_depth_m, int n) const {
@@ -181,47 +255,72 @@ double InverseDepthLikelihood::log_likelihood(const float* measured_depth_m,
     throw std::invalid_argument("log_likelihood: null image");
   }
   const double d_min = params_.d_min, d_max = params_.d_max;
-  CompensatedSum total;
 
   if (!uses_lookup_table()) {
     // β ∈ {0, 1} (one term absent) or a σ too small for the table: the exact reference.
+    CompensatedSum total;
     for (int i = 0; i < n; ++i) {
       const double measured = measured_depth_m[i];
       if (!(measured >= d_min && measured <= d_max)) continue;  // SPEC §2: no return
       total.add(pixel_log_likelihood(1.0 / measured, simulated_inverse_depth(simulated_depth_m[i])));
     }
-  } else {
-    // log p_i = log_uniform_term_ + softplus(δ_i), δ_i = g(ẑ_i) − (z_i − ẑ_i)²/(2σ²), and
-    // softplus(δ) = max(δ, 0) + log(1 + e^{−|δ|}). The logs of the factors (1 + e^{−|δ|}) ∈ (1, 2]
-    // are taken once per block of their product: one exp per pixel and one log per block,
-    // with the product's rounding (~n ulp relative) far below the 1e-9 budget.
-    CompensatedSum positive_parts;
-    double product = 1.0;
-    int scored = 0, in_block = 0;
-    for (int i = 0; i < n; ++i) {
-      const double measured = measured_depth_m[i];
-      // SPEC §2: no return (0, NaN, outside [d_min, d_max]) contributes nothing.
-      if (!(measured >= d_min && measured <= d_max)) continue;
-      const double z = 1.0 / measured;
-      const double simulated = simulated_depth_m[i];
-      const double z_hat = (simulated > 0.0 && simulated <= d_max) ? 1.0 / simulated : z_hat_miss_;
-      const double d = z - z_hat;
-      const double delta = log_gain(z_hat) - d * d * inv_two_sigma2_;
-      positive_parts.add(std::max(delta, 0.0));
-      product *= 1.0 + std::exp(-std::abs(delta));
-      ++scored;
-      if (++in_block == kProductBlock) {
-        total.add(std::log(product));
-        product = 1.0;
-        in_block = 0;
-      }
-    }
-    total.add(std::log(product));
-    total.add(positive_parts.value());
-    total.add(log_uniform_term_ * scored);
+    const double sum = total.value();
+    return params_.tempering == 1.0 ? sum : params_.tempering * sum;
   }
-  const double sum = total.value();
-  return params_.tempering == 1.0 ? sum : params_.tempering * sum;
+  // Gathers the scored pixels into blocks: the same kernel, so the same bits, as the prepared path.
+  Accumulator acc;
+  double z[kBlock];
+  float s[kBlock];
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const double measured = measured_depth_m[i];
+    // SPEC §2: no return (0, NaN, outside [d_min, d_max]) contributes nothing.
+    if (!(measured >= d_min && measured <= d_max)) continue;
+    z[m] = 1.0 / measured;
+    s[m] = simulated_depth_m[i];
+    if (++m == kBlock) {
+      score_block(z, s, m, acc);
+      m = 0;
+    }
+  }
+  score_block(z, s, m, acc);
+  return finish(acc);
+}
+
+void InverseDepthLikelihood::prepare(const float* measured_depth_m, int n, Prepared& out) const {
+  if (n < 0) throw std::invalid_argument("prepare: n must be >= 0");
+  if (n > 0 && measured_depth_m == nullptr) throw std::invalid_argument("prepare: null image");
+  out.pixels.clear();
+  out.z.clear();
+  out.image_pixels = n;
+  for (int i = 0; i < n; ++i) {
+    const double measured = measured_depth_m[i];
+    if (!(measured >= params_.d_min && measured <= params_.d_max)) continue;
+    out.pixels.push_back(i);
+    out.z.push_back(1.0 / measured);
+  }
+}
+
+double InverseDepthLikelihood::log_likelihood(const Prepared& measured,
+                                              const float* simulated_depth_m) const {
+  const int m = static_cast<int>(measured.size());
+  if (m > 0 && simulated_depth_m == nullptr) throw std::invalid_argument("log_likelihood: null image");
+  const int* pixels = measured.pixels.data();
+  if (!uses_lookup_table()) {
+    CompensatedSum total;
+    for (int j = 0; j < m; ++j)
+      total.add(pixel_log_likelihood(measured.z[j], simulated_inverse_depth(simulated_depth_m[pixels[j]])));
+    const double sum = total.value();
+    return params_.tempering == 1.0 ? sum : params_.tempering * sum;
+  }
+  Accumulator acc;
+  float s[kBlock];
+  for (int j = 0; j < m; j += kBlock) {
+    const int count = std::min(kBlock, m - j);
+    for (int k = 0; k < count; ++k) s[k] = simulated_depth_m[pixels[j + k]];
+    score_block(measured.z.data() + j, s, count, acc);
+  }
+  return finish(acc);
 }
 
 double normalize_log_weights(const std::vector<double>& log_weights, std::vector<double>& weights) {

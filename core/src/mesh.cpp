@@ -75,6 +75,23 @@ std::size_t TriangleMesh::drop_degenerate(float min_area) {
 
 namespace {
 
+/// True when some line of `head` is "end_header" (leading blanks and trailing blanks or CR
+/// allowed), as assimp's PLY reader needs to stop reading the header.
+bool has_ply_end_header(const std::string& head) {
+  std::size_t start = 0;
+  while (start < head.size()) {
+    std::size_t end = head.find('\n', start);
+    if (end == std::string::npos) end = head.size();
+    std::size_t a = start;
+    while (a < end && (head[a] == ' ' || head[a] == '\t')) ++a;
+    std::size_t b = end;
+    while (b > a && (head[b - 1] == ' ' || head[b - 1] == '\t' || head[b - 1] == '\r')) --b;
+    if (head.compare(a, b - a, "end_header") == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 /// Rotation taking the file's up axis onto map +Z; always proper (det +1) so handedness and
 /// winding survive. Y-up: +90° about X, (x, y, z) → (x, −z, y). X-up: −90° about Y, → (−z, y, x).
 Eigen::Matrix3f up_axis_rotation(UpAxis up) {
@@ -173,6 +190,14 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
     if (probe.peek() == std::ifstream::traits_type::eof()) throw std::runtime_error(path + ": empty file");
+    // assimp 5.2's PLY reader never returns on a header without "end_header" (found by
+    // tests/fuzz/fuzz_mesh): refuse such a file here. Headers are a few hundred bytes.
+    std::string head(1 << 16, '\0');
+    probe.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(probe.gcount()));
+    if (head.compare(0, 3, "ply") == 0 && !has_ply_end_header(head))
+      throw std::runtime_error(path + ": PLY header has no end_header line in its first " +
+                               std::to_string(head.size()) + " bytes (truncated or corrupt file)");
   }
 
   Assimp::Importer importer;
@@ -187,9 +212,26 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // No aiProcess_JoinIdenticalVertices: it merges vertices that differ only in colour (the
   // extruded maps give each surface kind its own colour), and Embree needs no shared vertices.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_RemoveComponent |
-                         aiProcess_SortByPType;
-  const aiScene* scene = importer.ReadFile(path, flags);
+  // Import raw, check the faces, then post-process: Debian's assimp is built with ai_assert
+  // on, and post-processing a malformed file (e.g. a PLY face with no indices) abort()s in
+  // Triangulate (found by tests/fuzz/fuzz_mesh). ValidateDataStructure and the face check turn
+  // such files into an import error.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (scene == nullptr) throw std::runtime_error(path + ": " + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      bool ok = face.mNumIndices > 0 && face.mIndices != nullptr;
+      for (unsigned k = 0; ok && k < face.mNumIndices; ++k) ok = face.mIndices[k] < mesh.mNumVertices;
+      if (!ok)
+        throw std::runtime_error(path + ": malformed face " + std::to_string(f) + " in mesh " +
+                                 std::to_string(m) + " (no indices, or an index beyond its " +
+                                 std::to_string(mesh.mNumVertices) + " vertices)");
+    }
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_RemoveComponent |
+                                       aiProcess_SortByPType);
   if (scene == nullptr) throw std::runtime_error(path + ": " + importer.GetErrorString());
   if (scene->mRootNode == nullptr || scene->mNumMeshes == 0)
     throw std::runtime_error(path + ": no triangle meshes in file");

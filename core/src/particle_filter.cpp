@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "raymcl/parallel.hpp"
@@ -75,6 +77,8 @@ void ParticleFilter::init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigm
   weights_.assign(n, 1.0 / n);
   log_likelihood_.assign(n, 0.0);
   w_slow_ = w_fast_ = 0.0;
+  recovering_ = false;
+  recovered_streak_ = 0;
   estimate_ = FilterEstimate{};
   estimate_.pose = weighted_mean({T_map_cam}, {1.0});
   estimate_.particle_count = n;
@@ -112,6 +116,8 @@ void ParticleFilter::init_global(double height_min, double height_max, int parti
   weights_.assign(n, 1.0 / n);
   log_likelihood_.assign(n, 0.0);
   w_slow_ = w_fast_ = 0.0;
+  recovering_ = false;
+  recovered_streak_ = 0;
   estimate_ = FilterEstimate{};
   estimate_.particle_count = n;
 }
@@ -159,33 +165,109 @@ void ParticleFilter::predict(const std::optional<Odometry>& odometry, double dt)
   timings_.predict_ms = ms_since(start);
 }
 
+namespace {
+
+/// Per-thread buffer for one particle's simulated depths: no allocation per task or step.
+float* simulated_buffer(std::size_t size) {
+  thread_local std::vector<float> buffer;
+  if (buffer.size() < size) buffer.resize(size);
+  return buffer.data();
+}
+
+/// Interleaves the low 14 bits of v with zeros (one axis of a 2D Morton code).
+std::uint32_t spread_bits(std::uint32_t v) {
+  v &= 0x3fff;
+  v = (v | (v << 8)) & 0x00ff00ff;
+  v = (v | (v << 4)) & 0x0f0f0f0f;
+  v = (v | (v << 2)) & 0x33333333;
+  v = (v | (v << 1)) & 0x55555555;
+  return v;
+}
+
+/// Side (m) of the cells particles are grouped by for tracing.
+constexpr double kTraceCell = 2.0;
+/// A cloud spanning at most this (m) in x and y is traced in index order: its particles look at
+/// the same part of the map anyway (a tracking cloud).
+constexpr double kCompactCloud = 4.0 * kTraceCell;
+
+/// Particle indices in a spatially coherent trace order (low 32 bits of each entry; the high
+/// bits hold the sort key): a Z-order curve over kTraceCell cells, then heading octant.
+/// Particles traced one after another then see the same walls, so the BVH nodes and triangles
+/// they touch are still in cache (−5 % ray-casting time for a global cloud on Willow Garage).
+/// Only the order of the work changes: each particle's weight is its own.
+void coherent_particle_order(const std::vector<Particle>& particles, std::vector<std::uint64_t>& order,
+                             std::vector<std::uint64_t>& scratch) {
+  const std::size_t n = particles.size();
+  order.resize(n);
+  double lo_x = std::numeric_limits<double>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
+  for (const Particle& p : particles) {
+    const Eigen::Vector3d t = p.T_map_cam.translation();
+    lo_x = std::min(lo_x, t.x()), hi_x = std::max(hi_x, t.x());
+    lo_y = std::min(lo_y, t.y()), hi_y = std::max(hi_y, t.y());
+  }
+  const bool compact = !(hi_x - lo_x > kCompactCloud || hi_y - lo_y > kCompactCloud);  // NaN: compact
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t key = 0;
+    if (!compact) {
+      const Eigen::Vector3d t = particles[i].T_map_cam.translation();
+      const Eigen::Vector3d f = particles[i].T_map_cam.linear().col(2);  // optical axis
+      const auto cell = [](double v, double lo) {
+        return static_cast<std::uint32_t>(std::clamp((v - lo) / kTraceCell, 0.0, 16383.0));
+      };
+      const std::uint32_t octant = (f.x() < 0.0) << 2 | (f.y() < 0.0) << 1 | (std::abs(f.x()) < std::abs(f.y()));
+      key = (spread_bits(cell(t.x(), lo_x)) | spread_bits(cell(t.y(), lo_y)) << 1) << 3 | octant;
+    }
+    order[i] = key << 32 | i;
+  }
+  if (compact) return;
+  // Stable LSD radix sort on the 31 key bits, 8 at a time: O(n), ties stay in index order.
+  scratch.resize(n);
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::size_t start[257] = {};
+    for (const std::uint64_t e : order) ++start[((e >> shift) & 0xff) + 1];
+    for (int b = 0; b < 256; ++b) start[b + 1] += start[b];
+    for (const std::uint64_t e : order) scratch[start[(e >> shift) & 0xff]++] = e;
+    order.swap(scratch);
+  }
+}
+
+}  // namespace
+
 void ParticleFilter::score_poses(const std::vector<Pose3d>& poses,
                                  const std::vector<float>& measured_depth_m,
                                  std::vector<double>& log_likelihood) const {
   const int pixels = camera_.pixel_count();
   if (static_cast<int>(measured_depth_m.size()) != pixels)
     throw std::invalid_argument("filter: measured image has the wrong number of pixels");
+  InverseDepthLikelihood::Prepared measured;
+  likelihood_.prepare(measured_depth_m.data(), pixels, measured);
   log_likelihood.resize(poses.size());
   parallel_for(poses.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
-    std::vector<float> simulated_depth_m(pixels);  // One buffer per task: scoring is fused.
+    float* simulated = simulated_buffer(static_cast<std::size_t>(pixels));
     for (std::size_t i = begin; i < end; ++i) {
-      ray_caster_.render(poses[i], simulated_depth_m.data());
-      log_likelihood[i] =
-          likelihood_.log_likelihood(measured_depth_m.data(), simulated_depth_m.data(), pixels);
+      ray_caster_.render(poses[i], simulated);
+      log_likelihood[i] = likelihood_.log_likelihood(measured, simulated);
     }
   });
 }
 
 void ParticleFilter::weigh(const std::vector<float>& measured_depth_m) {
+  // Once per frame: the scored pixels (SPEC §2 skips those without a return), so particles
+  // repeat neither the validity tests nor the divisions of the measured side. The rays of
+  // unscored pixels are still cast: Embree's packet tracer can return a slightly different depth
+  // for a ray (~1e-5 m, rarely) when the other lanes of its packet change, so dropping them from
+  // the packets would change results.
   const int pixels = camera_.pixel_count();
+  likelihood_.prepare(measured_depth_m.data(), pixels, prepared_);
   const std::size_t n = particles_.size();
   log_likelihood_.resize(n);
+  coherent_particle_order(particles_, trace_order_, trace_scratch_);
   parallel_for(n, kParticleGrain, [&](std::size_t begin, std::size_t end) {
-    std::vector<float> simulated_depth_m(pixels);
-    for (std::size_t i = begin; i < end; ++i) {
-      ray_caster_.render(particles_[i].T_map_cam, simulated_depth_m.data());
-      log_likelihood_[i] =
-          likelihood_.log_likelihood(measured_depth_m.data(), simulated_depth_m.data(), pixels);
+    float* simulated = simulated_buffer(static_cast<std::size_t>(pixels));
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t i = trace_order_[k] & 0xffffffffu;
+      ray_caster_.render(particles_[i].T_map_cam, simulated);
+      log_likelihood_[i] = likelihood_.log_likelihood(prepared_, simulated);
     }
   });
 }
@@ -245,12 +327,30 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   est.odometry_used = last_odometry_used_;
   est.odometry_rejected = last_odometry_rejected_;
   const double sigma_xy = std::sqrt(std::max(est.pose.covariance(0, 0), est.pose.covariance(1, 1)));
+  // The recovery's own evidence: the short-term likelihood average fell below the long-term
+  // one (a kidnapping, or a map that no longer fits), however compact the cloud is. A
+  // recovery, once started, goes on until the fit is back where it was (hysteresis): a camera
+  // that was carried away must not settle on the first place that fits almost as well.
+  const double likelihood_ratio = w_slow_ > 0.0 ? w_fast_ / w_slow_ : 1.0;
+  if (valid_pixels > 0) {
+    // A sudden drop of this frame's fit alone (w_avg/w_slow, e.g. the frame right after a
+    // kidnapping) starts it too, before w_fast has had time to follow.
+    const double frame_ratio = w_slow_ > 0.0 ? std::exp(mean_pixel_ll) / w_slow_ : 1.0;
+    if (likelihood_ratio < config_.uncertain_likelihood_ratio ||
+        frame_ratio < config_.uncertain_likelihood_ratio) {
+      recovering_ = true;
+      recovered_streak_ = 0;
+    } else if (recovering_) {
+      recovered_streak_ = likelihood_ratio >= config_.recovered_likelihood_ratio ? recovered_streak_ + 1 : 0;
+      if (recovered_streak_ >= config_.recovered_updates) recovering_ = false;
+    }
+  }
   if (valid_pixels > 0 && mean_pixel_ll < config_.lost_pixel_log_likelihood) {
     est.status = FilterStatus::kLost;
-  } else if (sigma_xy > config_.lost_sigma_xy) {
+  } else if (sigma_xy > config_.lost_sigma_xy || likelihood_ratio < config_.lost_likelihood_ratio) {
     est.status = FilterStatus::kLost;
   } else if (est.cluster_mass >= config_.tracking_cluster_mass &&
-             sigma_xy <= config_.tracking_sigma_xy) {
+             sigma_xy <= config_.tracking_sigma_xy && !recovering_) {
     est.status = FilterStatus::kTracking;
   } else {
     est.status = FilterStatus::kUncertain;
@@ -272,10 +372,10 @@ void ParticleFilter::resample_and_recover() {
   // KLD (Fox 2003): the number of bins a resampled cloud occupies sets the next count. The bins
   // are those of the particles a systematic comb of n_max teeth would pick.
   std::size_t n_next = n;
+  KldHistogram histogram(config_.kld);
   if (config_.adaptive) {
     const std::size_t teeth = static_cast<std::size_t>(std::max(config_.kld.n_max, 1));
     const auto picked = low_variance_resample(weights_, teeth, rng.uniform());
-    KldHistogram histogram(config_.kld);
     std::size_t last = static_cast<std::size_t>(-1);
     for (std::size_t idx : picked) {
       if (idx == last) continue;  // The comb is sorted: each distinct particle once.
@@ -285,36 +385,60 @@ void ParticleFilter::resample_and_recover() {
     n_next = static_cast<std::size_t>(kld_sample_size(histogram.occupied(), config_.kld));
   }
 
+  // Augmented MCL (Probabilistic Robotics Table 8.3): a share max(0, 1 − w_fast/w_slow) of the
+  // new set comes from the global prior. As in KLD-sampling proper, those draws occupy bins
+  // too, so a filter that is losing its fit grows towards n_max instead of searching the map
+  // with its tracking-size cloud (SPEC §3: few particles when confident, many when lost).
+  double inject_probability = 0.0;
+  if (config_.recovery && free_space_ != nullptr && !free_space_->empty() && w_slow_ > 0.0) {
+    const double floor = recovering_ ? config_.recovery_min_injection : 0.0;
+    inject_probability = std::min(std::max(1.0 - w_fast_ / w_slow_, floor),
+                                  config_.max_injection_fraction);
+  }
+  const double inject_offset = rng.uniform();
+  const auto injected_count = [&](std::size_t size) {
+    return std::min(size, static_cast<std::size_t>(std::floor(
+                              inject_probability * static_cast<double>(size) + inject_offset)));
+  };
+  std::vector<Particle> pool;  // Global draws, keyed by their index: deterministic.
+  const auto draw_pool = [&](std::size_t count, bool into_histogram) {
+    while (pool.size() < count) {
+      RandomStream inject_rng(config_.seed, frame_, pool.size(), StreamPurpose::kRecovery);
+      pool.push_back(sample_global(inject_rng));
+      if (into_histogram) histogram.add(pool.back().T_map_cam);
+    }
+  };
+  if (inject_probability > 0.0) {
+    // Fixed point of n = KLD(bins of the resampled set + bins of p·n global draws); n only
+    // grows and is capped by n_max, so a few rounds settle it.
+    for (int round = 0; round < 16; ++round) {
+      draw_pool(injected_count(n_next), config_.adaptive);
+      if (!config_.adaptive) break;
+      const auto grown = static_cast<std::size_t>(kld_sample_size(histogram.occupied(), config_.kld));
+      if (grown <= n_next) break;
+      n_next = grown;
+    }
+    draw_pool(injected_count(n_next), false);
+  }
+  const std::size_t count = inject_probability > 0.0 ? injected_count(n_next) : 0;
+
   const bool ess_low = ess < config_.resample_ess_ratio * static_cast<double>(n);
   // Adapting the count needs a resampling; do it when the target differs by more than 2×.
   const bool count_off = config_.adaptive && (n_next * 2 < n || n_next > 2 * n);
-  double inject_probability = 0.0;
-  if (config_.recovery && free_space_ != nullptr && !free_space_->empty() && w_slow_ > 0.0)
-    inject_probability =
-        std::clamp(1.0 - w_fast_ / w_slow_, 0.0, config_.max_injection_fraction);
-  if (!ess_low && !count_off && inject_probability <= 0.0) return;
+  if (!ess_low && !count_off && count == 0) return;
 
   const auto indices = low_variance_resample(weights_, n_next, rng.uniform());
   std::vector<Particle> next(n_next);
   for (std::size_t i = 0; i < n_next; ++i) next[i] = particles_[indices[i]];
 
-  // Augmented MCL (Probabilistic Robotics Table 8.3): replace a share of the particles,
-  // spread evenly over the (index-sorted) resampled set, with draws from the global prior.
-  int injected = 0;
-  if (inject_probability > 0.0) {
-    const double expected = inject_probability * static_cast<double>(n_next);
-    const std::size_t count = static_cast<std::size_t>(std::floor(expected + rng.uniform()));
-    if (count > 0) {
-      const double stride = static_cast<double>(n_next) / static_cast<double>(count);
-      for (std::size_t j = 0; j < count; ++j) {
-        const std::size_t slot = std::min(n_next - 1, static_cast<std::size_t>(j * stride));
-        RandomStream inject_rng(config_.seed, frame_, slot, StreamPurpose::kRecovery);
-        next[slot] = sample_global(inject_rng);
-      }
-      injected = static_cast<int>(count);
-      // As ROS AMCL: restart the averages after an injection, so that one bad spell does not
-      // keep injecting for ~1/alpha_slow frames.
-      w_slow_ = w_fast_ = 0.0;
+  // The global draws replace particles spread evenly over the (index-sorted) resampled set.
+  // The likelihood averages are not restarted (unlike ROS AMCL): injection goes on, and the
+  // status stays UNCERTAIN/LOST, until the short-term fit is back to the long-term one.
+  if (count > 0) {
+    const double stride = static_cast<double>(n_next) / static_cast<double>(count);
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t slot = std::min(n_next - 1, static_cast<std::size_t>(j * stride));
+      next[slot] = pool[j];
     }
   }
   particles_ = std::move(next);
@@ -322,7 +446,7 @@ void ParticleFilter::resample_and_recover() {
   weights_.assign(n_next, 1.0 / static_cast<double>(n_next));
   log_likelihood_.assign(n_next, 0.0);
   estimate_.resampled = true;
-  estimate_.injected = injected;
+  estimate_.injected = static_cast<int>(count);
 }
 
 }  // namespace raymcl

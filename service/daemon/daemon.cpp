@@ -2,7 +2,9 @@
 
 #include <sys/time.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 namespace raymcl::service {
 
@@ -15,6 +17,21 @@ std::int64_t now_utime() {
   return static_cast<std::int64_t>(tv.tv_sec) * 1000000 + tv.tv_usec;
 }
 }  // namespace
+
+void check_file_input(const std::string& lcm_url) {
+  if (lcm_url.rfind("file://", 0) != 0) return;
+  std::string path = lcm_url.substr(7);
+  path = path.substr(0, path.find('?'));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw std::runtime_error(path + ": cannot open LCM log: " + std::strerror(errno));
+  unsigned char sync[4] = {0, 0, 0, 0};
+  const std::size_t n = std::fread(sync, 1, sizeof sync, f);
+  std::fclose(f);
+  if (n == 0) throw std::runtime_error(path + ": empty LCM log");
+  // Every LCM log event starts with the sync word 0xEDA1DA01 (big-endian).
+  if (n < 4 || sync[0] != 0xED || sync[1] != 0xA1 || sync[2] != 0xDA || sync[3] != 0x01)
+    throw std::runtime_error(path + ": not an LCM log (no event sync word at the start)");
+}
 
 Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
     : config_(config),
@@ -50,6 +67,7 @@ Daemon::~Daemon() = default;
 
 void Daemon::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   // LCM thread: decode, post, never block on the filter.
+  messages_in_.fetch_add(1, std::memory_order_relaxed);
   BusInput input = decoder_.decode(channel, rbuf->data, rbuf->data_size);
   if (auto* image = std::get_if<DepthImage>(&input)) {
     // A frame that cannot be processed must not displace the newest good one.
@@ -172,6 +190,12 @@ int Daemon::run() {
   wake_.notify_all();
   filter_thread.join();
   publish_status_if_due(true);
+  if (file_input && messages_in_.load() == 0) {
+    std::string path = config_.lcm_url.substr(7);
+    path = path.substr(0, path.find('?'));
+    std::fprintf(stderr, "raymcl-daemon: %s: no messages on the subscribed channels (empty or corrupt log)\n", path.c_str());
+    return 1;
+  }
   return 0;
 }
 

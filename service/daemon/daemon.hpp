@@ -26,11 +26,17 @@ struct DaemonOptions {
   double max_runtime_s = 0.0;     ///< Stop after this long (0 = run until a signal).
 };
 
+/// For a file:// input URL, checks that the log exists, is not empty and starts with an LCM
+/// event; throws std::runtime_error("<file>: <what>") otherwise (liblcm would print its own
+/// line and fail without naming the file). Other URLs: nothing.
+void check_file_input(const std::string& lcm_url);
+
 class Daemon {
  public:
   Daemon(const LocalizerConfig& config, const DaemonOptions& options);
   ~Daemon();
-  /// Runs until stop() (or the end of a file:// input); returns the exit code.
+  /// Runs until stop() (or the end of a file:// input); returns the exit code (1 when a
+  /// file:// input held no LCM event: a missing, empty or corrupt log).
   int run();
   /// Async-signal-safe request to stop.
   static void request_stop() { stop_requested_.store(true); }
@@ -63,6 +69,7 @@ class Daemon {
   std::int64_t frames_superseded_ = 0;  ///< Frames replaced in the slot before processing.
   std::int64_t inbox_overflow_ = 0;
   bool input_finished_ = false;
+  std::atomic<std::int64_t> messages_in_{0};  ///< Every message the LCM thread handled.
 
   std::int64_t start_utime_ = 0;
   std::int64_t last_line_utime_ = 0;

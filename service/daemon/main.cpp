@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    check_file_input(config.lcm_url);
     ThreadLimit threads(vm["threads"].as<int>());
     Daemon daemon(config, daemon_options);
     if (!daemon_options.quiet) std::cerr << "raymcl-daemon: running on map " << config.map_file << "\n";

@@ -1,5 +1,6 @@
 #include "raymcl/service/localizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fovis/update_t.hpp"
@@ -108,12 +109,17 @@ bool Localizer::handle_init(const raymcl::init_t& msg) {
 
 std::optional<Rejection> Localizer::frame_problem(const DepthImage& image) const {
   const Intrinsics& k = config_.intrinsics;
-  if (image.width == k.width && image.height == k.height &&
-      image.depth_mm.size() == static_cast<std::size_t>(k.width) * k.height)
-    return std::nullopt;
-  return Rejection{"wrong_size", "depth frame is " + std::to_string(image.width) + "x" +
-                                     std::to_string(image.height) + ", intrinsics say " +
-                                     std::to_string(k.width) + "x" + std::to_string(k.height)};
+  if (image.width != k.width || image.height != k.height ||
+      image.depth_mm.size() != static_cast<std::size_t>(k.width) * k.height)
+    return Rejection{"wrong_size", "depth frame is " + std::to_string(image.width) + "x" +
+                                       std::to_string(image.height) + ", intrinsics say " +
+                                       std::to_string(k.width) + "x" + std::to_string(k.height)};
+  // A frame without a single return (a sensor glitch, a covered lens) carries no information;
+  // skipped, so that it cannot displace a good frame or stand in for one.
+  if (std::none_of(image.depth_mm.begin(), image.depth_mm.end(), [](std::uint16_t d) { return d != 0; }))
+    return Rejection{"no_valid_depth",
+                     "depth frame at " + std::to_string(image.utime) + " us has no valid pixel"};
+  return std::nullopt;
 }
 
 std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {

@@ -183,8 +183,12 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     Section s = top.child("camera");
     const auto k = s.get_list("intrinsics", 6, 6);
     if (!k.empty()) {
-      if (k[0] < 1 || k[1] < 1 || k[2] <= 0 || k[3] <= 0)
-        s.fail("camera.intrinsics", "width, height, fx, fy must be positive");
+      // Sizes as Intrinsics::parse takes them: whole numbers in [1, 10^6] (an int cast of a
+      // larger value is undefined; found by tests/fuzz/fuzz_config).
+      if (!(k[0] >= 1 && k[0] <= 1e6 && k[1] >= 1 && k[1] <= 1e6) || k[0] != std::floor(k[0]) ||
+          k[1] != std::floor(k[1]))
+        s.fail("camera.intrinsics", "width and height must be whole numbers in [1, 1000000]");
+      if (k[2] <= 0 || k[3] <= 0) s.fail("camera.intrinsics", "fx, fy must be positive");
       c.intrinsics = Intrinsics{static_cast<int>(k[0]), static_cast<int>(k[1]), k[2], k[3], k[4], k[5]};
     }
     Section t = s.child("T_body_cam");
@@ -217,6 +221,11 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get_fraction("alpha_slow", f.alpha_slow);
     s.get_fraction("alpha_fast", f.alpha_fast);
     s.get_fraction("max_injection_fraction", f.max_injection_fraction);
+    s.get_fraction("uncertain_likelihood_ratio", f.uncertain_likelihood_ratio);
+    s.get_fraction("recovered_likelihood_ratio", f.recovered_likelihood_ratio);
+    s.get_positive("recovered_updates", f.recovered_updates);
+    s.get_fraction("lost_likelihood_ratio", f.lost_likelihood_ratio);
+    s.get_fraction("recovery_min_injection", f.recovery_min_injection);
     s.get_positive("tracking_sigma_xy", f.tracking_sigma_xy);
     s.get_fraction("tracking_cluster_mass", f.tracking_cluster_mass);
     s.get("lost_pixel_log_likelihood", f.lost_pixel_log_likelihood);
@@ -319,6 +328,14 @@ LocalizerConfig load_localizer_config(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open config file");
   std::stringstream text;
   text << in.rdbuf();
+  // A file that sets nothing is most likely the wrong file (or a truncated one).
+  bool empty = true;
+  try {
+    empty = YAML::Load(text.str()).IsNull();
+  } catch (const YAML::Exception&) {
+    empty = false;  // apply_localizer_yaml reports the syntax error with its line.
+  }
+  if (empty) throw std::runtime_error(path + ": empty config file (no settings)");
   LocalizerConfig config;
   const std::string base = std::filesystem::path(path).parent_path().string();
   apply_localizer_yaml(text.str(), path, base.empty() ? "." : base, config);

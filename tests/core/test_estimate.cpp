@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -196,4 +197,57 @@ TEST(Clustering, SingleClusterEqualsWeightedMean) {
   EXPECT_NEAR(mass, 1.0, 1e-15);
   EXPECT_NEAR((a.T_map_cam.matrix() - b.T_map_cam.matrix()).norm(), 0.0, 1e-15);
   EXPECT_NEAR((a.covariance - b.covariance).norm(), 0.0, 1e-15);
+}
+
+TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
+  // The hash-grid union-find against the definition: cells touch when every index differs by at
+  // most 1 (yaw modulo its cell count); clusters are numbered by their first particle.
+  for (const double cell_yaw : {30.0, 120.0, 180.0, 360.0}) {
+    ClusterParams params;
+    params.cell_yaw_deg = cell_yaw;
+    const int yaw_cells = static_cast<int>(std::ceil(360.0 / cell_yaw));
+    RandomStream rng(static_cast<std::uint64_t>(cell_yaw));
+    std::vector<Pose3d> poses;
+    for (int i = 0; i < 400; ++i)
+      poses.push_back(camera_at(rng.uniform(-8.0, 8.0), rng.uniform(-6.0, 6.0), 1.0, rng.uniform(0.0, 360.0)));
+    std::vector<int> got;
+    const int clusters = cluster_particles(poses, params, got);
+
+    struct Cell {
+      long x, y, yaw;
+    };
+    std::vector<Cell> cell(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      double yaw_deg = camera_yaw(poses[i]) * 180.0 / M_PI;
+      if (yaw_deg < 0.0) yaw_deg += 360.0;
+      if (yaw_deg >= 360.0) yaw_deg -= 360.0;
+      cell[i] = {static_cast<long>(std::floor(poses[i].translation().x() / params.cell_xy)),
+                 static_cast<long>(std::floor(poses[i].translation().y() / params.cell_xy)),
+                 std::min<long>(static_cast<long>(yaw_deg / cell_yaw), yaw_cells - 1)};
+    }
+    const auto touch = [&](const Cell& a, const Cell& b) {
+      const long dyaw = ((a.yaw - b.yaw) % yaw_cells + yaw_cells) % yaw_cells;
+      return std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1 && (dyaw <= 1 || dyaw == yaw_cells - 1);
+    };
+    std::vector<int> want(poses.size(), -1);
+    int labels = 0;
+    for (std::size_t seed = 0; seed < poses.size(); ++seed) {
+      if (want[seed] >= 0) continue;
+      want[seed] = labels;
+      std::vector<std::size_t> stack = {seed};
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        for (std::size_t j = 0; j < poses.size(); ++j)
+          if (want[j] < 0 && touch(cell[i], cell[j])) {
+            want[j] = labels;
+            stack.push_back(j);
+          }
+      }
+      ++labels;
+    }
+    EXPECT_EQ(clusters, labels) << cell_yaw;
+    EXPECT_EQ(got, want) << cell_yaw;
+    EXPECT_GT(labels, 1) << cell_yaw;  // the test means something
+  }
 }

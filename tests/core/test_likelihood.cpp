@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -182,6 +183,63 @@ TEST(Likelihood, FastPathEqualsExactReference) {
     }
     const double total = model.log_likelihood(measured.data(), simulated.data(), n);
     EXPECT_NEAR(total, static_cast<double>(reference), 1e-9 * std::abs(static_cast<double>(reference)));
+  }
+}
+
+// Hits nearer than d_min (ẑ > z_max) leave the table: the exact c_r, or nothing when a bound
+// shows the pixel is at the uniform floor. Either way the fast path must equal the reference.
+TEST(Likelihood, NearHitsEqualExactReference) {
+  for (const double sigma2 : {0.01, 0.1, 1.0}) {
+    LikelihoodParams p;
+    p.sigma2 = sigma2;
+    const InverseDepthLikelihood model(p);
+    RandomStream rng(3);
+    double worst_absolute = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+      // Measured near d_min too, where a near hit still matters.
+      const float measured = static_cast<float>(i % 2 ? rng.uniform(p.d_min, 0.8) : rng.uniform(p.d_min, p.d_max));
+      const float simulated = static_cast<float>(p.d_min * std::exp(rng.uniform(std::log(1e-3), 0.0)));
+      const double fast = model.log_likelihood(&measured, &simulated, 1);
+      const double exact = model.pixel_log_likelihood(1.0 / double(measured), 1.0 / double(simulated));
+      ASSERT_TRUE(std::isfinite(fast)) << measured << " " << simulated;
+      worst_absolute = std::max(worst_absolute, std::abs(fast - exact));
+      ASSERT_LE(std::abs(fast - exact), 1e-9 * std::max(std::abs(exact), 1e-3)) << measured << " " << simulated;
+    }
+    std::printf("sigma2 %g: near hits, worst absolute %.3g\n", sigma2, worst_absolute);
+  }
+}
+
+// A measured image prepared once scores simulated images bit for bit as the raw call.
+TEST(Likelihood, PreparedEqualsRawBitForBit) {
+  for (const double beta : {0.2, 0.0}) {  // table path and exact path
+    LikelihoodParams p;
+    p.beta = beta;
+    const InverseDepthLikelihood model(p);
+    RandomStream rng(8);
+    const int n = 1200;  // several blocks of the kernel and of the product
+    std::vector<float> measured(n), simulated(n);
+    for (int i = 0; i < n; ++i) {
+      const double u = rng.uniform();
+      measured[i] = u < 0.1 ? NAN : u < 0.15 ? 0.0f : static_cast<float>(rng.uniform(0.3, 9.0));
+    }
+    InverseDepthLikelihood::Prepared prepared;
+    model.prepare(measured.data(), n, prepared);
+    ASSERT_EQ(prepared.image_pixels, n);
+    for (std::size_t j = 0; j < prepared.size(); ++j) {
+      ASSERT_TRUE(model.valid_measured_depth(measured[prepared.pixels[j]]));
+      ASSERT_EQ(prepared.z[j], 1.0 / double(measured[prepared.pixels[j]]));
+      if (j > 0) {
+        ASSERT_LT(prepared.pixels[j - 1], prepared.pixels[j]);
+      }
+    }
+    for (int trial = 0; trial < 20; ++trial) {
+      for (int i = 0; i < n; ++i) {
+        const double u = rng.uniform();
+        simulated[i] = u < 0.05 ? INFINITY : static_cast<float>(rng.uniform(0.05, 9.0));
+      }
+      const double raw = model.log_likelihood(measured.data(), simulated.data(), n);
+      EXPECT_EQ(model.log_likelihood(prepared, simulated.data()), raw) << beta;
+    }
   }
 }
 

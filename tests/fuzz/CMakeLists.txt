@@ -3,6 +3,12 @@
 #  - always, with replay_main.cpp, as fuzz_replay_<name>: ctest test fuzz_corpus_<name> replays
 #    the committed seed corpus corpus/<name>/ and every crash input kept in regression/<name>/.
 # fuzz_make_corpus regenerates the seed corpora (valid encoded messages, meshes, configs).
+if(RAYMCL_FUZZ)
+  # The core's ray casting and scoring loops spend most of a bus_pipeline execution in
+  # comparison tracing, which only helps to fuzz parsers: edge coverage is kept there.
+  target_compile_options(raymcl_core PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
+
 set(RAYMCL_FUZZ_SERVICE_TARGETS kinect_frame openni_images fovis_update init bus_pipeline config)
 set(RAYMCL_FUZZ_CORE_TARGETS mesh)
 

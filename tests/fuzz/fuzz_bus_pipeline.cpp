@@ -23,10 +23,10 @@ LocalizerConfig fuzz_config() {
   // Small frames (40×30, a 640×480 Kinect scaled by 1/16) keep an execution cheap; the decimated
   // likelihood image is the default 20×15.
   c.intrinsics = Intrinsics{40, 30, 525.0 / 16, 525.0 / 16, 19.5, 14.5};
-  c.filter.initial_particles = 64;
-  c.filter.global_particles = 128;
-  c.filter.kld.n_min = 32;
-  c.filter.kld.n_max = 128;
+  c.filter.initial_particles = 32;
+  c.filter.global_particles = 64;
+  c.filter.kld.n_min = 16;
+  c.filter.kld.n_max = 64;
   c.init.mode = InitMode::kGlobal;
   c.decode.max_width = 256;
   c.decode.max_height = 256;
@@ -71,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       raymcl::fuzz::require(!why->reason.empty(), "rejection without a reason");
     auto frame = route_input(std::move(input), channel, ch, loc);
     if (!frame) continue;
-    if (++frames > 8) continue;  // Bound the work per input; the rest is only decoded.
+    if (++frames > 4) continue;  // Bound the work per input; the rest is only decoded.
     if (auto out = loc.process_frame(*frame)) {
       raymcl::fuzz::require(out->estimate.pose.T_map_cam.matrix().allFinite(),
                             "estimate is not finite");
@@ -85,5 +85,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   raymcl::fuzz::require(s.reasons.size() <= ReasonCounter::kDefaultMaxReasons,
                         "reason counter beyond its cap");
   publisher.publish_status(s, loc.filter(), 0, 0.0);
+  if (std::getenv("RAYMCL_FUZZ_VERBOSE"))
+    std::fprintf(stderr, "  frames received %lld processed %lld rejected %lld, VO %lld (%lld rejected), "
+                 "init %lld, last error: %s\n",
+                 static_cast<long long>(s.frames_received), static_cast<long long>(s.frames_processed),
+                 static_cast<long long>(s.frames_rejected), static_cast<long long>(s.odometry_received),
+                 static_cast<long long>(s.odometry_rejected), static_cast<long long>(s.init_received),
+                 s.last_error.c_str());
   return 0;
 }

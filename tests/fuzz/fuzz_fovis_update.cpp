@@ -3,6 +3,7 @@
 // frame intervals chosen by the input (timestamps, NaNs, quaternions, covariances, order).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "fovis/update_t.hpp"
@@ -48,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   for (std::int64_t t : stamps) {
-    acc.take(t - 1, t);
+    acc.take(t == INT64_MIN ? t : t - 1, t);
     acc.consume(t);
   }
   return 0;

@@ -20,6 +20,12 @@ declare -A MAX_LEN=([kinect_frame]=16384 [openni_images]=16384 [fovis_update]=40
 # halt_on_error: the first report ends the run; leaks are bugs too.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:allocator_may_return_null=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+# Third-party leaks only (assimp), each documented in the file.
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$HERE/../lsan_suppressions.txt:print_suppressions=0}"
+# assimp leaks on many malformed files (tests/lsan_suppressions.txt); with leak detection on,
+# libFuzzer runs a full LeakSanitizer scan after every such input (~150 execs/s instead of
+# thousands), so the mesh target runs without it. raymcl's own loader is RAII-only.
+declare -A EXTRA=([mesh]="-detect_leaks=0")
 failed=0
 summary=()
 for t in "${TARGETS[@]}"; do
@@ -33,7 +39,7 @@ for t in "${TARGETS[@]}"; do
   [ -d "$HERE/regression/$t" ] && seeds+=("$HERE/regression/$t")
   echo "fuzz: $t for ${SECONDS_EACH}s (log $log)"
   "$bin" "$work" "${seeds[@]}" -max_total_time="$SECONDS_EACH" -max_len="${MAX_LEN[$t]:-4096}" \
-    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1
+    ${EXTRA[$t]:-} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1
   rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)

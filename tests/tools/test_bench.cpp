@@ -194,8 +194,9 @@ TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
     ASSERT_EQ(j.type, Json::Type::kObject);
     for (const char* key : {"map", "triangles", "particles", "width", "height", "threads", "spread",
                             "repeats", "ms", "ms_min", "ms_max", "mrays_per_s", "particles_at_10hz",
-                            "max_rss_mb", "wall_ms", "cores_used", "load1"})
+                            "max_rss_mb", "wall_ms", "cores_used", "cpu_ms", "load1"})
       ASSERT_TRUE(j.has(key)) << key;
+    EXPECT_GT(j.num("cpu_ms"), 0.0);
     for (const char* object : {"ms", "ms_min", "ms_max"}) {
       ASSERT_EQ(j.at(object).type, Json::Type::kObject);
       for (const char* stage : kStages) ASSERT_TRUE(j.at(object).has(stage)) << object << "." << stage;

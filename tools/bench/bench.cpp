@@ -172,7 +172,7 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   initialise();
   step();  // Warm-up: first-touch allocations, TBB workers, caches.
 
-  std::vector<double> predict, raycast, score, resample, estimate, total, wall;
+  std::vector<double> predict, raycast, score, resample, estimate, total, wall, cpu;
   const int repeats = std::max(options.repeat, 1);
   double timed_s = 0.0, cpu_s = 0.0;
   for (int i = 0; i < repeats; ++i) {
@@ -182,7 +182,9 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
     const auto start = Clock::now();
     if (step()) ++r.resampled;
     const double s = seconds_since(start);
-    cpu_s += process_cpu_seconds() - cpu_start;
+    const double step_cpu_s = process_cpu_seconds() - cpu_start;
+    cpu_s += step_cpu_s;
+    cpu.push_back(step_cpu_s * 1e3);
     timed_s += s;
     const StepTimings& t = filter.timings();
     predict.push_back(t.predict_ms);
@@ -198,6 +200,7 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
                     stats(resample), stats(estimate), stats(total)};
   r.wall_ms = median(wall);
   r.cores_used = timed_s > 0.0 ? cpu_s / timed_s : 0.0;
+  r.cpu_ms = median(cpu);
   const double rays = static_cast<double>(particles) * size.width * size.height;
   r.mrays_per_s = r.ms.raycast.median > 0.0 ? rays / (r.ms.raycast.median * 1e3) : 0.0;
   const double ms_per_particle = r.ms.total.median / particles;

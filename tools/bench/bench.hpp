@@ -92,6 +92,8 @@ struct ConfigResult {
   double wall_ms = 0.0;        ///< Median wall time of predict() + update() measured outside.
   double cores_used = 0.0;     ///< Process CPU time / wall time over the timed steps: below the
                                ///< thread count when other processes took the cores.
+  double cpu_ms = 0.0;         ///< Median process CPU time of a step (all threads): on a shared
+                               ///< machine the steadier figure for comparing 1-thread runs.
   double mrays_per_s = 0.0;    ///< particles·W·H / median raycast time.
   long long particles_at_10hz = 0;  ///< floor(100 ms / (total / particles)).
   double max_rss_mb = 0.0;     ///< Peak resident memory of the process so far (getrusage).

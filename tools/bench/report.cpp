@@ -64,6 +64,7 @@ std::string json_line(const ConfigResult& r) {
   s += ",\"ms_max\":" + stage_object(r.ms, &StageStats::max);
   s += ",\"wall_ms\":" + num(r.wall_ms);
   s += ",\"cores_used\":" + num(r.cores_used);
+  s += ",\"cpu_ms\":" + num(r.cpu_ms);
   s += ",\"mrays_per_s\":" + num(r.mrays_per_s);
   s += ",\"particles_at_10hz\":" + std::to_string(r.particles_at_10hz);
   s += ",\"max_rss_mb\":" + num(r.max_rss_mb);

@@ -2,6 +2,7 @@
 /// \file likelihood.hpp
 /// The per-pixel inverse-depth measurement model of SPEC §2 (seed eq. 1.1, 1.2):
 ///   p(z | ẑ) = β · c_r(ẑ) · N(z; ẑ, σ²) + (1 − β) · U(z; 0, z_max),   z_max = 1 / d_min.
+#include <cstddef>
 #include <vector>
 
 namespace raymcl {
@@ -60,10 +61,32 @@ class InverseDepthLikelihood {
   /// non-null when n > 0 (std::invalid_argument). Thread-safe (const, no shared state).
   double log_likelihood(const float* measured_depth_m, const float* simulated_depth_m, int n) const;
 
+  /// A measured image prepared once per frame for scoring many simulated images against it:
+  /// the pixels that are scored (a valid return), ascending, with their inverse depths, so that
+  /// no particle repeats the validity test and the division on the measured side.
+  struct Prepared {
+    std::vector<int> pixels;  ///< Indices of the scored pixels into the n-pixel image, ascending.
+    std::vector<double> z;    ///< Measured inverse depth 1/d of each (1/m).
+    int image_pixels = 0;     ///< n of the image it was prepared from.
+    std::size_t size() const { return pixels.size(); }
+  };
+  /// Prepares measured_depth_m[0 .. n) (same preconditions as log_likelihood), reusing `out`'s
+  /// storage.
+  void prepare(const float* measured_depth_m, int n, Prepared& out) const;
+  /// log_likelihood(measured_depth_m, simulated_depth_m, n) bit for bit, for the image
+  /// `measured` was prepared from: simulated_depth_m has measured.image_pixels values, of which
+  /// the scored ones are read. Thread-safe; no allocation.
+  double log_likelihood(const Prepared& measured, const float* simulated_depth_m) const;
+
  private:
+  struct Accumulator;
+  /// Scores m ≤ 256 pixels (inverse depth z[j] measured, depth s[j] simulated) into `acc`.
+  void score_block(const double* z, const float* s, int m, Accumulator& acc) const;
+  double finish(Accumulator& acc) const;
+
   /// g(ẑ) = log(β·c_r(ẑ)/(σ√(2π))) − log((1 − β)/z_max): the log gain of the normal term's
   /// peak over the uniform floor, so that log p = log_uniform_term_ + softplus(g − (z−ẑ)²/2σ²).
-  double log_gain(double z_hat) const;
+  /// Computed exactly here; the hot path reads it from log_gain_table_.
   double log_gain_exact(double z_hat) const;
 
   struct CubicSegment {
@@ -79,6 +102,9 @@ class InverseDepthLikelihood {
   double z_hat_miss_ = 0.0;        ///< 1 / d_max
   std::vector<CubicSegment> log_gain_table_;  ///< Empty when β ∈ {0, 1} or σ too small.
   double table_lo_ = 0.0, table_hi_ = 0.0, table_inv_step_ = 0.0;
+  // Upper bound on δ for a hit nearer than d_min (ẑ > z_max, beyond the table), see score_block:
+  // δ ≤ near_bound_const_ + (a + near_bound_w_)²/2 − (z − ẑ)²/2σ², a = (ẑ − z_max)/σ.
+  double inv_sigma_ = 0.0, near_bound_w_ = 0.0, near_bound_const_ = 0.0;
 };
 
 /// Normalises log weights in place with log-sum-exp into weights summing to 1; returns the

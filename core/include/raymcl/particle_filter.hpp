@@ -48,6 +48,14 @@ struct FilterConfig {
   double alpha_slow = 0.001;     ///< Long-term average rate of the mean likelihood.
   double alpha_fast = 0.1;       ///< Short-term average rate of the mean likelihood.
   double max_injection_fraction = 0.25;  ///< Cap on the share of particles injected per step.
+  double uncertain_likelihood_ratio = 0.9;  ///< w_fast/w_slow below this starts a recovery:
+                                            ///< UNCERTAIN (at best) until it is over.
+  double recovered_likelihood_ratio = 0.98;  ///< w_fast/w_slow back above this ends it...
+  int recovered_updates = 10;  ///< ... after this many updates in a row (a look-alike place
+                               ///< can fit almost as well for a moment: keep searching).
+  double lost_likelihood_ratio = 0.6;  ///< w_fast/w_slow below this: LOST.
+  double recovery_min_injection = 0.1;  ///< Share of particles injected per step at least
+                                        ///< while a recovery is on (capped by the maximum).
   double global_height_min = 1.0;  ///< Camera height range above the floor for global samples (m).
   double global_height_max = 1.8;  ///< Upper end of that range (m).
   double tracking_sigma_xy = 0.5;  ///< Position σ (m) below which a single cluster is TRACKING.
@@ -128,6 +136,9 @@ class ParticleFilter {
   FilterConfig config_;
   RayCaster ray_caster_;
   InverseDepthLikelihood likelihood_;
+  InverseDepthLikelihood::Prepared prepared_;  ///< The frame being weighed (reused storage).
+  std::vector<std::uint64_t> trace_order_;     ///< (coherence key << 32 | particle) per trace slot.
+  std::vector<std::uint64_t> trace_scratch_;   ///< Radix-sort buffer for trace_order_.
 
   std::vector<Particle> particles_;
   std::vector<double> log_likelihood_;  ///< Of the last update, per particle.
@@ -136,6 +147,8 @@ class ParticleFilter {
   bool last_odometry_used_ = false, last_odometry_rejected_ = false;
   std::uint64_t frame_ = 0;
   double w_slow_ = 0.0, w_fast_ = 0.0;
+  bool recovering_ = false;  ///< Between a drop below uncertain_likelihood_ratio and recovery.
+  int recovered_streak_ = 0;  ///< Updates in a row with w_fast/w_slow above the recovered ratio.
   double global_height_min_ = 1.0, global_height_max_ = 1.8;
   FilterEstimate estimate_;
   StepTimings timings_;

@@ -75,8 +75,8 @@ class Localizer {
   /// Initialises as the config's `init` section says (done by the constructor).
   void initialize_from_config();
 
-  /// Why a decoded frame cannot be processed at all (its size does not match the intrinsics),
-  /// or nothing. Reads only the config: safe from any thread. Callers reject such frames before
+  /// Why a decoded frame cannot be processed at all (its size does not match the intrinsics:
+  /// "wrong_size"; not one pixel has a return: "no_valid_depth"), or nothing. Reads only the config: safe from any thread. Callers reject such frames before
   /// they can displace a good frame waiting for its VO.
   std::optional<Rejection> frame_problem(const DepthImage& image) const;
 

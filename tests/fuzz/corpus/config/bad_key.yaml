@@ -1,0 +1,3 @@
+filter:
+  particles: 10
+  partcles: 3
