@@ -29,8 +29,13 @@ bench: build
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)
 
+# ASan + UBSan: the first report fails the test (halt_on_error), leaks too; the only suppressions
+# are third-party leaks, each documented in tests/lsan_suppressions.txt.
+SANITIZER_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt:print_suppressions=0
 test-sanitize:
-	$(MAKE) test BUILD_DIR=build-sanitize CMAKE_FLAGS="-DRAYMCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
+	$(SANITIZER_ENV) $(MAKE) test BUILD_DIR=build-sanitize CMAKE_FLAGS="-DRAYMCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
 
 # libFuzzer targets (tests/fuzz/README.md), built with clang + ASan + UBSan in FUZZ_DIR, each run
 # for FUZZ_SECONDS; `make fuzz FUZZ_TARGETS="mesh config"` runs a subset.

@@ -390,7 +390,10 @@ void ParticleFilter::resample_and_recover() {
   // too, so a filter that is losing its fit grows towards n_max instead of searching the map
   // with its tracking-size cloud (SPEC §3: few particles when confident, many when lost).
   double inject_probability = 0.0;
-  if (config_.recovery && free_space_ != nullptr && !free_space_->empty() && w_slow_ > 0.0) {
+  // Not while dead-reckoning without VO: a cloud drifting under the constant-velocity model
+  // fits worse without having been carried away, and a look-alike place elsewhere would win.
+  if (config_.recovery && free_space_ != nullptr && !free_space_->empty() && w_slow_ > 0.0 &&
+      estimate_.odometry_used) {
     const double floor = recovering_ ? config_.recovery_min_injection : 0.0;
     inject_probability = std::min(std::max(1.0 - w_fast_ / w_slow_, floor),
                                   config_.max_injection_fraction);

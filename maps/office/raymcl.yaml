@@ -29,7 +29,7 @@ filter:                   # SPEC §3
   alpha_slow: 0.001
   alpha_fast: 0.1
   max_injection_fraction: 0.25
-  uncertain_likelihood_ratio: 0.9  # w_fast/w_slow below this starts a recovery (UNCERTAIN)
+  uncertain_likelihood_ratio: 0.95 # w_fast/w_slow below this starts a recovery (UNCERTAIN)
   recovered_likelihood_ratio: 0.98 # ... which ends when w_fast/w_slow is back above this
   recovered_updates: 10            # ... for this many updates in a row
   lost_likelihood_ratio: 0.6       # w_fast/w_slow below this: LOST

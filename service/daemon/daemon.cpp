@@ -189,6 +189,23 @@ int Daemon::run() {
   }
   wake_.notify_all();
   filter_thread.join();
+  {
+    // What arrived after the filter's last round is counted too, so that the final status
+    // holds frames_received = processed + dropped + rejected.
+    std::lock_guard<std::mutex> lock(mutex_);
+    ServiceStats& stats = localizer_.stats();
+    const std::int64_t unprocessed = frames_superseded_ + (newest_frame_ ? 1 : 0);
+    stats.frames_received += unprocessed;
+    stats.frames_dropped += unprocessed;
+    if (frames_superseded_ > 0) stats.reasons.add("superseded", frames_superseded_);
+    if (newest_frame_) stats.reasons.add("shutdown");
+    frames_superseded_ = 0;
+    newest_frame_.reset();
+    while (!inbox_.empty()) {
+      route_input(std::move(inbox_.front().input), inbox_.front().channel, config_.channels, localizer_);
+      inbox_.pop_front();
+    }
+  }
   publish_status_if_due(true);
   if (file_input && messages_in_.load() == 0) {
     std::string path = config_.lcm_url.substr(7);

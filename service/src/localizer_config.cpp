@@ -32,7 +32,10 @@ class Section {
   ~Section() noexcept(false) {
     if (std::uncaught_exceptions() > 0 || !present(node_)) return;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is a list or a map ("? [a]: 1") is no setting either; as<std::string>()
+      // would throw a yaml-cpp error that names no file (found by tests/fuzz/fuzz_config).
+      if (!kv.first.IsScalar()) fail(join("?"), "keys must be plain names");
+      const std::string key = kv.first.Scalar();
       if (!used_.count(key)) fail(join(key), "unknown key");
     }
   }

@@ -48,7 +48,7 @@ struct FilterConfig {
   double alpha_slow = 0.001;     ///< Long-term average rate of the mean likelihood.
   double alpha_fast = 0.1;       ///< Short-term average rate of the mean likelihood.
   double max_injection_fraction = 0.25;  ///< Cap on the share of particles injected per step.
-  double uncertain_likelihood_ratio = 0.9;  ///< w_fast/w_slow below this starts a recovery:
+  double uncertain_likelihood_ratio = 0.95;  ///< w_fast/w_slow below this starts a recovery:
                                             ///< UNCERTAIN (at best) until it is over.
   double recovered_likelihood_ratio = 0.98;  ///< w_fast/w_slow back above this ends it...
   int recovered_updates = 10;  ///< ... after this many updates in a row (a look-alike place
