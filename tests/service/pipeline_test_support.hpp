@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +36,9 @@ inline std::string unique_test_dir_name(const std::string& prefix) {
 }
 
 inline std::string fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("raymcl_" + name);
+  // The pid keeps concurrent runs of the same test (two build trees) apart.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("raymcl_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -2,7 +2,10 @@
 
 #include "raymcl/mesh_builder.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <string>
 
 namespace raymcl::test {
 
@@ -27,7 +30,9 @@ std::string shared_data_file(const std::string& name) {
 }
 
 std::string temp_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("raymcl_test_" + name);
+  // The pid keeps concurrent runs of the same test (two build trees) apart.
+  auto dir = std::filesystem::temp_directory_path() /
+             ("raymcl_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
