@@ -31,7 +31,9 @@ demo: build
 
 # ASan + UBSan: the first report fails the test (halt_on_error), leaks too; the only suppressions
 # are third-party leaks, each documented in tests/lsan_suppressions.txt.
-SANITIZER_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1 \
+# (Leak checking is ASan's default; not forced here so that raymcl-openni2 can turn it off for
+# OpenNI2's drivers, see tools/openni2/main.cpp.)
+SANITIZER_ENV = ASAN_OPTIONS=halt_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt:print_suppressions=0
 test-sanitize:
@@ -42,11 +44,12 @@ test-sanitize:
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
+FUZZ_RUNS ?=
 fuzz: deps
 	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
 	  -DCMAKE_CXX_COMPILER=clang++ -DRAYMCL_FUZZ=ON -DRAYMCL_BUILD_TESTS=OFF -DRAYMCL_BUILD_TOOLS=OFF
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
-	bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	FUZZ_RUNS=$(FUZZ_RUNS) bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 format:
 	find core service tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

@@ -21,7 +21,7 @@ inline std::uint8_t to_byte(float value) {
 }  // namespace
 
 DepthRenderer::DepthRenderer(const Map& map, const Intrinsics& intrinsics, const DepthRendererOptions& options)
-    : map_(map), intrinsics_(intrinsics), options_(options) {
+    : map_(map), intrinsics_(intrinsics), options_(options), texture_(options.texture) {
   if (intrinsics.width <= 0 || intrinsics.height <= 0)
     throw std::invalid_argument("DepthRenderer: image size must be positive");
   if (!(intrinsics.fx > 0.0) || !(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.cx) || !std::isfinite(intrinsics.cy))
@@ -85,6 +85,9 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
   const TriangleMesh& mesh = map_.mesh();
   const bool vertex_colors = !mesh.colors.empty() && mesh.colors.size() == mesh.vertices.size();
   const float ambient = options_.ambient, diffuse = 1.f - options_.ambient;
+  const bool textured = texture_.enabled();
+  // Metres of surface per pixel at depth 1 m, head-on (the texture's band limit).
+  const float pixel_angle = static_cast<float>(2.0 / (intrinsics_.fx + intrinsics_.fy));
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -143,6 +146,16 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
                                          : Eigen::Vector3f(-inv_ray_length_[i] * rays_cam_[i]);
       }
       if (!rgb) continue;
+      float brightness = 1.f;
+      if (textured) {
+        // Hit point in the map frame (the ray's z = 1, so tfar is the optical depth), and the
+        // pixel's footprint there: stretched by 1/cos along the slope, sqrt as the mean of both axes.
+        const float t_hit = rh.ray.tfar[k];
+        const Eigen::Vector3f p_map(o.x() + t_hit * rh.ray.dir_x[k], o.y() + t_hit * rh.ray.dir_y[k],
+                                    o.z() + t_hit * rh.ray.dir_z[k]);
+        const float footprint_m = t_hit * pixel_angle / std::sqrt(std::max(cos_incidence, 0.05f));
+        brightness = texture_.brightness(p_map, Eigen::Vector3f(ng_x, ng_y, ng_z), footprint_m);
+      }
       if (vertex_colors) {
         // Embree's barycentrics: hit = (1 − u − v)·p0 + u·p1 + v·p2 on triangle primID.
         const Eigen::Vector3i& t = mesh.triangles[rh.hit.primID[k]];
@@ -150,10 +163,10 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
         const auto& c0 = mesh.colors[t[0]];
         const auto& c1 = mesh.colors[t[1]];
         const auto& c2 = mesh.colors[t[2]];
-        for (int c = 0; c < 3; ++c) rgb[c] = to_byte(bw * c0[c] + bu * c1[c] + bv * c2[c]);
+        for (int c = 0; c < 3; ++c) rgb[c] = to_byte(brightness * (bw * c0[c] + bu * c1[c] + bv * c2[c]));
       } else {
         // Lambert with a headlight at the camera: brightness follows the incidence cosine.
-        const float shade = ambient + diffuse * cos_incidence;
+        const float shade = brightness * (ambient + diffuse * cos_incidence);
         for (int c = 0; c < 3; ++c) rgb[c] = to_byte(shade * options_.shading_albedo[c]);
       }
     }

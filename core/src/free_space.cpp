@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "embree_ray.hpp"
 #include "raymcl/parallel.hpp"
 
 namespace raymcl {
@@ -74,22 +75,7 @@ Hit trace(RTCScene scene, const Eigen::Vector3f& origin, const Eigen::Vector3f& 
           float tfar) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = origin.x();
-  rh.ray.org_y = origin.y();
-  rh.ray.org_z = origin.z();
-  rh.ray.tnear = tnear;
-  rh.ray.dir_x = direction.x();
-  rh.ray.dir_y = direction.y();
-  rh.ray.dir_z = direction.z();
-  rh.ray.time = 0.f;
-  rh.ray.tfar = tfar;
-  rh.ray.mask = static_cast<unsigned>(-1);
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = detail::make_ray_hit(origin, direction, tnear, tfar);
   rtcIntersect1(scene, &context, &rh);
   Hit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {

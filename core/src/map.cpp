@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "embree_ray.hpp"
+
 namespace raymcl {
 
 namespace {
@@ -93,35 +95,11 @@ Map::~Map() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-namespace {
-
-RTCRayHit make_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) {
-  RTCRayHit rh;
-  rh.ray.org_x = origin.x();
-  rh.ray.org_y = origin.y();
-  rh.ray.org_z = origin.z();
-  rh.ray.tnear = 0.f;
-  rh.ray.dir_x = direction.x();
-  rh.ray.dir_y = direction.y();
-  rh.ray.dir_z = direction.z();
-  rh.ray.time = 0.f;
-  rh.ray.tfar = max_distance;
-  rh.ray.mask = static_cast<unsigned>(-1);
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
-}
-
-}  // namespace
-
 float Map::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance,
                     Eigen::Vector3f* normal) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh = make_ray(origin, direction, max_distance);
+  RTCRayHit rh = detail::make_ray_hit(origin, direction, 0.f, max_distance);
   rtcIntersect1(scene_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
     if (normal) normal->setZero();
@@ -134,7 +112,7 @@ float Map::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direct
 bool Map::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay ray = make_ray(origin, direction, max_distance).ray;
+  RTCRay ray = detail::make_ray_hit(origin, direction, 0.f, max_distance).ray;
   rtcOccluded1(scene_, &context, &ray);
   // rtcOccluded1 sets tfar to -inf on a hit.
   return ray.tfar < 0.f;

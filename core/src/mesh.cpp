@@ -77,19 +77,32 @@ namespace {
 
 /// True when some line of `head` is "end_header" (leading blanks and trailing blanks or CR
 /// allowed), as assimp's PLY reader needs to stop reading the header.
-bool has_ply_end_header(const std::string& head) {
-  std::size_t start = 0;
-  while (start < head.size()) {
+/// What is wrong with the header of a PLY file (its first bytes, `head`), or "" when assimp
+/// may read it. Two shapes make assimp 5.2's PLY reader loop forever instead of failing (found
+/// by tests/fuzz/fuzz_mesh): no "end_header" line, and a "property" before any "element" in a
+/// header that ends the file. Neither is a valid PLY file, so both are refused here.
+std::string ply_header_problem(const std::string& head) {
+  bool in_element = false;
+  int line_number = 0;
+  for (std::size_t start = 0; start < head.size(); ++line_number) {
     std::size_t end = head.find('\n', start);
-    if (end == std::string::npos) end = head.size();
+    const bool terminated = end != std::string::npos;
+    if (!terminated) end = head.size();
     std::size_t a = start;
     while (a < end && (head[a] == ' ' || head[a] == '\t')) ++a;
     std::size_t b = end;
     while (b > a && (head[b - 1] == ' ' || head[b - 1] == '\t' || head[b - 1] == '\r')) --b;
-    if (head.compare(a, b - a, "end_header") == 0) return true;
+    const std::string line = head.substr(a, b - a);
+    const std::string keyword = line.substr(0, line.find_first_of(" \t"));
+    if (line == "end_header")
+      return terminated ? "" : "PLY header ends the file (no data after end_header)";
+    if (keyword == "element") in_element = true;
+    if (keyword == "property" && !in_element)
+      return "PLY header line " + std::to_string(line_number + 1) + ": property before any element";
     start = end + 1;
   }
-  return false;
+  return "PLY header has no end_header line in its first " + std::to_string(head.size()) +
+         " bytes (truncated or corrupt file)";
 }
 
 /// Rotation taking the file's up axis onto map +Z; always proper (det +1) so handedness and
@@ -190,14 +203,15 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
     if (probe.peek() == std::ifstream::traits_type::eof()) throw std::runtime_error(path + ": empty file");
-    // assimp 5.2's PLY reader never returns on a header without "end_header" (found by
-    // tests/fuzz/fuzz_mesh): refuse such a file here. Headers are a few hundred bytes.
+    // Headers assimp's PLY reader would hang on are refused here (ply_header_problem). Headers
+    // are a few hundred bytes.
     std::string head(1 << 16, '\0');
     probe.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(probe.gcount()));
-    if (head.compare(0, 3, "ply") == 0 && !has_ply_end_header(head))
-      throw std::runtime_error(path + ": PLY header has no end_header line in its first " +
-                               std::to_string(head.size()) + " bytes (truncated or corrupt file)");
+    if (head.compare(0, 3, "ply") == 0) {
+      const std::string problem = ply_header_problem(head);
+      if (!problem.empty()) throw std::runtime_error(path + ": " + problem);
+    }
   }
 
   Assimp::Importer importer;

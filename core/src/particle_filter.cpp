@@ -51,26 +51,15 @@ ParticleFilter::ParticleFilter(const Map& map, const FreeSpace* free_space,
     throw std::invalid_argument("filter: resample_ess_ratio must be in [0, 1]");
 }
 
-void ParticleFilter::init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigma, int particles) {
-  if (particles < 0) throw std::invalid_argument("filter: negative particle count");
-  if (!sigma.allFinite() || (sigma.array() < 0).any())
-    throw std::invalid_argument("filter: initial sigma must be finite and non-negative");
-  const int n = particles > 0 ? particles : config_.initial_particles;
+template <class Draw>
+void ParticleFilter::restart_cloud(int n, Draw draw) {
   particles_.assign(n, Particle{});
   ++frame_;
   const std::uint64_t frame = frame_;
   parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       RandomStream rng(config_.seed, frame, i, StreamPurpose::kInit);
-      Particle& p = particles_[i];
-      const Eigen::Vector3d dp(rng.normal(0, sigma[0]), rng.normal(0, sigma[1]),
-                               rng.normal(0, sigma[2]));
-      const double droll = rng.normal(0, sigma[3]), dpitch = rng.normal(0, sigma[4]),
-                   dyaw = rng.normal(0, sigma[5]);
-      p.T_map_cam = Pose3d::Identity();
-      // Perturbations in the map frame: yaw about map Z, as the sigmas are documented.
-      p.T_map_cam.linear() = rpy_to_rotation(droll, dpitch, dyaw) * T_map_cam.linear();
-      p.T_map_cam.translation() = T_map_cam.translation() + dp;
+      particles_[i] = draw(rng);
     }
   });
   log_weights_.assign(n, 0.0);
@@ -80,8 +69,26 @@ void ParticleFilter::init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigm
   recovering_ = false;
   recovered_streak_ = 0;
   estimate_ = FilterEstimate{};
-  estimate_.pose = weighted_mean({T_map_cam}, {1.0});
   estimate_.particle_count = n;
+}
+
+void ParticleFilter::init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigma, int particles) {
+  if (particles < 0) throw std::invalid_argument("filter: negative particle count");
+  if (!sigma.allFinite() || (sigma.array() < 0).any())
+    throw std::invalid_argument("filter: initial sigma must be finite and non-negative");
+  const int n = particles > 0 ? particles : config_.initial_particles;
+  restart_cloud(n, [&](RandomStream& rng) {
+    Particle p;
+    const Eigen::Vector3d dp(rng.normal(0, sigma[0]), rng.normal(0, sigma[1]),
+                             rng.normal(0, sigma[2]));
+    const double droll = rng.normal(0, sigma[3]), dpitch = rng.normal(0, sigma[4]),
+                 dyaw = rng.normal(0, sigma[5]);
+    // Perturbations in the map frame: yaw about map Z, as the sigmas are documented.
+    p.T_map_cam.linear() = rpy_to_rotation(droll, dpitch, dyaw) * T_map_cam.linear();
+    p.T_map_cam.translation() = T_map_cam.translation() + dp;
+    return p;
+  });
+  estimate_.pose = weighted_mean({T_map_cam}, {1.0});
 }
 
 Particle ParticleFilter::sample_global(RandomStream& rng) const {
@@ -103,23 +110,7 @@ void ParticleFilter::init_global(double height_min, double height_max, int parti
   global_height_min_ = height_min;
   global_height_max_ = height_max;
   const int n = particles > 0 ? particles : config_.global_particles;
-  particles_.assign(n, Particle{});
-  ++frame_;
-  const std::uint64_t frame = frame_;
-  parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      RandomStream rng(config_.seed, frame, i, StreamPurpose::kInit);
-      particles_[i] = sample_global(rng);
-    }
-  });
-  log_weights_.assign(n, 0.0);
-  weights_.assign(n, 1.0 / n);
-  log_likelihood_.assign(n, 0.0);
-  w_slow_ = w_fast_ = 0.0;
-  recovering_ = false;
-  recovered_streak_ = 0;
-  estimate_ = FilterEstimate{};
-  estimate_.particle_count = n;
+  restart_cloud(n, [this](RandomStream& rng) { return sample_global(rng); });
 }
 
 void ParticleFilter::predict(const std::optional<Odometry>& odometry, double dt) {

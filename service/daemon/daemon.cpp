@@ -59,11 +59,19 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
   for (const std::string& channel :
        {config.channels.kinect_frame, config.channels.openni_frame, config.channels.odometry,
         config.channels.init}) {
-    lcm_in_.subscribe(channel, &Daemon::on_message, this);
+    // The C API with a static callback: lcm-cpp's member-function subscription casts its
+    // void* back to a polymorphic wrapper, which UBSan's vptr check (make test-sanitize) takes
+    // for a bad object in liblcm 1.3.1 and crashes on; behaviour is the same.
+    lcm_subscribe(lcm_in_.getUnderlyingLCM(), channel.c_str(), &Daemon::on_lcm_message, this);
   }
 }
 
 Daemon::~Daemon() = default;
+
+void Daemon::on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* self) {
+  const lcm::ReceiveBuffer buffer{rbuf->data, rbuf->data_size, rbuf->recv_utime};
+  static_cast<Daemon*>(self)->on_message(&buffer, channel);
+}
 
 void Daemon::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   // LCM thread: decode, post, never block on the filter.

@@ -46,6 +46,7 @@ class Daemon {
     std::string channel;
     BusInput input;
   };
+  static void on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
   void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void filter_loop();
   void publish_status_if_due(bool force = false);

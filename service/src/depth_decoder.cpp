@@ -12,40 +12,21 @@
 
 #include "bot_core/image_t.hpp"
 #include "bot_core/images_t.hpp"
+#include "decode_checks.hpp"
 #include "kinect/depth_msg_t.hpp"
 #include "kinect/frame_msg_t.hpp"
 
 namespace raymcl::service {
 namespace {
 
-bool fail(Rejection& why, const char* reason, std::string message) {
-  why.reason = reason;
-  why.message = std::move(message);
-  return false;
-}
-
-std::string where(std::string_view channel, const char* field) {
-  std::string s(channel);
-  s += ": ";
-  s += field;
-  return s;
-}
+using detail::fail;
+using detail::where;
 
 /// Width/height sanity shared by both message types.
 bool check_dims(long long width, long long height, const DecodeLimits& limits,
                 std::string_view channel, const char* type, Rejection& why) {
-  if (width <= 0 || height <= 0) {
-    return fail(why, "bad_size",
-                where(channel, type) + " width × height " + std::to_string(width) + "×" +
-                    std::to_string(height) + " is not positive");
-  }
-  if (width > limits.max_width || height > limits.max_height) {
-    return fail(why, "too_large",
-                where(channel, type) + " " + std::to_string(width) + "×" + std::to_string(height) +
-                    " exceeds the limit " + std::to_string(limits.max_width) + "×" +
-                    std::to_string(limits.max_height));
-  }
-  return true;
+  const std::string image = where(channel, type);
+  return detail::check_dims(width, height, limits, image + " width × height", image, why);
 }
 
 /// Inflates a zlib stream into at most `cap` bytes. Never allocates more than `cap`: input that

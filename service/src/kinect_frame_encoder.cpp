@@ -22,6 +22,10 @@ std::int16_t checked_dim(int value, const char* what) {
 kinect::frame_msg_t encode_kinect_frame(std::int64_t utime, int width, int height,
                                         const std::uint16_t* depth_mm, const ColourPayload& colour,
                                         const DepthEncoding& depth) {
+  // Sizes first: the depth buffer is read for width·height pixels below (reading a 40000×1
+  // "frame" out of a 4×4 buffer before refusing its width was a heap overflow under ASan).
+  const std::int16_t depth_width = checked_dim(width, "depth width");
+  const std::int16_t depth_height = checked_dim(height, "depth height");
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   kinect::frame_msg_t msg{};
   msg.timestamp = utime;
@@ -50,8 +54,8 @@ kinect::frame_msg_t encode_kinect_frame(std::int64_t utime, int width, int heigh
     raw[2 * i + 1] = static_cast<std::uint8_t>(depth_mm[i] >> 8);
   }
   msg.depth.timestamp = utime;
-  msg.depth.width = checked_dim(width, "depth width");
-  msg.depth.height = checked_dim(height, "depth height");
+  msg.depth.width = depth_width;
+  msg.depth.height = depth_height;
   msg.depth.depth_data_format = kinect::depth_msg_t::DEPTH_MM;
   msg.depth.uncompressed_size = static_cast<std::int32_t>(raw.size());
   if (depth.zlib) {

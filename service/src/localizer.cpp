@@ -8,6 +8,14 @@
 #include "raymcl/service/tum_trajectory.hpp"
 
 namespace raymcl::service {
+namespace {
+// Bounds on RAYMCL_INIT fields (metres, radians): generous for any building, small enough that
+// every particle stays a valid float ray origin for Embree.
+constexpr double kMaxInitCoordinate = 1e5;
+constexpr double kMaxInitHeight = 1e3;
+constexpr double kMaxInitSigmaM = 1e3;
+constexpr double kMaxInitSigmaRad = 10.0;
+}  // namespace
 
 void ServiceStats::reject(const Rejection& why) {
   reasons.add(why.reason);
@@ -74,28 +82,44 @@ bool Localizer::handle_init(const raymcl::init_t& msg) {
     stats_.reject({reason, config_.channels.init + ": " + what});
     return false;
   };
-  if (msg.particles < 0 || msg.particles > 1000000)
-    return reject("bad_init", "particles out of range: " + std::to_string(msg.particles));
+  // A message field sizes the particle set: capped by the configured counts, so that one
+  // RAYMCL_INIT cannot make every later step cost seconds (found by tests/fuzz/fuzz_bus_pipeline:
+  // 10^6 particles were accepted).
+  const FilterConfig& fc = config_.filter;
+  const int max_particles = std::max({fc.kld.n_max, fc.global_particles, fc.initial_particles});
+  if (msg.particles < 0 || msg.particles > max_particles)
+    return reject("bad_init", "particles " + std::to_string(msg.particles) + " not in [0, " +
+                                  std::to_string(max_particles) + "] (filter.global_particles, kld.n_max)");
   if (msg.mode == raymcl::init_t::GLOBAL) {
     double h_min = msg.height_min, h_max = msg.height_max;
     if (h_min == 0.0 && h_max == 0.0) {
       h_min = config_.init.height_min;
       h_max = config_.init.height_max;
     }
-    if (!std::isfinite(h_min) || !std::isfinite(h_max) || h_min > h_max || h_min < 0.0)
-      return reject("bad_init", "height_min/height_max invalid");
+    // Finite is not enough: a height of 1e300 m becomes an infinite float ray origin, on which
+    // Embree asserts (found by tests/fuzz/fuzz_bus_pipeline).
+    if (!std::isfinite(h_min) || !std::isfinite(h_max) || h_min > h_max || h_min < 0.0 ||
+        h_max > kMaxInitHeight)
+      return reject("bad_init", "height_min/height_max invalid (need 0 <= min <= max <= " +
+                                    std::to_string(kMaxInitHeight) + " m)");
     if (free_space_->empty()) return reject("bad_init", "map has no free space for global init");
     filter_->init_global(h_min, h_max, msg.particles);
   } else if (msg.mode == raymcl::init_t::POSE) {
     const Eigen::Vector3d p(msg.pos[0], msg.pos[1], msg.pos[2]);
     const Eigen::Quaterniond q(msg.orientation[0], msg.orientation[1], msg.orientation[2],
                                msg.orientation[3]);
-    if (!p.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
-      return reject("bad_init", "pos/orientation not finite or zero quaternion");
+    // Bounded, not only finite: huge values overflow the float rays or the quaternion norm
+    // (found by tests/fuzz/fuzz_bus_pipeline).
+    if (!p.allFinite() || !q.coeffs().allFinite() || !(p.cwiseAbs().maxCoeff() <= kMaxInitCoordinate) ||
+        !(q.coeffs().cwiseAbs().maxCoeff() <= 1e6) || q.norm() < 1e-6)
+      return reject("bad_init", "pos/orientation not finite, beyond " +
+                                    std::to_string(kMaxInitCoordinate) + " m, or a zero quaternion");
     Vector6d sigma;
     for (int i = 0; i < 6; ++i) {
-      if (!std::isfinite(msg.sigma[i]) || msg.sigma[i] < 0.0)
-        return reject("bad_init", "sigma[" + std::to_string(i) + "] invalid");
+      const double cap = i < 3 ? kMaxInitSigmaM : kMaxInitSigmaRad;
+      if (!std::isfinite(msg.sigma[i]) || msg.sigma[i] < 0.0 || msg.sigma[i] > cap)
+        return reject("bad_init", "sigma[" + std::to_string(i) + "] invalid (need 0 <= sigma <= " +
+                                      std::to_string(cap) + ")");
       sigma[i] = msg.sigma[i] > 0.0 ? msg.sigma[i] : config_.init.sigma[i];
     }
     filter_->init_gaussian(make_pose(p, q), sigma, msg.particles);

@@ -92,7 +92,8 @@ LocalizerConfig localizer_config_from(const po::variables_map& vm) {
   }
   if (vm.count("particles")) {
     const int n = vm["particles"].as<int>();
-    if (n < 1) throw std::invalid_argument("--particles: must be at least 1");
+    if (n < 1 || n > kMaxParticleCount)
+      throw std::invalid_argument("--particles: must be in [1, " + std::to_string(kMaxParticleCount) + "]");
     c.filter.initial_particles = n;
   }
   if (vm.count("seed")) c.filter.seed = vm["seed"].as<std::uint64_t>();

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "raymcl/service/tum_trajectory.hpp"
 
@@ -217,6 +218,10 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     FilterConfig& f = c.filter;
     s.get_positive("particles", f.initial_particles);
     s.get_positive("global_particles", f.global_particles);
+    for (const auto& [key, value] : {std::pair{"particles", f.initial_particles},
+                                     std::pair{"global_particles", f.global_particles}})
+      if (value > kMaxParticleCount)
+        s.fail(s.join(key), "at most " + std::to_string(kMaxParticleCount));
     s.get("seed", f.seed);
     s.get("adaptive", f.adaptive);
     s.get_fraction("resample_ess_ratio", f.resample_ess_ratio);
@@ -244,6 +249,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get_positive("n_min", k.n_min);
     s.get_positive("n_max", k.n_max);
     if (k.n_min > k.n_max) s.fail("kld.n_min", "must not exceed n_max");
+    if (k.n_max > kMaxParticleCount) s.fail("kld.n_max", "at most " + std::to_string(kMaxParticleCount));
   }
   {
     Section s = top.child("cluster");

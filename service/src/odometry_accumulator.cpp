@@ -45,6 +45,7 @@ bool valid_covariance(const Matrix6d& c, const OdometryAccumulatorConfig& config
   if (!c.allFinite()) return false;
   const double scale = c.cwiseAbs().maxCoeff();
   if (scale == 0.0) return true;  // all zero: PSD, just uninformative
+  if (!(scale <= config.max_covariance)) return false;
   if ((c - c.transpose()).cwiseAbs().maxCoeff() > config.covariance_symmetry_tolerance * scale) {
     return false;
   }

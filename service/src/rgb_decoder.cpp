@@ -3,26 +3,19 @@
 #include <exception>
 #include <string>
 
+#include "decode_checks.hpp"
 #include "kinect/frame_msg_t.hpp"
 #include "kinect/image_msg_t.hpp"
 
 namespace raymcl::service {
 namespace {
 
-bool fail(Rejection& why, const char* reason, std::string message) {
-  why.reason = reason;
-  why.message = std::move(message);
-  return false;
-}
+using detail::dims;
+using detail::fail;
 
 std::string field(std::string_view channel, const char* name) {
-  std::string s(channel);
-  s += ": kinect.image_msg_t.";
-  s += name;
-  return s;
+  return detail::where(channel, "kinect.image_msg_t.") + name;
 }
-
-std::string dims(long long w, long long h) { return std::to_string(w) + "×" + std::to_string(h); }
 
 bool decode(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why, const JpegDecoder& jpeg,
             const DecodeLimits& limits, std::string_view channel) {
@@ -33,13 +26,8 @@ bool decode(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why, const
     return fail(why, "bad_size",
                 field(channel, "image_data_nbytes") + " " + std::to_string(im.image_data_nbytes) +
                     " != payload " + std::to_string(im.image_data.size()) + " bytes");
-  if (im.width <= 0 || im.height <= 0)
-    return fail(why, "bad_size", field(channel, "width × height") + " " + dims(im.width, im.height) +
-                                     " is not positive");
-  if (im.width > limits.max_width || im.height > limits.max_height)
-    return fail(why, "too_large",
-                field(channel, "width × height") + " " + dims(im.width, im.height) +
-                    " exceeds the limit " + dims(limits.max_width, limits.max_height));
+  const std::string size_name = field(channel, "width × height");
+  if (!detail::check_dims(im.width, im.height, limits, size_name, size_name, why)) return false;
   const std::size_t expected = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
 
   if (im.image_data_format == kinect::image_msg_t::VIDEO_RGB) {

@@ -1,5 +1,6 @@
 // DepthRenderer: full-resolution depth equals the engine's RayCaster on the same rays; normals,
-// incidence, interpolated vertex colours and Lambert shading; thread-count independence.
+// incidence, interpolated vertex colours and Lambert shading; surface texture fixed in the map;
+// thread-count independence.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -161,6 +162,47 @@ TEST(DepthRenderer, LambertShadingWithoutColoursAndBackgroundForMisses) {
   EXPECT_GT(background, 0);
 }
 
+TEST(DepthRenderer, TextureIsFixedOnTheSurfaceAndDarkensOnly) {
+  // A wall seen head-on from two places: the pixel that sees a given wall point has the same
+  // colour in both views (the texture lives in map coordinates), up to the fading of the finest
+  // octave with distance (here both views are near enough to keep every octave).
+  TriangleMesh wall = coloured_wall();
+  for (auto& c : wall.colors) c = Rgb8(200, 180, 160);
+  const Map map(wall);
+  const Intrinsics intrinsics = Intrinsics::parse("160,120,131.25,131.25,79.5,59.5");
+  DepthRendererOptions options;
+  options.texture.kind = SurfaceTextureKind::kNoise;
+  const DepthRenderer textured(map, intrinsics, options);
+  const DepthRenderer flat(map, intrinsics);
+  const Pose3d from_a = camera_pose(1.5, 0.0, 0.0, 0, 0, 0), from_b = camera_pose(1.5, 0.2, 0.1, 0, 0, 0);
+  RenderedImage a, b, plain;
+  textured.render(from_a, a);
+  textured.render(from_b, b);
+  flat.render(from_a, plain);
+  // 0.2 m to the left at 1.5 m from the wall = 17.5 px, 0.1 m up = 8.75 px: pixel (u, v) of view b
+  // sees what (u − 17.5, v − 8.75) sees in view a (bilinear between a's pixels).
+  double sum_abs = 0.0;
+  int n = 0, differs_from_flat = 0, brighter = 0;
+  const auto red = [](const RenderedImage& im, int u, int v) { return double(im.rgb[3 * (std::size_t(v) * 160 + u)]); };
+  for (int v = 20; v < 100; ++v) {
+    for (int u = 30; u < 130; ++u) {
+      const int u0 = u - 18, v0 = v - 9;
+      const double fu = 0.5, fv = 0.25;
+      const double a_at = (1 - fv) * ((1 - fu) * red(a, u0, v0) + fu * red(a, u0 + 1, v0)) +
+                          fv * ((1 - fu) * red(a, u0, v0 + 1) + fu * red(a, u0 + 1, v0 + 1));
+      sum_abs += std::abs(red(b, u, v) - a_at);
+      ++n;
+      differs_from_flat += red(a, u, v) != red(plain, u, v);
+      brighter += red(a, u, v) > red(plain, u, v);
+    }
+  }
+  EXPECT_LT(sum_abs / n, 2.0);  // grey levels: the same surface point, the same colour
+  EXPECT_GT(differs_from_flat, n * 9 / 10);
+  EXPECT_EQ(brighter, 0);
+  // A flat mesh colour is kept exactly without texture (the default).
+  EXPECT_EQ(plain.rgb[0], 200);
+}
+
 TEST(DepthRenderer, IdenticalForAnyThreadCount) {
   const Map map(test::corridor_and_rooms());
   const DepthRenderer renderer(map, Intrinsics::parse("160,120,131.25,131.25,79.5,59.5"));
@@ -185,6 +227,10 @@ TEST(DepthRenderer, RejectsBadOptions) {
   EXPECT_THROW(DepthRenderer(map, Intrinsics{}, options), std::invalid_argument);
   options = {};
   options.max_range = 0.f;
+  EXPECT_THROW(DepthRenderer(map, Intrinsics{}, options), std::invalid_argument);
+  options = {};
+  options.texture.kind = SurfaceTextureKind::kNoise;
+  options.texture.contrast = 2.f;
   EXPECT_THROW(DepthRenderer(map, Intrinsics{}, options), std::invalid_argument);
   Intrinsics bad;
   bad.width = 0;

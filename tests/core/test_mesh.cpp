@@ -300,6 +300,15 @@ TEST(Mesh, ErrorsNameThePath) {
   expect_error(dir + "/empty.obj", "empty");
   write_text(dir + "/garbage.ply", "this is not a mesh\n\x01\x02\x03");
   expect_error(dir + "/garbage.ply", "");
+  // Headers on which assimp 5.2's PLY reader loops forever (tests/fuzz/regression/mesh/): an
+  // error, not a hang.
+  write_text(dir + "/no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
+  expect_error(dir + "/no_end.ply", "no end_header line");
+  write_text(dir + "/property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header");
+  expect_error(dir + "/property_first.ply", "line 3: property before any element");
+  write_text(dir + "/header_only.ply",
+             "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nend_header");
+  expect_error(dir + "/header_only.ply", "ends the file");
   write_text(dir + "/points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   expect_error(dir + "/points.obj", "");
   write_text(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");

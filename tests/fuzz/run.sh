@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target of a RAYMCL_FUZZ build for a bounded time (`make fuzz`).
 # Usage: tests/fuzz/run.sh BUILD_DIR SECONDS [TARGET...]
+# FUZZ_RUNS=N in the environment also ends each target after N executions (whichever comes
+# first; `make fuzz FUZZ_SECONDS=3600 FUZZ_RUNS=1000000` for the issue's million per target).
 # Each target starts from the committed seeds (tests/fuzz/corpus/<target>) plus what earlier runs
 # found (BUILD_DIR/fuzz-corpus/<target>, not committed), runs -max_total_time=SECONDS, and
 # reports executions, coverage (cov: edges, ft: features) and corpus size. A crash leaves its
@@ -39,7 +41,7 @@ for t in "${TARGETS[@]}"; do
   [ -d "$HERE/regression/$t" ] && seeds+=("$HERE/regression/$t")
   echo "fuzz: $t for ${SECONDS_EACH}s (log $log)"
   "$bin" "$work" "${seeds[@]}" -max_total_time="$SECONDS_EACH" -max_len="${MAX_LEN[$t]:-4096}" \
-    ${EXTRA[$t]:-} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1
+    ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} ${EXTRA[$t]:-} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1
   rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)

@@ -55,7 +55,7 @@ TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
       "lcm-logger -q -f --lcm-url='" + url + "' -c 'RAYMCL_.*' " + dir + "/daemon_out.lcm & LOGGER=$!; " +
       "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url '" + url + "' & DAEMON=$!; "
       "sleep 2; lcm-logplayer -l '" + url + "' -s 1 " + dir + "/sim.lcm; sleep 1.5; "
-      "kill -INT $DAEMON; wait $DAEMON; DAEMON_RC=$?; sleep 0.3; kill -INT $LOGGER; wait $LOGGER || true; "
+      "kill -INT $DAEMON; wait $DAEMON && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.3; kill -INT $LOGGER; wait $LOGGER || true; "
       "exit $DAEMON_RC";
   const auto r = run_in_netns(dir, "multicast", script);
   ASSERT_EQ(r.exit_code, 0) << "daemon did not exit cleanly on SIGINT: " << r.output;
@@ -94,7 +94,7 @@ TEST(Daemon, ReadsAFileUrlAndExitsAtItsEnd) {
       "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
       "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/file_out.lcm & LOGGER=$!; sleep 0.5; " +
       "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir + "/sim.lcm?speed=1' --lcm-out-url '" +
-      out_url + "'; DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
+      out_url + "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
   const auto r = run_in_netns(dir, "file_url", script);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto out = read_log(dir + "/file_out.lcm");
@@ -130,7 +130,7 @@ TEST(Daemon, CountsBadMessagesAndKeepsLocalizing) {
       "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/bad_out.lcm & LOGGER=$!; sleep 0.5; "
       "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir +
       "/corrupted.lcm?speed=1' --lcm-out-url '" + out_url +
-      "'; DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
+      "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
   const auto r = run_in_netns(dir, "bad_messages", script);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto out = read_log(dir + "/bad_out.lcm");

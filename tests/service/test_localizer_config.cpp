@@ -52,6 +52,9 @@ TEST(LocalizerConfig, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of("filter:\n  particlez: 10\n"), "test.yaml: filter.particlez: unknown key");
   EXPECT_EQ(error_of("filter:\n  particles: many\n"), "test.yaml: filter.particles: bad value 'many'");
   EXPECT_EQ(error_of("filter:\n  particles: -3\n"), "test.yaml: filter.particles: must be a positive integer");
+  EXPECT_EQ(error_of("filter:\n  global_particles: 2000000\n"),
+            "test.yaml: filter.global_particles: at most 1000000");
+  EXPECT_EQ(error_of("kld:\n  n_max: 1000001\n"), "test.yaml: kld.n_max: at most 1000000");
   EXPECT_EQ(error_of("likelihood:\n  window: 4\n"), "test.yaml: likelihood.window: must be odd");
   EXPECT_EQ(error_of("init:\n  mode: lost\n"), "test.yaml: init.mode: expected none, pose or global, got 'lost'");
   EXPECT_EQ(error_of("camera:\n  intrinsics: [1, 2]\n"), "test.yaml: camera.intrinsics: expected 6 numbers");
@@ -101,6 +104,12 @@ TEST(LocalizerCli, BadFlagsAreOneLineErrors) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "--init-height: 'x' is not a number");
+  }
+  try {
+    localizer_config_from(parse({"--particles", "5000000"}));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--particles: must be in [1, 1000000]");
   }
   const auto c = localizer_config_from(parse({"--init-global", "--init-height", "1.2,1.6"}));
   EXPECT_EQ(c.init.mode, InitMode::kGlobal);

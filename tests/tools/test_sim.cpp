@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -196,8 +197,11 @@ TEST_F(Sim, NoiseNoneDepthIsTheEnginesRenderingOfTheTrajectory) {
   const Map map(load_mesh(map_));
   DepthRendererOptions options;
   options.max_range = 65.f;
+  options.texture.kind = SurfaceTextureKind::kNoise;  // raymcl-sim's default --texture noise
   const DepthRenderer renderer(map, Intrinsics::parse("80,60,65.625,65.625,39.5,29.5"), options);
-  RenderedImage image;
+  options.texture.kind = SurfaceTextureKind::kNone;
+  const DepthRenderer flat_renderer(map, Intrinsics::parse("80,60,65.625,65.625,39.5,29.5"), options);
+  RenderedImage image, flat;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     EXPECT_EQ(log.frames[k].timestamp, poses[k].utime);  // the file's own times
     service::DepthImage depth;
@@ -209,10 +213,25 @@ TEST_F(Sim, NoiseNoneDepthIsTheEnginesRenderingOfTheTrajectory) {
       const std::uint16_t expected = std::isfinite(z) ? static_cast<std::uint16_t>(std::lround(z * 1000.0)) : 0;
       ASSERT_EQ(depth.depth_mm[i], expected) << "frame " << k << " pixel " << i;
     }
-    // The RGB payload is the renderer's colour image.
+    // The RGB payload is the renderer's colour image, textured: darker than the flat colours and
+    // not flat within a surface.
     ASSERT_EQ(log.frames[k].image.image_data.size(), image.rgb.size());
     EXPECT_TRUE(std::equal(image.rgb.begin(), image.rgb.end(), log.frames[k].image.image_data.begin()));
+    flat_renderer.render(poses[k].T_map_cam, flat);
+    int darker = 0, lighter = 0;
+    for (std::size_t i = 0; i < flat.rgb.size(); ++i) {
+      darker += image.rgb[i] < flat.rgb[i];
+      lighter += image.rgb[i] > flat.rgb[i];
+    }
+    EXPECT_EQ(lighter, 0);
+    EXPECT_GT(darker, static_cast<int>(flat.rgb.size()) / 2);
   }
+  // --texture none: the mesh colours as they are.
+  run_ok(kSmall + " --noise none --texture none --trajectory " + path("in.tum") + " --out-log " + path("flat.lcm"));
+  const Log flat_log = read_log(path("flat.lcm"));
+  ASSERT_EQ(flat_log.frames.size(), poses.size());
+  flat_renderer.render(poses.back().T_map_cam, flat);
+  EXPECT_TRUE(std::equal(flat.rgb.begin(), flat.rgb.end(), flat_log.frames.back().image.image_data.begin()));
   // --gt-tum repeats the input poses.
   const auto gt = service::read_tum(path("gt.tum"));
   ASSERT_EQ(gt.size(), poses.size());
@@ -286,7 +305,11 @@ TEST_F(Sim, GroundTruthIsTheBodyOfTheGtTumCameraAndTheTumFolderAgrees) {
             std::string::npos)
       << header;
   ASSERT_EQ(pcd.size() - data_at - header_end.size(), 4800u * 16u);
-  const float* points = reinterpret_cast<const float*>(pcd.data() + data_at + header_end.size());
+  // Copied out: the binary payload starts right after the text header, at no float alignment
+  // (a reinterpret_cast read is a misaligned load, caught by UBSan).
+  std::vector<float> point_storage(4800u * 4u);
+  std::memcpy(point_storage.data(), pcd.data() + data_at + header_end.size(), point_storage.size() * sizeof(float));
+  const float* points = point_storage.data();
   service::DepthImage depth0;
   service::Rejection why;
   ASSERT_TRUE(service::decode_depth(log.frames[0], depth0, why));
@@ -429,6 +452,8 @@ TEST_F(Sim, BadArgumentsAndFilesGiveOneLineAndAnExitCode) {
   expect_error("--map " + map_ + " --camera-height 1.8,1.0", 2, "--camera-height");
   expect_error("--map " + map_ + " --vo-dropout 2", 2, "--vo-dropout");
   expect_error("--map " + map_ + " --path spiral", 2, "--path");
+  expect_error("--map " + map_ + " --texture marble", 2, "--texture");
+  expect_error("--map " + map_ + " --texture-contrast 1.5", 2, "--texture-contrast");
   expect_error("--frames 3", 2, "--map");
   expect_error("--map " + path("missing.ply") + " --frames 3", 1, "missing.ply");
   expect_error("--map " + map_ + " --trajectory " + path("missing.tum"), 1, "missing.tum");

@@ -4,10 +4,14 @@
 // travelled, a covariance that matches the errors, the localizer tracking on raymcl-vo's VO
 // instead of the simulator's, how logs are rewritten, and bad input.
 //
-// The walks are seed 1 of `--path tour` (150 frames at 10 Hz, 320×240, Kinect noise). Seed 3, the
-// pipeline tests' default, starts with six seconds along a bare wall where depth alone cannot see
-// the forward motion: there raymcl-vo says ESTIMATE_DEGENERATE, as it should, and has nothing to
-// measure.
+// The requirements (issue #8: drift under 5 % of the distance, the localizer on raymcl-vo's VO
+// under 0.25 m median error) are checked with the default method, rgbd-icp, on four tours
+// (`--path tour`, 150 frames at 10 Hz, 320×240, Kinect noise, raymcl-sim's default surface
+// texture), one test each so that ctest can run them in parallel: seed 1; seed 3 (six seconds
+// along a bare wall at the start, where depth alone cannot see the forward motion: 1.7–30 m
+// localizer error with depth-only `icp`); seed 5 (the largest drift, 3.5 %: three seconds walking
+// straight at a wall 6–8 m away); seed 6 (1.2–6.8 m with `icp`). Seeds 1–8 all pass both
+// requirements (tools/vo/README.md has the table); these four are the hardest and the old one.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -18,6 +22,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bot_core/pose_t.hpp"
@@ -114,69 +119,83 @@ class VoTest : public ::testing::Test {
 };
 
 TEST_F(VoTest, DeltaConventionMatchesGroundTruth) {
-  ASSERT_EQ(simulate(dir_, 40, 1, "--noise none --no-rgb").exit_code, 0);
-  const auto sim = read_log(dir_ + "/sim.lcm");
-  ASSERT_TRUE(decode_channel<fovis::update_t>(sim, "KINECT_REL_ODOMETRY").empty()) << "--vo-dropout 1 left VO in";
-  const auto r = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto events = read_log(dir_ + "/vo.lcm");
-  const auto frames = frames_of(events);
-  const auto updates = decode_channel<fovis::update_t>(events, "KINECT_REL_ODOMETRY");
-  ASSERT_EQ(frames.size(), 40u);
-  ASSERT_EQ(updates.size(), 39u);
-  const auto truth = truth_by_time(dir_ + "/gt.txt");
-  std::vector<double> err_t, err_r, inverted_t;
-  for (std::size_t k = 0; k < updates.size(); ++k) {
-    const auto& u = updates[k];
-    EXPECT_EQ(u.timestamp, frames[k + 1].timestamp);  // the current frame's time
-    EXPECT_EQ(u.prev_timestamp, frames[k].timestamp);  // and the previous frame's
-    if (u.estimate_status != fovis::update_t::ESTIMATE_VALID) continue;
-    const Pose3d T_prev_curr = truth.at(u.prev_timestamp).inverse() * truth.at(u.timestamp);
-    const Pose3d vo = delta_of(u);
-    err_t.push_back((vo.translation() - T_prev_curr.translation()).norm());
-    err_r.push_back(rotation_deg(vo.inverse() * T_prev_curr));
-    inverted_t.push_back((vo.inverse().translation() - T_prev_curr.translation()).norm());
+  // Depth only (--method icp, a log without colour) and the default colour method (rgbd-icp).
+  for (const auto& [method, sim_extra] : {std::pair<std::string, std::string>{"icp", "--noise none --no-rgb"},
+                                          std::pair<std::string, std::string>{"rgbd-icp", "--noise none"}}) {
+    SCOPED_TRACE(method);
+    ASSERT_EQ(simulate(dir_, 40, 1, sim_extra).exit_code, 0);
+    const auto sim = read_log(dir_ + "/sim.lcm");
+    ASSERT_TRUE(decode_channel<fovis::update_t>(sim, "KINECT_REL_ODOMETRY").empty()) << "--vo-dropout 1 left VO in";
+    const auto r = run(kVo + " --method " + method + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" +
+                       kSmallIntrinsics);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto events = read_log(dir_ + "/vo.lcm");
+    const auto frames = frames_of(events);
+    const auto updates = decode_channel<fovis::update_t>(events, "KINECT_REL_ODOMETRY");
+    ASSERT_EQ(frames.size(), 40u);
+    ASSERT_EQ(updates.size(), 39u);
+    const auto truth = truth_by_time(dir_ + "/gt.txt");
+    std::vector<double> err_t, err_r, inverted_t;
+    for (std::size_t k = 0; k < updates.size(); ++k) {
+      const auto& u = updates[k];
+      EXPECT_EQ(u.timestamp, frames[k + 1].timestamp);  // the current frame's time
+      EXPECT_EQ(u.prev_timestamp, frames[k].timestamp);  // and the previous frame's
+      if (u.estimate_status != fovis::update_t::ESTIMATE_VALID) continue;
+      const Pose3d T_prev_curr = truth.at(u.prev_timestamp).inverse() * truth.at(u.timestamp);
+      const Pose3d vo = delta_of(u);
+      err_t.push_back((vo.translation() - T_prev_curr.translation()).norm());
+      err_r.push_back(rotation_deg(vo.inverse() * T_prev_curr));
+      inverted_t.push_back((vo.inverse().translation() - T_prev_curr.translation()).norm());
+    }
+    ASSERT_GE(err_t.size(), 20u);
+    // Noise-free depth: a few millimetres a step (the walk moves 6 cm a step).
+    EXPECT_LT(median_of(err_t), 0.005);
+    EXPECT_LT(median_of(err_r), 0.1);
+    EXPECT_GT(median_of(inverted_t), 0.08);  // the inverse convention would be twice the step off
+    std::printf("%s on noise-free depth: median error %.2f mm, %.3f deg over %zu valid deltas\n", method.c_str(),
+                1e3 * median_of(err_t), median_of(err_r), err_t.size());
   }
-  ASSERT_GE(err_t.size(), 20u);
-  // Noise-free depth: a few millimetres a step (the walk moves 6 cm a step).
-  EXPECT_LT(median_of(err_t), 0.005);
-  EXPECT_LT(median_of(err_r), 0.1);
-  EXPECT_GT(median_of(inverted_t), 0.08);  // the inverse convention would be twice the step off
 }
 
-TEST_F(VoTest, DriftUnderFivePercentOfDistance) {
-  ASSERT_EQ(simulate(dir_, 150, 1, "--no-rgb").exit_code, 0);
+class VoTour : public ::testing::TestWithParam<int> {
+ protected:
+  void SetUp() override { dir_ = fresh_dir(unique_test_dir_name("vo_tour" + std::to_string(GetParam()))); }
+  std::string dir_;
+};
+
+TEST_P(VoTour, DriftAndLocalizerOnIt) {
+  const int seed = GetParam();
+  ASSERT_EQ(simulate(dir_, 150, seed).exit_code, 0);
   const auto r = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm --tum-out " + dir_ +
                      "/vo.txt" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto updates = decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
   const DriftReport d = drift(updates, truth_by_time(dir_ + "/gt.txt"));
-  std::printf("raymcl-vo on the office tour (seed 1): %d of %d deltas valid, %.2f m travelled, final error %.3f m "
+  std::printf("raymcl-vo on the office tour (seed %d): %d of %d deltas valid, %.2f m travelled, final error %.3f m "
               "(%.2f%%), mean NEES %.2f\n",
-              d.valid, d.updates, d.distance_m, d.final_error_m, 100.0 * d.final_error_m / d.distance_m, d.mean_nees);
+              seed, d.valid, d.updates, d.distance_m, d.final_error_m, 100.0 * d.final_error_m / d.distance_m,
+              d.mean_nees);
   EXPECT_EQ(d.updates, 149);
-  EXPECT_GE(d.valid, 0.6 * d.updates);
-  EXPECT_GT(d.distance_m, 8.0);
+  EXPECT_GE(d.valid, 0.8 * d.updates);  // measured 90–100 % on seeds 1–8
+  EXPECT_GT(d.distance_m, 6.0);
   EXPECT_LT(d.final_error_m, 0.05 * d.distance_m);
   // An honest covariance: the normalised squared error of six-dimensional deltas averages 6.
   EXPECT_GT(d.mean_nees, 1.5);
   EXPECT_LT(d.mean_nees, 20.0);
   EXPECT_EQ(service::read_tum(dir_ + "/vo.txt").size(), 150u);
+
+  // The localizer moved by raymcl-vo's deltas (its own constant-velocity model where they are not valid).
+  const auto l = run(bin("raymcl-replay") + " --log " + dir_ + "/vo.lcm --config " + source("maps/office/raymcl.yaml") +
+                     kSmallIntrinsics + " --init-tum " + dir_ + "/gt.txt --gt " + dir_ + "/gt.txt --quiet");
+  ASSERT_EQ(l.exit_code, 0) << l.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(l.output, m, std::regex("median ([0-9.]+) m"))) << l.output;
+  std::printf("raymcl-replay on raymcl-vo's VO (seed %d): %s", seed, l.output.c_str());
+  EXPECT_LT(std::stod(m[1]), 0.25) << l.output;
 }
 
-TEST_F(VoTest, LocalizerTracksOnIt) {
-  ASSERT_EQ(simulate(dir_, 150, 1, "--no-rgb").exit_code, 0);
-  const auto v = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
-  ASSERT_EQ(v.exit_code, 0) << v.output;
-  const auto r = run(bin("raymcl-replay") + " --log " + dir_ + "/vo.lcm --config " + source("maps/office/raymcl.yaml") +
-                     kSmallIntrinsics + " --init-tum " + dir_ + "/gt.txt --gt " + dir_ + "/gt.txt --quiet");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("median ([0-9.]+) m"))) << r.output;
-  const double median = std::stod(m[1]);
-  std::printf("raymcl-replay on raymcl-vo's VO: %s", r.output.c_str());
-  EXPECT_LT(median, 0.25) << r.output;
-}
+INSTANTIATE_TEST_SUITE_P(Office, VoTour, ::testing::Values(1, 3, 5, 6),
+                         [](const ::testing::TestParamInfo<int>& info) { return "seed" + std::to_string(info.param); });
 
 TEST_F(VoTest, ReplacesTheLogsVoAndKeepsEverythingElse) {
   // The simulator's own VO in, raymcl-vo's out: one update per frame after the first, each right
@@ -187,7 +206,7 @@ TEST_F(VoTest, ReplacesTheLogsVoAndKeepsEverythingElse) {
                 .exit_code,
             0);
   const auto in = read_log(dir_ + "/sim.lcm");
-  const auto r = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
+  const auto r = run(kVo + " --method icp --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("11 KINECT_REL_ODOMETRY events of the input replaced"), std::string::npos) << r.output;
   const auto out = read_log(dir_ + "/vo.lcm");
@@ -208,7 +227,8 @@ TEST_F(VoTest, ReplacesTheLogsVoAndKeepsEverythingElse) {
 TEST_F(VoTest, PublishesOnTheBus) {
   // LCM's file:// provider stands in for the bus: frames in from a log, updates out to another.
   ASSERT_EQ(simulate(dir_, 15, 1, "--no-rgb").exit_code, 0);
-  const auto r = run("timeout 60 " + kVo + " --lcm-url 'file://" + dir_ + "/sim.lcm?speed=0' --lcm-out-url 'file://" +
+  const auto r = run("timeout 60 " + kVo + " --method icp --lcm-url 'file://" + dir_ +
+                     "/sim.lcm?speed=0' --lcm-out-url 'file://" +
                      dir_ + "/bus.lcm?mode=w'" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("15 frames, 14 updates"), std::string::npos) << r.output;
@@ -232,7 +252,7 @@ TEST_F(VoTest, BadFramesAreCountedAndSkipped) {
     }
   }
   write_log(dir_ + "/bad.lcm", events);
-  const auto r = run(kVo + " --log " + dir_ + "/bad.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
+  const auto r = run(kVo + " --method icp --log " + dir_ + "/bad.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 frames skipped"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("last skipped frame"), std::string::npos) << r.output;
@@ -255,12 +275,15 @@ TEST_F(VoTest, ColourMethodOnAColourLog) {
   const DriftReport d = drift(updates, truth_by_time(dir_ + "/gt.txt"));
   EXPECT_GE(d.valid, 15);
   EXPECT_LT(d.final_error_m, 0.1 * d.distance_m);
-  // Without colour the colour method has nothing to work on: every frame is skipped, with a reason.
+  // Without colour the colour methods, the default among them, have nothing to work on: every
+  // frame is skipped, with a reason.
   ASSERT_EQ(simulate(dir_, 5, 1, "--no-rgb").exit_code, 0);
-  const auto n = run(kVo + " --method rgbd --log " + dir_ + "/sim.lcm" + kSmallIntrinsics);
-  EXPECT_EQ(n.exit_code, 0) << n.output;
-  EXPECT_NE(n.output.find("5 frames skipped"), std::string::npos) << n.output;
-  EXPECT_NE(n.output.find("carries no colour image"), std::string::npos) << n.output;
+  for (const std::string method : {" --method rgbd", ""}) {
+    const auto n = run(kVo + method + " --log " + dir_ + "/sim.lcm" + kSmallIntrinsics);
+    EXPECT_EQ(n.exit_code, 0) << n.output;
+    EXPECT_NE(n.output.find("5 frames skipped"), std::string::npos) << method << ": " << n.output;
+    EXPECT_NE(n.output.find("carries no colour image"), std::string::npos) << method << ": " << n.output;
+  }
 }
 
 TEST_F(VoTest, BadInput) {
@@ -280,7 +303,8 @@ TEST_F(VoTest, BadInput) {
   EXPECT_NE(r.output.find("/nonexistent/dir/vo.lcm: cannot write LCM log"), std::string::npos) << r.output;
 
   for (const std::string args : {"--method sift", "--out-log x.lcm", "--intrinsics 1,2,3", "--max-depth 0.1",
-                                 "--covariance-scale 0", "--log a.lcm --lcm-url udpm://", "--bogus"}) {
+                                 "--covariance-scale 0", "--log a.lcm --lcm-url udpm://", "--bogus",
+                                 "--photometric-weight -1", "--max-photometric-rms 0"}) {
     r = run(kVo + " " + args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
     EXPECT_EQ(r.output.rfind("raymcl-vo: ", 0), 0u) << r.output;

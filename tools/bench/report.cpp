@@ -1,36 +1,15 @@
 // Text outputs of raymcl-bench: one JSON object per line, a terminal table, a Markdown table.
-#include <cstdio>
 #include <string>
 
 #include "bench.hpp"
+#include "json_text.hpp"
+#include "text_format.hpp"
 
 namespace raymcl::bench {
 namespace {
 
-std::string format(const char* fmt, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, fmt, args...);
-  return buffer;
-}
-
-// JSON string literal (paths may hold quotes, backslashes or control characters).
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20)
-          out += format("\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-        else
-          out += c;
-    }
-  }
-  return out + "\"";
-}
+using tools::format;
+using tools::json_string;
 
 // Enough digits that derived quantities (Mrays/s from raycast) can be checked from the text.
 std::string num(double v) { return format("%.9g", v); }

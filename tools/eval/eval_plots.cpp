@@ -4,10 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "chart.hpp"
+#include "png_file.hpp"
 
 namespace raymcl::eval {
 
@@ -65,16 +65,6 @@ ChartSeries line(const std::vector<CountSummary>& rows, double CountSummary::*fi
   return s;
 }
 
-void save(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
-}
-
 }  // namespace
 
 std::vector<std::string> write_eval_plots(const std::string& dir, const std::vector<RunRecord>& runs,
@@ -126,7 +116,7 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
                 line(rows, &CountSummary::within_3sigma, 100.0, kGreen, "mean over runs")},
                {{99.73, "consistent covariance: 99.7 %", kGrey}});
     written.push_back(dir + "/accuracy.png");
-    save(written.back(), image);
+    tools::save_png(written.back(), image);
   }
 
   // Fig. 1.6: timing against the particle count.
@@ -153,7 +143,7 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
                 line(rows, &CountSummary::wall_ms_per_frame, 1.0, kGrey, "wall clock incl. decoding")},
                refs);
     written.push_back(dir + "/timing.png");
-    save(written.back(), image);
+    tools::save_png(written.back(), image);
   }
   return written;
 }

@@ -1,47 +1,23 @@
 #include "eval_report.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <ostream>
+
+#include "json_text.hpp"
+#include "text_format.hpp"
 
 namespace raymcl::eval {
 
 namespace {
 
-std::string number(double x, const char* format = "%.6g") {
-  if (!std::isfinite(x)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
+using tools::json_number;
+using tools::json_string;
 
+/// A table cell: `x` printed with `format`, or a dash when it is not finite.
 std::string cell(double x, const char* format) {
   if (!std::isfinite(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+  return tools::format(format, x);
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -113,16 +89,16 @@ void write_runs_json(std::ostream& out, const std::vector<RunRecord>& runs) {
     const double nan = std::nan("");
     out << "  {\"particles\": " << r.spec.particles << ", \"seed\": " << r.spec.seed
         << ", \"ok\": " << (r.ok ? "true" : "false");
-    out << ", \"median_error_m\": " << number(r.ok ? m.median_error_m : nan)
-        << ", \"rms_error_m\": " << number(r.ok ? m.rms_error_m : nan)
-        << ", \"median_rot_deg\": " << number(r.ok ? m.median_rot_deg : nan)
-        << ", \"within_3sigma\": " << number(r.ok ? m.within_3sigma : nan)
+    out << ", \"median_error_m\": " << json_number(r.ok ? m.median_error_m : nan)
+        << ", \"rms_error_m\": " << json_number(r.ok ? m.rms_error_m : nan)
+        << ", \"median_rot_deg\": " << json_number(r.ok ? m.median_rot_deg : nan)
+        << ", \"within_3sigma\": " << json_number(r.ok ? m.within_3sigma : nan)
         << ", \"lost\": " << ((!r.ok || m.lost) ? "true" : "false")
-        << ", \"ms_per_frame\": " << number(r.ok ? m.ms_per_frame : nan)
-        << ", \"wall_ms_per_frame\": " << number(r.ok ? r.result.wall_ms_per_frame : nan)
+        << ", \"ms_per_frame\": " << json_number(r.ok ? m.ms_per_frame : nan)
+        << ", \"wall_ms_per_frame\": " << json_number(r.ok ? r.result.wall_ms_per_frame : nan)
         << ", \"frames\": " << (r.ok ? r.result.frames : 0)
         << ", \"matched\": " << (r.ok ? m.matched : 0)
-        << ", \"longest_off_s\": " << number(r.ok ? m.longest_off_s : nan);
+        << ", \"longest_off_s\": " << json_number(r.ok ? m.longest_off_s : nan);
     if (!r.ok) out << ", \"error\": " << json_string(r.error);
     out << "}" << (i + 1 < runs.size() ? "," : "") << "\n";
   }

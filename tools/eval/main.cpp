@@ -13,6 +13,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "command_line.hpp"
 #include "eval_options.hpp"
 #include "eval_plots.hpp"
 #include "eval_report.hpp"
@@ -31,10 +32,9 @@ namespace {
 constexpr char kProgress = 'P', kResult = 'R', kError = 'E';
 static_assert(std::is_trivially_copyable_v<RunResult>, "RunResult goes through a pipe as bytes");
 
-int fail(const std::string& what, int code) {
-  std::cerr << "raymcl-eval: " << what << (code == 2 ? " (see --help)" : "") << "\n";
-  return code;
-}
+constexpr const char* kProgram = "raymcl-eval";
+
+int fail(const std::string& what, int code) { return tools::report_error(kProgram, what, code); }
 
 /// Depth frames in the log on the configured channels; throws naming the file when unreadable.
 std::int64_t count_frames(const std::string& path, const service::ChannelConfig& channels) {
@@ -57,19 +57,9 @@ std::string base_name(const std::string& path) {
 
 int main(int argc, char** argv) {
   EvalOptions options;
-  try {
-    std::string help;
-    auto parsed = parse_eval_options(argc, argv, help);
-    if (!parsed) {
-      std::cout << help;
-      return 0;
-    }
-    options = std::move(*parsed);
-  } catch (const UsageError& e) {
-    return fail(e.what(), 2);
-  } catch (const std::exception& e) {
-    return fail(e.what(), 1);
-  }
+  if (const auto code =
+          tools::parse_command_line<UsageError>(kProgram, parse_eval_options, argc, argv, options))
+    return *code;
   const service::LocalizerConfig& base = options.config;
   if (base.map_file.empty()) return fail("no map given (--map, or map.file in --config)", 2);
 

@@ -12,6 +12,7 @@
 
 #include "box_list_io.hpp"
 #include "occupancy_map_io.hpp"
+#include "json_text.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/mesh.hpp"
@@ -88,23 +89,6 @@ void add_mesh_options(po::options_description& options) {
       "up-axis", po::value<std::string>()->default_value("z"), "the file's up axis: x, y or z");
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string fixed(double v, int digits) {
   std::ostringstream ss;
   ss.setf(std::ios::fixed);
@@ -152,7 +136,7 @@ int run_info(const std::vector<std::string>& args) {
       ss << "[" << fixed(v.x(), 4) << ", " << fixed(v.y(), 4) << ", " << fixed(v.z(), 4) << "]";
       return ss.str();
     };
-    std::cout << "{\"map\": " << json_string(path) << ", \"triangles\": " << triangles
+    std::cout << "{\"map\": " << raymcl::tools::json_string(path) << ", \"triangles\": " << triangles
               << ", \"vertices\": " << vertices << ", \"degenerate_dropped\": " << dropped
               << ", \"colors\": " << (colored ? "true" : "false") << ", \"bounds\": {\"min\": "
               << vec(b.min()) << ", \"max\": " << vec(b.max()) << "}, \"size\": " << vec(size)

@@ -44,6 +44,14 @@ std::vector<std::uint8_t> encode(const kinect::frame_msg_t& msg) {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// make test-sanitize: OpenNI2 dlopen()s its device drivers (libDummyDevice.so, libOniFile.so...),
+// whose static constructors and threads leak and which are unloaded at shutdown, so their leak
+// reports have no module to suppress by (tests/lsan_suppressions.txt). Leak checking is off for
+// this program only; ASan and UBSan stay on.
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 int main(int argc, char** argv) {
   Openni2Options o;
   try {

@@ -195,6 +195,7 @@ int run(int argc, char** argv) {
   render_options.max_range = kRenderRange;
   render_options.normals = false;
   render_options.colors = o.rgb;
+  render_options.texture = o.texture;
   const DepthRenderer renderer(*map, o.intrinsics, render_options);
   const KinectNoise noise(o.noise);
   VoNoiseOptions vo_options;

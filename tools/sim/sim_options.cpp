@@ -76,7 +76,11 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv, s
        "no return beyond this angle between ray and surface normal (deg)")
       ("disparity-sigma", po::value<double>()->default_value(o.noise.disparity_sigma_px),
        "σ of the Gaussian disparity noise (pixels)")
-      ("no-rgb", "no colour image (frames carry VIDEO_NONE)");
+      ("no-rgb", "no colour image (frames carry VIDEO_NONE)")
+      ("texture", po::value<std::string>()->default_value("noise"),
+       "surface texture on top of the mesh colours: noise (value noise fixed in the map, 1 m to 6 cm) or none")
+      ("texture-contrast", po::value<double>()->default_value(0.6, "0.6"),  // SurfaceTextureOptions' default
+       "texture brightness range: surfaces are 1 - C to 1 times their colour");
 
   po::options_description vo("visual odometry (KINECT_REL_ODOMETRY)");
   vo.add_options()
@@ -190,6 +194,14 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv, s
           "--disparity-sigma must be in [0, 10] pixels");
   o.noise.seed = o.seed;
   o.rgb = vm.count("no-rgb") == 0;
+  try {
+    o.texture.kind = parse_surface_texture_kind(vm["texture"].as<std::string>().c_str());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--texture: ") + e.what());
+  }
+  const double contrast = vm["texture-contrast"].as<double>();
+  require(contrast >= 0.0 && contrast <= 1.0, "--texture-contrast must be in [0, 1]");
+  o.texture.contrast = static_cast<float>(contrast);
 
   o.vo_sigma_trans_m = vm["vo-noise-trans"].as<double>();
   require(o.vo_sigma_trans_m >= 0.0 && o.vo_sigma_trans_m <= 1.0, "--vo-noise-trans must be in [0, 1] m");

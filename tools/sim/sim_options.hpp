@@ -10,6 +10,7 @@
 #include "raymcl/camera_model.hpp"
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/mesh.hpp"
+#include "raymcl/surface_texture.hpp"
 
 namespace raymcl::sim {
 
@@ -56,6 +57,8 @@ struct SimOptions {
   KinectNoiseParams noise;             ///< --noise, --hole-fraction, --min-range, --max-range,
                                        ///< --max-incidence, --disparity-sigma.
   bool rgb = true;                     ///< false with --no-rgb.
+  SurfaceTextureOptions texture{SurfaceTextureKind::kNoise};  ///< --texture none|noise,
+                                       ///< --texture-contrast: brightness pattern on every surface.
 
   // Visual odometry.
   double vo_sigma_trans_m = 0.005;     ///< --vo-noise-trans: per-step σ of each translation axis (m).

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <stdexcept>
 
 namespace raymcl::view {
 
@@ -124,16 +122,6 @@ void draw_color_bar(cv::Mat& image, const cv::Rect& area, const DepthColors& col
   cv::rectangle(image, none, cv::Scalar(100, 100, 100), 1);
   put_text(image, "no", {area.x + bar_w + 6 * thin, none.y + none.height / 2 - 2}, font, kInk, thin, 0.0, 0.0);
   put_text(image, "return", {area.x + bar_w + 6 * thin, none.y + none.height / 2 + label_h + 2}, font, kInk, thin);
-}
-
-void save_png(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
 }
 
 }  // namespace raymcl::view

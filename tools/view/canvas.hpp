@@ -47,7 +47,4 @@ struct DepthColors {
 /// A vertical colour bar with ticks in metres and a "no return" swatch, into `area`.
 void draw_color_bar(cv::Mat& image, const cv::Rect& area, const DepthColors& colors, double scale);
 
-/// Writes a PNG; throws std::runtime_error naming the file on failure.
-void save_png(const std::string& path, const cv::Mat& image);
-
 }  // namespace raymcl::view

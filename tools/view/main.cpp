@@ -1,11 +1,11 @@
 // raymcl-view: pictures of a localization run (SPEC §5): measured vs simulated depth of one
 // frame (seed fig. 1.3), and the particle cloud and trajectories over a top-down map slice.
-#include <iostream>
-
 #include "canvas.hpp"
+#include "command_line.hpp"
 #include "depth_view.hpp"
 #include "frame_replay.hpp"
 #include "map_view.hpp"
+#include "png_file.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/parallel.hpp"
 #include "view_options.hpp"
@@ -15,10 +15,9 @@ using namespace raymcl::view;
 
 namespace {
 
-int fail(const std::string& what, int code) {
-  std::cerr << "raymcl-view: " << what << (code == 2 ? " (see --help)" : "") << "\n";
-  return code;
-}
+constexpr const char* kProgram = "raymcl-view";
+
+int fail(const std::string& what, int code) { return tools::report_error(kProgram, what, code); }
 
 std::string base_name(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -32,7 +31,7 @@ void run_depth(const ViewOptions& o) {
   DepthViewOptions options;
   options.size = o.size;
   options.pose = o.pose;
-  save_png(o.out_path, render_depth_view(localizer, frame, options));
+  tools::save_png(o.out_path, render_depth_view(localizer, frame, options));
 }
 
 void run_map(const ViewOptions& o) {
@@ -70,26 +69,16 @@ void run_map(const ViewOptions& o) {
   options.size = o.size;
   options.height = o.height;
   options.title = base_name(o.config.map_file) + ": top-down, cut at camera height";
-  save_png(o.out_path, render_map_view(data, options));
+  tools::save_png(o.out_path, render_map_view(data, options));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ViewOptions options;
-  try {
-    std::string help;
-    auto parsed = parse_view_options(argc, argv, help);
-    if (!parsed) {
-      std::cout << help;
-      return 0;
-    }
-    options = std::move(*parsed);
-  } catch (const UsageError& e) {
-    return fail(e.what(), 2);
-  } catch (const std::exception& e) {
-    return fail(e.what(), 1);
-  }
+  if (const auto code =
+          tools::parse_command_line<UsageError>(kProgram, parse_view_options, argc, argv, options))
+    return *code;
   try {
     if (options.mode == ViewMode::kDepth)
       run_depth(options);

@@ -12,6 +12,7 @@ add_executable(raymcl-vo
   vo_pipeline.cpp
   visual_odometry.cpp
   alignment_quality.cpp
+  photometric_alignment.cpp
   surface_normals.cpp
   velocity_filter.cpp
   odometry_method.cpp

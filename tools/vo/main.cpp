@@ -115,12 +115,15 @@ int run_bus(const VoOptions& o, VoPipeline& vo) {
     VoPipeline& vo;
     lcm::LCM& out;
     const std::string& channel;
-    void on_message(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-      const auto update = vo.on_frame(rbuf->data, rbuf->data_size);
-      if (update) out.publish(channel, update->data(), static_cast<unsigned int>(update->size()));
+    // The C API's plain callback: lcm-cpp's member-function subscription casts its void* back
+    // to a polymorphic wrapper, which UBSan's vptr check crashes on (make test-sanitize).
+    static void on_message(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+      Handler& h = *static_cast<Handler*>(self);
+      const auto update = h.vo.on_frame(rbuf->data, rbuf->data_size);
+      if (update) h.out.publish(h.channel, update->data(), static_cast<unsigned int>(update->size()));
     }
   } handler{vo, out, o.vo_channel};
-  in.subscribe(o.frame_channel, &Handler::on_message, &handler);
+  lcm_subscribe(in.getUnderlyingLCM(), o.frame_channel.c_str(), &Handler::on_message, &handler);
   if (!o.quiet)
     std::cerr << "raymcl-vo: " << to_string(o.odometry.method) << " on " << o.frame_channel << " -> " << o.vo_channel
               << "\n";

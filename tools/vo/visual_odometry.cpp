@@ -46,6 +46,7 @@ void VisualOdometry::reset() {
   key_.release();
   key_depth_m_.release();
   key_normals_.release();
+  key_grey_ = {};
   T_key_prev_ = Pose3d::Identity();
   velocity_.reset();
 }
@@ -115,6 +116,9 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
     const cv::Mat rgb_view(rgb->height, rgb->width, CV_8UC3, const_cast<std::uint8_t*>(rgb->rgb.data()));
     cv::cvtColor(rgb_view, gray, cv::COLOR_RGB2GRAY);
   }
+  const bool photometric = !gray.empty() && params_.photometric.weight > 0.0;
+  GreyImage grey;
+  if (photometric) grey = prepare_grey(gray, params_.photometric);
   cv::Ptr<cv::rgbd::OdometryFrame> frame =
       cv::rgbd::OdometryFrame::create(gray, depth_m, zero_invalid ? cv::Mat() : mask);
   odometry_->prepareFrameCache(frame, cv::rgbd::OdometryFrame::CACHE_ALL);
@@ -124,7 +128,7 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
                             depth.utime <= prev_utime_);
   bool new_key = !key_ || gap;
   if (key_ && !gap) {
-    result = align(frame, depth_m, depth.utime);
+    result = align(frame, depth_m, photometric && !key_grey_.intensity.empty() ? &grey : nullptr, depth.utime);
     if (result->status == fovis::update_t::ESTIMATE_VALID) {
       // Keep aligning to the same keyframe while it overlaps: small frame-to-frame steps are where
       // depth quantisation (5 cm steps at 4 m) hides motion, larger baselines show it.
@@ -149,6 +153,7 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
     np.min_depth_m = a.min_depth_m;
     np.max_depth_m = a.max_depth_m;
     key_normals_ = surface_normals(depth_m, K_, np);
+    key_grey_ = grey;
     T_key_prev_ = Pose3d::Identity();
   }
   prev_utime_ = depth.utime;
@@ -156,7 +161,7 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
 }
 
 OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m,
-                                     std::int64_t utime) {
+                                     const GreyImage* grey, std::int64_t utime) {
   OdometryResult r;
   r.prev_utime = prev_utime_;
   r.utime = utime;
@@ -176,6 +181,11 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   const auto measure = [&](const Pose3d& pose) {
     return measure_alignment(key_depth_m_, key_normals_, depth_m, K_, pose, a);
   };
+  PhotometricParams pp = params_.photometric;
+  pp.step = std::max(1, static_cast<int>(std::lround(pp.step * depth_m.cols / 320.0)));
+  const auto measure_grey = [&](const Pose3d& pose) {
+    return grey ? measure_photometric(key_grey_, key_depth_m_, *grey, depth_m, K_, pose, a, pp) : AlignmentTerms{};
+  };
   const auto opencv = [&](const cv::Mat& init, Pose3d& out) {
     cv::Mat Rt;
     try {
@@ -187,23 +197,48 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
     out = from_cv(Rt).inverse();
     return true;
   };
+  // With colour, the start whose grey levels agree best wins: at the onset of a turn in place,
+  // depth can fit a sideways step nearly as well as the turn, the texture cannot.
+  const auto better = [&](const AlignmentTerms& depth_fit, const AlignmentTerms& grey_fit,
+                          const AlignmentTerms& best_depth, const AlignmentTerms& best_grey) {
+    if (grey && grey_fit.inliers > 6 && best_grey.inliers > 6) return grey_fit.rms_m() < best_grey.rms_m();
+    return depth_fit.inliers > best_depth.inliers;
+  };
   Pose3d T = T_pred;
-  AlignmentTerms fit;
+  AlignmentTerms fit, start_grey;
   bool have = false;
   Pose3d candidate;
   const bool key_is_prev = T_key_prev_.isApprox(Pose3d::Identity());
   if (opencv(key_is_prev ? cv::Mat() : to_cv(T_key_prev_.inverse()), candidate)) {
     T = candidate;
     fit = measure(T);
+    start_grey = measure_grey(T);
     have = true;
   }
   const double predicted_motion = log_twist(prior.T_prev_curr).norm();
   if (params_.predict && predicted_motion > 1e-3 && opencv(to_cv(T_pred.inverse()), candidate)) {
-    const AlignmentTerms other = measure(candidate);
-    if (!have || other.inliers > fit.inliers) {
+    const AlignmentTerms other = measure(candidate), other_grey = measure_grey(candidate);
+    if (!have || better(other, other_grey, fit, start_grey)) {
       T = candidate;
       fit = other;
+      start_grey = other_grey;
       have = true;
+    }
+  }
+  if (grey && have && start_grey.rms_m() > pp.max_rms) {
+    // Neither start aligns the texture: most often a turn in place has begun, which neither "no
+    // motion" nor a walking velocity predicts and projective methods mistake for a sideways step.
+    // Try turns about the camera's up axis (optical −Y) up to the prior's turn rate.
+    const double max_yaw = params_.prior.max_turn_rate_rps * dt;
+    for (const double f : {-1.0, -0.5, 0.5, 1.0}) {
+      const Pose3d T_turn = T_key_prev_ * Pose3d(Eigen::AngleAxisd(f * max_yaw, -Eigen::Vector3d::UnitY()));
+      if (!opencv(to_cv(T_turn.inverse()), candidate)) continue;
+      const AlignmentTerms other = measure(candidate), other_grey = measure_grey(candidate);
+      if (better(other, other_grey, fit, start_grey)) {
+        T = candidate;
+        fit = other;
+        start_grey = other_grey;
+      }
     }
   }
   if (!have) {
@@ -227,7 +262,14 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   }
   // Residual weight from the first fit, kept for the iterations; inflated for correlated pixels.
   const double sigma2 = std::max(fit.variance_m2(), params_.min_sigma_m * params_.min_sigma_m) * a.inflation;
-  DataInformation info = constrained_information(fit, sigma2);
+  AlignmentTerms photo = measure_grey(T);
+  const AlignmentTerms* photo_terms = grey && photo.inliers > 6 ? &photo : nullptr;
+  // Grey levels: inflated for correlated pixels as depth is. The estimate weighs them `weight`
+  // times more (depth quantisation biases point-to-plane ICP towards no motion, the texture is
+  // not quantised); the covariance keeps the calibrated inflation alone.
+  const double photo_sigma2_cov = std::max(photo.variance_m2(), pp.min_sigma * pp.min_sigma) * pp.inflation;
+  const double photo_sigma2 = photo_sigma2_cov / std::max(pp.weight, 1e-9);
+  DataInformation info = constrained_information(fit, sigma2, photo_terms, photo_sigma2);
   for (int it = 0; it < params_.refine_iterations; ++it) {
     // Minimise Σr²/σ² (in the directions the data constrain) + ξᵀΛξ, ξ = log(T_pred⁻¹·T): one
     // Gauss-Newton step T ← T·exp(Δ).
@@ -239,10 +281,12 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
     T = T * exp_twist(delta);
     fit = measure(T);
     if (!enough(fit)) break;
-    info = constrained_information(fit, sigma2);
+    if (photo_terms) photo = measure_grey(T);
+    info = constrained_information(fit, sigma2, photo_terms, photo_sigma2);
     if (delta.head<3>().norm() < 1e-5 && delta.tail<3>().norm() < 1e-6) break;
   }
   r.fit = fit;
+  r.photometric_fit = photo;
   r.unconstrained = info.dropped;
   if (!enough(fit))
     return fail(fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES,
@@ -250,7 +294,14 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   if (fit.rms_m() > params_.max_rms_m)
     return fail(fovis::update_t::ESTIMATE_REPROJECTION_ERROR,
                 "point-to-plane residual " + std::to_string(fit.rms_m()) + " m");
-  Matrix6d covariance = (info.information + prior_information).inverse();
+  if (photo_terms && photo.rms_m() > pp.max_rms)
+    return fail(fovis::update_t::ESTIMATE_REPROJECTION_ERROR,
+                "grey-level residual " + std::to_string(photo.rms_m()) + " (misaligned)");
+  const Matrix6d information =
+      photo_terms && pp.weight != 1.0
+          ? constrained_information(fit, sigma2, photo_terms, photo_sigma2_cov).information
+          : info.information;
+  Matrix6d covariance = (information + prior_information).inverse();
   covariance = 0.5 * (covariance + covariance.transpose());
   if (!T.matrix().allFinite() || !covariance.allFinite())
     return fail(fovis::update_t::ESTIMATE_DEGENERATE, "non-finite estimate");
@@ -274,13 +325,21 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   return r;
 }
 
-VisualOdometry::DataInformation VisualOdometry::constrained_information(const AlignmentTerms& fit,
-                                                                        double sigma2) const {
+VisualOdometry::DataInformation VisualOdometry::constrained_information(const AlignmentTerms& fit, double sigma2,
+                                                                        const AlignmentTerms* photo,
+                                                                        double photo_sigma2) const {
   // Rotations in metres of arc at the scene's depth, so that eigenvalues compare across units.
   const double depth = std::max(fit.mean_depth_m(), 0.1);
   Vector6d d;
   d << 1, 1, 1, depth, depth, depth;
-  const Matrix6d H_scaled = d.cwiseInverse().asDiagonal() * fit.JtJ * d.cwiseInverse().asDiagonal();
+  // Both kinds of terms as information (1/σ² each), so they add; the ratio test is scale-free.
+  Matrix6d H = fit.JtJ / sigma2;
+  Vector6d g = fit.Jtr / sigma2;
+  if (photo) {
+    H += photo->JtJ / photo_sigma2;
+    g += photo->Jtr / photo_sigma2;
+  }
+  const Matrix6d H_scaled = d.cwiseInverse().asDiagonal() * H * d.cwiseInverse().asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(H_scaled);
   const Vector6d lambda = eig.eigenvalues();
   const double floor = params_.degeneracy_ratio * lambda.maxCoeff();
@@ -293,8 +352,8 @@ VisualOdometry::DataInformation VisualOdometry::constrained_information(const Al
   const Matrix6d& V = eig.eigenvectors();
   const Matrix6d P = V * keep.asDiagonal() * V.transpose();  // projector onto the kept directions
   const Matrix6d H_kept = V * (lambda.cwiseProduct(keep)).asDiagonal() * V.transpose();
-  out.information = d.asDiagonal() * H_kept * d.asDiagonal() / sigma2;
-  out.gradient = d.asDiagonal() * (P * (d.cwiseInverse().asDiagonal() * fit.Jtr)) / sigma2;
+  out.information = d.asDiagonal() * H_kept * d.asDiagonal();
+  out.gradient = d.asDiagonal() * (P * (d.cwiseInverse().asDiagonal() * g));
   out.information = 0.5 * (out.information + out.information.transpose());
   return out;
 }

@@ -5,8 +5,11 @@
 /// from the keyframe-relative pose of the previous frame and from the constant-velocity prediction
 /// (the start that ends with more correspondences wins); then a few Gauss-Newton steps of
 /// point-to-plane ICP (alignment_quality.hpp) refine it together with the constant-velocity prior
-/// (velocity_filter.hpp). The result is the frame-to-frame delta T_prev_curr of fovis.update_t
-/// (SPEC §4): it maps points of the current camera (optical) frame into the previous one.
+/// (velocity_filter.hpp). The colour methods add grey-level terms (photometric_alignment.hpp)
+/// to the refinement, choose between starts by grey-level RMS, try turns in place when no start
+/// aligns the colour, and call a delta whose colour still disagrees REPROJECTION_ERROR. The
+/// result is the frame-to-frame delta T_prev_curr of fovis.update_t (SPEC §4): it maps points of
+/// the current camera (optical) frame into the previous one.
 ///
 /// Why keyframes: a Kinect quantises depth in steps of z²/(8·f·b), 5 cm at 4 m; a camera walking
 /// at 0.6 m/s moves 6 cm between 10 Hz frames, so two consecutive frames of a far wall can look
@@ -39,6 +42,7 @@
 
 #include "alignment_quality.hpp"
 #include "odometry_method.hpp"
+#include "photometric_alignment.hpp"
 #include "surface_normals.hpp"
 #include "velocity_filter.hpp"
 #include "raymcl/camera_model.hpp"
@@ -49,7 +53,8 @@
 namespace raymcl::vo {
 
 struct OdometryParams {
-  OdometryMethod method = OdometryMethod::kIcp;  ///< Measured best on simulated logs (README).
+  OdometryMethod method = OdometryMethod::kRgbdIcp;  ///< Measured best on simulated logs (README);
+                                                    ///< needs registered colour (kIcp without).
   double max_depth_diff_m = 0.07;   ///< OpenCV: correspondences further apart in depth are dropped (m).
   double max_points_part = 0.07;    ///< OpenCV (rgbd, icp, rgbd-icp): fraction of pixels used.
   double max_translation_m = 0.6;   ///< OpenCV (rgbd, icp, rgbd-icp): a larger motion from the
@@ -74,6 +79,7 @@ struct OdometryParams {
                                     ///< this fraction of the σ of a wholly unknown motion.
   double normal_radius_per_320px = 4.0;  ///< Normal smoothing radius (pixels at 320 wide; scaled).
   AlignmentParams alignment;        ///< Sampling, depth range and covariance inflation.
+  PhotometricParams photometric;    ///< Colour methods: the grey-level terms added to the refinement.
   VelocityPriorParams prior;        ///< Constant-velocity prior.
 };
 
@@ -83,7 +89,8 @@ struct OdometryResult {
   std::int8_t status = 0;           ///< fovis.update_t estimate_status.
   Pose3d T_prev_curr = Pose3d::Identity();  ///< Identity unless status is ESTIMATE_VALID.
   Matrix6d covariance = Matrix6d::Zero();   ///< (x, y, z, roll, pitch, yaw); zero unless valid.
-  AlignmentTerms fit;               ///< The fit at the final estimate.
+  AlignmentTerms fit;               ///< The depth fit at the final estimate.
+  AlignmentTerms photometric_fit;   ///< The grey-level fit there (colour methods; empty otherwise).
   bool opencv_failed = false;       ///< OpenCV found no alignment (refined from the prior instead).
   int unconstrained = 0;            ///< Directions the geometry left to the prior.
   std::string why;                  ///< Why the estimate is not valid ("" when it is).
@@ -111,9 +118,13 @@ class VisualOdometry {
     Vector6d gradient = Vector6d::Zero();     ///< Jᵀr/σ², projected the same way.
     int dropped = 0;                          ///< Unconstrained directions.
   };
-  DataInformation constrained_information(const AlignmentTerms& fit, double sigma2) const;
+  /// Information of the depth terms (σ² sigma2) plus, when `photo` is given, the grey-level terms
+  /// (σ² photo_sigma2), over the directions they constrain together.
+  DataInformation constrained_information(const AlignmentTerms& fit, double sigma2, const AlignmentTerms* photo,
+                                          double photo_sigma2) const;
   void configure(int width, int height);
-  OdometryResult align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m, std::int64_t utime);
+  OdometryResult align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m, const GreyImage* grey,
+                       std::int64_t utime);
 
   Intrinsics full_;
   Intrinsics K_;
@@ -122,6 +133,7 @@ class VisualOdometry {
   cv::Ptr<cv::rgbd::OdometryFrame> key_;  ///< The frame new frames are aligned to.
   cv::Mat key_depth_m_;
   cv::Mat key_normals_;
+  GreyImage key_grey_;  ///< Colour methods: the keyframe's blurred grey image and gradient.
   Pose3d T_key_prev_ = Pose3d::Identity();  ///< The previous frame in the keyframe.
   std::int64_t prev_utime_ = 0;
   VelocityFilter velocity_;

@@ -32,7 +32,7 @@ std::optional<VoOptions> parse_vo_options(int argc, const char* const* argv, std
       ("out-log", po::value<std::string>(&o.out_log), "with --log: write the input events plus the VO events here")
       ("channel", po::value<std::string>(&o.frame_channel)->default_value(o.frame_channel), "input channel (kinect.frame_msg_t)")
       ("vo-channel", po::value<std::string>(&o.vo_channel)->default_value(o.vo_channel), "output channel (fovis.update_t)")
-      ("method", po::value<std::string>(&method)->default_value(method), "odometry: icp, fast-icp, rgbd or rgbd-icp")
+      ("method", po::value<std::string>(&method)->default_value(method), "odometry: rgbd-icp (needs registered colour), icp (depth only), rgbd or fast-icp")
       ("intrinsics", po::value<std::string>(&intrinsics), "depth camera W,H,FX,FY,CX,CY (default 640,480,525,525,319.5,239.5)")
       ("min-depth", po::value<double>(&p.alignment.min_depth_m)->default_value(p.alignment.min_depth_m, shown(p.alignment.min_depth_m)), "ignore depths nearer (m)")
       ("max-depth", po::value<double>(&p.alignment.max_depth_m)->default_value(p.alignment.max_depth_m, shown(p.alignment.max_depth_m)), "ignore depths farther (m)")
@@ -49,6 +49,10 @@ std::optional<VoOptions> parse_vo_options(int argc, const char* const* argv, std
        "DEGENERATE when the estimate's sigma in some direction exceeds this fraction of an unknown motion's")
       ("covariance-scale", po::value<double>(&p.alignment.inflation)->default_value(p.alignment.inflation, shown(p.alignment.inflation)),
        "multiplies the Gauss-Newton covariance of the fit")
+      ("photometric-weight", po::value<double>(&p.photometric.weight)->default_value(p.photometric.weight, shown(p.photometric.weight)),
+       "colour methods: weight of the grey-level terms in the refinement (0 = depth only)")
+      ("max-photometric-rms", po::value<double>(&p.photometric.max_rms)->default_value(p.photometric.max_rms, shown(p.photometric.max_rms)),
+       "colour methods: grey-level RMS above this = misaligned (REPROJECTION_ERROR)")
       ("tum-out", po::value<std::string>(&o.tum_out), "write the composed VO trajectory (TUM, first pose = identity)")
       ("quiet,q", "no summary");
   po::variables_map vm;
@@ -86,6 +90,8 @@ std::optional<VoOptions> parse_vo_options(int argc, const char* const* argv, std
   if (!(p.degeneracy_ratio >= 0.0 && p.degeneracy_ratio < 1.0)) throw UsageError("--degeneracy-ratio must be in [0, 1)");
   if (!(std::isfinite(p.alignment.inflation) && p.alignment.inflation > 0.0))
     throw UsageError("--covariance-scale must be > 0");
+  if (!(p.photometric.weight >= 0.0 && std::isfinite(p.photometric.weight))) throw UsageError("--photometric-weight must be >= 0");
+  if (!(p.photometric.max_rms > 0.0)) throw UsageError("--max-photometric-rms must be > 0");
   if (!o.out_log.empty() && o.log_in.empty()) throw UsageError("--out-log needs --log");
   if (!o.log_in.empty() && (vm.count("lcm-url") || vm.count("lcm-out-url")))
     throw UsageError("--log reads a file: --lcm-url/--lcm-out-url do not apply (use --out-log)");

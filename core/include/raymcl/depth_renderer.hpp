@@ -9,6 +9,7 @@
 #include "raymcl/camera_model.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/pose.hpp"
+#include "raymcl/surface_texture.hpp"
 
 namespace raymcl {
 
@@ -24,6 +25,8 @@ struct DepthRendererOptions {
   Rgb8 shading_albedo{200, 200, 200};  ///< Surface colour shaded when the mesh has no vertex colours.
   float ambient = 0.25f;    ///< Lambert shading: fraction of the albedo lit regardless of angle.
   Rgb8 background{0, 0, 0};  ///< Colour of pixels that hit nothing.
+  SurfaceTextureOptions texture;  ///< Brightness pattern in map coordinates on top of the surface
+                                  ///< colour; none by default (the mesh colour as it is).
 };
 
 /// One rendered view, row-major, width × height pixels. Buffers are re-used between frames.
@@ -38,7 +41,8 @@ struct RenderedImage {
                                             ///< options.normals.
   std::vector<std::uint8_t> rgb;  ///< R, G, B per pixel (3·width·height bytes): vertex colours
                                   ///< interpolated at the hit, or Lambert-shaded albedo when the
-                                  ///< mesh has none. Empty unless options.colors.
+                                  ///< mesh has none, times options.texture's brightness at the hit.
+                                  ///< Empty unless options.colors.
 };
 
 /// Renders what a pinhole camera with `intrinsics` sees from a pose. Pixel (u, v) looks along
@@ -46,7 +50,7 @@ struct RenderedImage {
 /// a RayCaster built on the same directions traces. Stateless after construction; thread-safe.
 class DepthRenderer {
  public:
-  /// Throws std::invalid_argument for a bad image size, range or packet width.
+  /// Throws std::invalid_argument for a bad image size, range, packet width or texture.
   DepthRenderer(const Map& map, const Intrinsics& intrinsics, const DepthRendererOptions& options = {});
 
   /// Renders the view from camera pose T_map_cam (optical frame in the map) into `out`
@@ -66,6 +70,7 @@ class DepthRenderer {
   const Map& map_;
   Intrinsics intrinsics_;
   DepthRendererOptions options_;
+  SurfaceTexture texture_;
   int packet_width_ = 4;
   int tile_h_ = 2;  ///< Pixel rows per packet tile (tiles are 4 wide, 2 for 4-lane packets).
   std::vector<Eigen::Vector3f> rays_cam_;

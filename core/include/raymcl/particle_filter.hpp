@@ -129,6 +129,10 @@ class ParticleFilter {
   void weigh(const std::vector<float>& measured_depth_m);
   void resample_and_recover();
   Particle sample_global(RandomStream& rng) const;
+  /// Replaces the cloud by n particles, particle i = draw(rng) on its own kInit stream of a new
+  /// frame, at equal weights, and forgets the weights, recovery and estimate of the old cloud.
+  template <class Draw>
+  void restart_cloud(int n, Draw draw);
 
   const Map& map_;
   const FreeSpace* free_space_;

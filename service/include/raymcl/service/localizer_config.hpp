@@ -51,6 +51,11 @@ struct PublishConfig {
                                    ///< processed with the constant-velocity model.
 };
 
+/// Largest particle count a config file or flag may ask for (filter.particles,
+/// filter.global_particles, kld.n_max, --particles): about 10 s per step on two cores, so larger
+/// is a typo, and the cap keeps a config from sizing allocations without bound.
+inline constexpr int kMaxParticleCount = 1000000;
+
 struct LocalizerConfig {
   std::string map_file;            ///< Mesh of the building (relative paths: to the config file).
   MeshLoadOptions mesh;            ///< Scale and up axis of the mesh file.

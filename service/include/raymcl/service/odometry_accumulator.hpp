@@ -36,6 +36,9 @@ struct OdometryAccumulatorConfig {
   double covariance_symmetry_tolerance = 1e-6;  ///< |Σij − Σji| allowed, relative to max |Σ|.
   double covariance_psd_tolerance = 1e-9;  ///< Smallest eigenvalue allowed down to
                                            ///< −tolerance × max |Σ| (rounding).
+  double max_covariance = 1e4;  ///< Largest |Σij| accepted (m², rad²; σ = 100 m or rad per VO
+                                ///< step): a larger, still finite one would throw the particles
+                                ///< beyond float range (found by tests/fuzz/fuzz_bus_pipeline).
 };
 
 /// Outcome of add().
@@ -54,8 +57,8 @@ class OdometryAccumulator {
   /// "non_finite" (NaN/inf translation or rotation), "bad_quaternion" (far from unit norm),
   /// "backwards" (timestamp ≤ prev_timestamp), "duplicate" (same interval as a stored one),
   /// "out_of_order" (starts before the newest stored update ends), "stale" (ends at or before
-  /// the last frame consumed). A covariance that is not finite, symmetric and positive
-  /// semi-definite is dropped (the update is kept without it; counted by
+  /// the last frame consumed). A covariance that is not finite, symmetric, positive
+  /// semi-definite and within max_covariance is dropped (the update is kept without it; counted by
   /// covariance_dropped()).
   OdometryAddResult add(const fovis::update_t& msg, Rejection* why = nullptr);
 

@@ -1,0 +1,99 @@
+// SurfaceTexture: deterministic, in range, a function of the map point only, with detail that
+// fades as a pixel covers more of the surface.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "raymcl/surface_texture.hpp"
+
+using namespace raymcl;
+
+namespace {
+
+SurfaceTextureOptions noise() {
+  SurfaceTextureOptions o;
+  o.kind = SurfaceTextureKind::kNoise;
+  return o;
+}
+
+/// Standard deviation of the brightness over a 2 m × 2 m patch of the plane x = 1.3 at `footprint_m`.
+double spread(const SurfaceTexture& t, float footprint_m) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) {
+      const double b = t.brightness(Eigen::Vector3f(1.3f, 0.01f * i, 0.01f * j), Eigen::Vector3f::UnitX(), footprint_m);
+      sum += b;
+      sum2 += b * b;
+      ++n;
+    }
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+}  // namespace
+
+TEST(SurfaceTexture, NoneIsExactlyOne) {
+  const SurfaceTexture none;
+  EXPECT_FALSE(none.enabled());
+  EXPECT_EQ(none.brightness(Eigen::Vector3f(1, 2, 3), Eigen::Vector3f::UnitZ(), 0.01f), 1.f);
+}
+
+TEST(SurfaceTexture, DeterministicAndInRange) {
+  const SurfaceTexture a(noise()), b(noise());
+  float lo = 1.f, hi = 0.f;
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector3f p(0.37f * i - 900.f, 0.011f * i, -0.05f * i);
+    const Eigen::Vector3f normal(std::sin(0.1f * i), std::cos(0.1f * i), 0.3f);
+    const float x = a.brightness(p, normal, 0.005f);
+    ASSERT_EQ(x, b.brightness(p, normal, 0.005f));  // seed-free: any instance, any time
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  EXPECT_GE(lo, 1.f - noise().contrast);
+  EXPECT_LE(hi, 1.f);
+  EXPECT_GT(hi - lo, 0.3f);  // a real pattern, not a constant
+}
+
+TEST(SurfaceTexture, ContinuousInSpace) {
+  const SurfaceTexture t(noise());
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3f p(0.013f * i, 2.f - 0.007f * i, 1.1f);
+    const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+    EXPECT_NEAR(t.brightness(p, up, 0.002f), t.brightness(p + Eigen::Vector3f(0.0005f, 0, 0), up, 0.002f), 0.02f);
+  }
+}
+
+TEST(SurfaceTexture, APlaneShowsItsOwnCoordinates) {
+  // On a wall x = c the pattern varies with y and z only, and the normal's sign does not matter.
+  const SurfaceTexture t(noise());
+  const Eigen::Vector3f p(2.f, 0.4f, 1.1f);
+  EXPECT_EQ(t.brightness(p, Eigen::Vector3f::UnitX(), 0.002f),
+            t.brightness(p + Eigen::Vector3f(0.3f, 0, 0), -Eigen::Vector3f::UnitX(), 0.002f));
+  EXPECT_NE(t.brightness(p, Eigen::Vector3f::UnitX(), 0.002f),
+            t.brightness(p + Eigen::Vector3f(0, 0.03f, 0), Eigen::Vector3f::UnitX(), 0.002f));
+}
+
+TEST(SurfaceTexture, DetailFadesWithThePixelFootprint) {
+  const SurfaceTexture t(noise());
+  const double near = spread(t, 0.002f), far = spread(t, 0.2f), farthest = spread(t, 10.f);
+  EXPECT_GT(near, far);
+  EXPECT_GT(far, farthest);
+  EXPECT_LT(farthest, 1e-6);  // a pixel wider than the coarsest octave sees the mean
+}
+
+TEST(SurfaceTexture, RejectsBadOptions) {
+  auto o = noise();
+  o.contrast = -0.1f;
+  EXPECT_THROW(SurfaceTexture{o}, std::invalid_argument);
+  o = noise();
+  o.octaves = 0;
+  EXPECT_THROW(SurfaceTexture{o}, std::invalid_argument);
+  o = noise();
+  o.coarsest_wavelength_m = 0.f;
+  EXPECT_THROW(SurfaceTexture{o}, std::invalid_argument);
+  EXPECT_EQ(parse_surface_texture_kind("noise"), SurfaceTextureKind::kNoise);
+  EXPECT_THROW(parse_surface_texture_kind("marble"), std::invalid_argument);
+}
