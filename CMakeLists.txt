@@ -39,10 +39,14 @@ if(RAYMCL_FUZZ)
     message(FATAL_ERROR "RAYMCL_FUZZ needs clang (-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)")
   endif()
   # Coverage feedback for libFuzzer in every library, plus ASan and UBSan; the fuzz binaries
-  # themselves link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+  # themselves link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt). "undefined" alone is the
+  # throughput build for targets whose cost is a third-party allocator pattern (mesh: assimp
+  # fills a fresh 16 MiB buffer per file, which ASan's allocator maps anew every time).
+  set(RAYMCL_FUZZ_SANITIZERS "address,undefined" CACHE STRING
+      "sanitizers of the fuzz build (address,undefined or undefined)")
+  add_compile_options(-fsanitize=fuzzer-no-link,${RAYMCL_FUZZ_SANITIZERS} -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined -g)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=${RAYMCL_FUZZ_SANITIZERS})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

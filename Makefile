@@ -40,14 +40,18 @@ test-sanitize:
 	$(SANITIZER_ENV) $(MAKE) test BUILD_DIR=build-sanitize CMAKE_FLAGS="-DRAYMCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
 
 # libFuzzer targets (tests/fuzz/README.md), built with clang + ASan + UBSan in FUZZ_DIR, each run
-# for FUZZ_SECONDS; `make fuzz FUZZ_TARGETS="mesh config"` runs a subset.
+# for FUZZ_SECONDS; `make fuzz FUZZ_TARGETS="mesh config"` runs a subset;
+# `make fuzz FUZZ_DIR=build-fuzz-ubsan FUZZ_SANITIZERS=undefined FUZZ_TARGETS=mesh` is the
+# 15x faster UBSan-only mesh run (tests/fuzz/README.md).
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 FUZZ_RUNS ?=
+FUZZ_SANITIZERS ?= address,undefined
 fuzz: deps
 	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-	  -DCMAKE_CXX_COMPILER=clang++ -DRAYMCL_FUZZ=ON -DRAYMCL_BUILD_TESTS=OFF -DRAYMCL_BUILD_TOOLS=OFF
+	  -DCMAKE_CXX_COMPILER=clang++ -DRAYMCL_FUZZ=ON -DRAYMCL_FUZZ_SANITIZERS=$(FUZZ_SANITIZERS) \
+	  -DRAYMCL_BUILD_TESTS=OFF -DRAYMCL_BUILD_TOOLS=OFF
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
 	FUZZ_RUNS=$(FUZZ_RUNS) bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 

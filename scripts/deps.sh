@@ -12,6 +12,7 @@ PKGS=(
   libassimp-dev libyaml-cpp-dev zlib1g-dev
   python3 python3-venv iproute2
   clang libclang-rt-14-dev   # make fuzz: libFuzzer (-fsanitize=fuzzer) with ASan/UBSan
+  clang-format               # make format (.clang-format)
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace raymcl {
@@ -80,9 +82,21 @@ namespace {
 /// What is wrong with the header of a PLY file (its first bytes, `head`), or "" when assimp
 /// may read it. Two shapes make assimp 5.2's PLY reader loop forever instead of failing (found
 /// by tests/fuzz/fuzz_mesh): no "end_header" line, and a "property" before any "element" in a
-/// header that ends the file. Neither is a valid PLY file, so both are refused here.
+/// header that ends the file; an element declared twice makes it overflow the heap. None is a
+/// valid PLY file, so all are refused here.
+/// Whether assimp may take `head` for a PLY file: "ply" in any case after optional white space
+/// (a "Ply" file without end_header hangs it too; found by tests/fuzz/fuzz_mesh).
+bool looks_like_ply(const std::string& head) {
+  std::size_t i = head.find_first_not_of(" \t\r\n");
+  if (i == std::string::npos || head.size() - i < 3) return false;
+  for (const char c : {'p', 'l', 'y'})
+    if (std::tolower(static_cast<unsigned char>(head[i++])) != c) return false;
+  return true;
+}
+
 std::string ply_header_problem(const std::string& head) {
   bool in_element = false;
+  std::set<std::string> element_names;
   int line_number = 0;
   for (std::size_t start = 0; start < head.size(); ++line_number) {
     std::size_t end = head.find('\n', start);
@@ -93,10 +107,24 @@ std::string ply_header_problem(const std::string& head) {
     std::size_t b = end;
     while (b > a && (head[b - 1] == ' ' || head[b - 1] == '\t' || head[b - 1] == '\r')) --b;
     const std::string line = head.substr(a, b - a);
-    const std::string keyword = line.substr(0, line.find_first_of(" \t"));
+    std::string keyword = line.substr(0, line.find_first_of(" \t"));
+    // Case-blind, to refuse more: only an exact "end_header" counts as the end.
+    for (char& c : keyword) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (line == "end_header")
       return terminated ? "" : "PLY header ends the file (no data after end_header)";
-    if (keyword == "element") in_element = true;
+    if (keyword == "element") {
+      in_element = true;
+      // assimp sizes a vertex buffer by the first "element vertex" and fills it from every one:
+      // a second declaration of an element overflows the heap (found by tests/fuzz/fuzz_mesh
+      // under valgrind). Element names are unique in a valid PLY file.
+      std::istringstream fields(line);
+      std::string element_keyword, name;
+      fields >> element_keyword >> name;
+      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (!element_names.insert(name).second)
+        return "PLY header line " + std::to_string(line_number + 1) + ": element '" + name +
+               "' declared twice";
+    }
     if (keyword == "property" && !in_element)
       return "PLY header line " + std::to_string(line_number + 1) + ": property before any element";
     start = end + 1;
@@ -208,7 +236,7 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     std::string head(1 << 16, '\0');
     probe.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(probe.gcount()));
-    if (head.compare(0, 3, "ply") == 0) {
+    if (looks_like_ply(head)) {
       const std::string problem = ply_header_problem(head);
       if (!problem.empty()) throw std::runtime_error(path + ": " + problem);
     }

@@ -12,7 +12,8 @@ namespace {
 /// Lattice value in [−1, 1] of integer point (x, y, z) of one octave: an integer hash (the
 /// murmur3 finaliser over a mix of the coordinates), fixed constants, no seed.
 inline float lattice_value(std::int32_t x, std::int32_t y, std::int32_t z, std::uint32_t octave) {
-  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^ static_cast<std::uint32_t>(y) * 0xd8163841u ^
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^
+                    static_cast<std::uint32_t>(y) * 0xd8163841u ^
                     static_cast<std::uint32_t>(z) * 0xcb1ab31fu ^ octave * 0x9e3779b9u;
   h ^= h >> 16;
   h *= 0x85ebca6bu;
@@ -62,9 +63,11 @@ SurfaceTexture::SurfaceTexture(const SurfaceTextureOptions& options) : options_(
   if (!(options.coarsest_wavelength_m > 0.f) || !std::isfinite(options.coarsest_wavelength_m))
     throw std::invalid_argument("SurfaceTexture: coarsest_wavelength_m must be positive");
   if (!(options.persistence > 0.f) || !(options.min_wavelength_px > 0.f))
-    throw std::invalid_argument("SurfaceTexture: persistence and min_wavelength_px must be positive");
+    throw std::invalid_argument(
+        "SurfaceTexture: persistence and min_wavelength_px must be positive");
   if (options.octaves < 1 || options.octaves > 12)
-    throw std::invalid_argument("SurfaceTexture: octaves must be in 1..12, got " + std::to_string(options.octaves));
+    throw std::invalid_argument("SurfaceTexture: octaves must be in 1..12, got " +
+                                std::to_string(options.octaves));
   if (options.kind == SurfaceTextureKind::kNone) return;  // no table needed
   lattice_.resize(static_cast<std::size_t>(options.octaves) * kTable * kTable);
   for (int o = 0; o < options.octaves; ++o)
@@ -74,7 +77,8 @@ SurfaceTexture::SurfaceTexture(const SurfaceTextureOptions& options) : options_(
             lattice_value(x, y, 0, static_cast<std::uint32_t>(o));
   amplitude_sum_ = 0.f;
   float amplitude = 1.f;
-  for (int i = 0; i < options.octaves; ++i, amplitude *= options.persistence) amplitude_sum_ += amplitude;
+  for (int i = 0; i < options.octaves; ++i, amplitude *= options.persistence)
+    amplitude_sum_ += amplitude;
 }
 
 float SurfaceTexture::brightness(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map,
@@ -86,16 +90,18 @@ float SurfaceTexture::brightness(const Eigen::Vector3f& p_map, const Eigen::Vect
   const int drop = n.x() >= n.y() && n.x() >= n.z() ? 0 : (n.y() >= n.z() ? 1 : 2);
   const float a = p_map[drop == 0 ? 1 : 0], b = p_map[drop == 2 ? 1 : 2];
   float inv_wavelength = 1.f / options_.coarsest_wavelength_m, amplitude = 1.f, sum = 0.f;
-  for (int i = 0; i < options_.octaves; ++i, inv_wavelength *= 2.f, amplitude *= options_.persistence) {
-    const float pixels_per_wavelength = footprint_m > 0.f ? 1.f / (inv_wavelength * footprint_m) : 1e9f;
-    const float weight =
-        smoothstep(options_.min_wavelength_px, 2.f * options_.min_wavelength_px, pixels_per_wavelength);
+  for (int i = 0; i < options_.octaves;
+       ++i, inv_wavelength *= 2.f, amplitude *= options_.persistence) {
+    const float pixels_per_wavelength =
+        footprint_m > 0.f ? 1.f / (inv_wavelength * footprint_m) : 1e9f;
+    const float weight = smoothstep(options_.min_wavelength_px, 2.f * options_.min_wavelength_px,
+                                    pixels_per_wavelength);
     if (weight <= 0.f) break;  // finer octaves are finer still
     // Octaves are offset from each other so that their lattice lines do not coincide.
     const float offset = 0.3183f * static_cast<float>(i + 1);
     sum += amplitude * weight *
-           value_noise(&lattice_[static_cast<std::size_t>(i) * kTable * kTable], a * inv_wavelength + offset,
-                       b * inv_wavelength + 1.618f * offset);
+           value_noise(&lattice_[static_cast<std::size_t>(i) * kTable * kTable],
+                       a * inv_wavelength + offset, b * inv_wavelength + 1.618f * offset);
   }
   const float n_sum = sum / amplitude_sum_;  // in [−1, 1]
   return 1.f - options_.contrast * 0.5f * (1.f - n_sum);

@@ -309,6 +309,13 @@ TEST(Mesh, ErrorsNameThePath) {
   write_text(dir + "/header_only.ply",
              "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nend_header");
   expect_error(dir + "/header_only.ply", "ends the file");
+  // ... and one on which it overflows the heap (valgrind): a second "element vertex".
+  write_text(dir + "/twice.ply",
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 2\n"
+             "property float x\nend_header\n0\n1\n2\n");
+  expect_error(dir + "/twice.ply", "line 5: element 'vertex' declared twice");
+  write_text(dir + "/capitals.ply", "Ply\nformat ascii 1.0\nelement vertex 3\n");
+  expect_error(dir + "/capitals.ply", "no end_header line");
   write_text(dir + "/points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   expect_error(dir + "/points.obj", "");
   write_text(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");

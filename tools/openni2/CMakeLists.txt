@@ -28,5 +28,5 @@ add_executable(raymcl-openni2
 # OpenNI2's headers are not ours to keep -Wall -Wextra clean.
 target_include_directories(raymcl-openni2 SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_include_directories(raymcl-openni2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-openni2 PRIVATE raymcl::service raymcl::lcmtypes lcm::lcm ${OPENNI2_LIBRARY}
+target_link_libraries(raymcl-openni2 PRIVATE raymcl::service raymcl::tools_common raymcl::lcmtypes lcm::lcm ${OPENNI2_LIBRARY}
                       opencv_core opencv_imgproc opencv_imgcodecs Boost::program_options)

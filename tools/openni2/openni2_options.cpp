@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "parse_options.hpp"
+
 namespace raymcl::openni2 {
 
 namespace po = boost::program_options;
@@ -32,18 +34,7 @@ std::optional<Openni2Options> parse_openni2_options(int argc, const char* const*
        "pair depth and colour frames at most this far apart (ms; 0 = half a frame)")
       ("quiet,q", "no startup line, no summary");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    throw UsageError(e.what());
-  }
-  if (vm.count("help")) {
-    std::ostringstream ss;
-    ss << options;
-    help_out = ss.str();
-    return std::nullopt;
-  }
+  if (!tools::parse_options<UsageError>(argc, argv, options, vm, help_out)) return std::nullopt;
   o.colour = vm.count("no-rgb") == 0;
   o.registration = vm.count("no-registration") == 0;
   o.quiet = vm.count("quiet") > 0;

@@ -23,6 +23,17 @@ struct DepthView {
 
 }  // namespace
 
+void AlignmentTerms::add(const Vector6d& J, double r, double w, double depth_m) {
+  JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+  Jtr += w * r * J;
+  sum_r2 += w * r * r;
+  sum_r2_unweighted += r * r;
+  sum_depth += depth_m;
+  ++inliers;
+}
+
+void AlignmentTerms::finish() { JtJ = JtJ.selfadjointView<Eigen::Lower>(); }
+
 double AlignmentTerms::rms_m() const { return inliers > 0 ? std::sqrt(sum_r2_unweighted / inliers) : 0.0; }
 double AlignmentTerms::variance_m2() const { return inliers > 6 ? sum_r2 / (inliers - 6) : 0.0; }
 double AlignmentTerms::mean_depth_m() const { return inliers > 0 ? sum_depth / inliers : 0.0; }
@@ -56,15 +67,10 @@ AlignmentTerms measure_alignment(const cv::Mat& prev_depth_m, const cv::Mat& pre
       Vector6d J;
       J << m, p.cross(m);
       const double w = params.weight_exponent > 0.0 ? std::pow(p.z(), -params.weight_exponent) : 1.0;
-      q.JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
-      q.Jtr += w * r * J;
-      q.sum_r2 += w * r * r;
-      q.sum_r2_unweighted += r * r;
-      q.sum_depth += p.z();
-      ++q.inliers;
+      q.add(J, r, w, p.z());
     }
   }
-  q.JtJ = q.JtJ.selfadjointView<Eigen::Lower>();
+  q.finish();
   return q;
 }
 

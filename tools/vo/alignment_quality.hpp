@@ -38,6 +38,12 @@ struct AlignmentTerms {
   Matrix6d JtJ = Matrix6d::Zero();   ///< Σ w_i J_i J_iᵀ.
   Vector6d Jtr = Vector6d::Zero();   ///< Σ w_i J_i r_i.
 
+  /// Adds inlier i: Jacobian `J` of its residual `r` with weight `w`, at depth `depth_m`. The
+  /// normal equations stay lower-triangular until finish().
+  void add(const Vector6d& J, double r, double w, double depth_m);
+  /// Mirrors JtJ's lower triangle into the upper one, once all inliers are in.
+  void finish();
+
   double rms_m() const;         ///< √(Σr²/n) unweighted, 0 without inliers.
   double variance_m2() const;   ///< Σw r²/(n − 6): the residual variance σ² of a point at 1 m
                                 ///< (0 when n ≤ 6).

@@ -1,8 +1,7 @@
 #include "photometric_alignment.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace raymcl::vo {
 namespace {
@@ -22,22 +21,27 @@ GreyImage prepare_grey(const cv::Mat& grey, const PhotometricParams& params) {
   GreyImage out;
   grey.convertTo(out.intensity, CV_32FC1);
   const double sigma = params.blur_sigma_px * grey.cols / 320.0;
-  if (sigma > 0.0) cv::GaussianBlur(out.intensity, out.intensity, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  if (sigma > 0.0)
+    cv::GaussianBlur(out.intensity, out.intensity, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
   // Central differences (Scharr would weigh the diagonal; plain is what the Jacobian assumes).
   cv::Sobel(out.intensity, out.grad_u, CV_32F, 1, 0, 1, 0.5, 0, cv::BORDER_REPLICATE);
   cv::Sobel(out.intensity, out.grad_v, CV_32F, 0, 1, 1, 0.5, 0, cv::BORDER_REPLICATE);
   return out;
 }
 
-AlignmentTerms measure_photometric(const GreyImage& key, const cv::Mat& key_depth_m, const GreyImage& curr,
-                                   const cv::Mat& curr_depth_m, const Intrinsics& K, const Pose3d& T_key_curr,
-                                   const AlignmentParams& depth_range, const PhotometricParams& params) {
+AlignmentTerms measure_photometric(const GreyImage& key, const cv::Mat& key_depth_m,
+                                   const GreyImage& curr, const cv::Mat& curr_depth_m,
+                                   const Intrinsics& K, const Pose3d& T_key_curr,
+                                   const AlignmentParams& depth_range,
+                                   const PhotometricParams& params) {
   AlignmentTerms q;
   const Eigen::Matrix3d R = T_key_curr.linear();
   const Eigen::Vector3d t = T_key_curr.translation();
   const int step = params.step < 1 ? 1 : params.step;
   const double gate = params.max_residual, min_grad2 = params.min_gradient * params.min_gradient;
-  const auto usable = [&](double z) { return z > depth_range.min_depth_m && z < depth_range.max_depth_m; };
+  const auto usable = [&](double z) {
+    return z > depth_range.min_depth_m && z < depth_range.max_depth_m;
+  };
   const int cols = curr_depth_m.cols, rows = curr_depth_m.rows;
   for (int v = step / 2; v < rows; v += step) {
     const float* depth_row = curr_depth_m.ptr<float>(v);
@@ -52,26 +56,24 @@ AlignmentTerms measure_photometric(const GreyImage& key, const cv::Mat& key_dept
       const double iz = 1.0 / x.z();
       const double pu = K.fx * x.x() * iz + K.cx, pv = K.fy * x.y() * iz + K.cy;
       if (!(pu >= 0.0 && pv >= 0.0 && pu < cols - 1 && pv < rows - 1)) continue;
-      const double key_z = key_depth_m.at<float>(static_cast<int>(std::lround(pv)), static_cast<int>(std::lround(pu)));
-      if (!usable(key_z) || std::abs(key_z - x.z()) > params.max_depth_diff_m) continue;  // occluded or a hole
+      const double key_z = key_depth_m.at<float>(static_cast<int>(std::lround(pv)),
+                                                 static_cast<int>(std::lround(pu)));
+      if (!usable(key_z) || std::abs(key_z - x.z()) > params.max_depth_diff_m)
+        continue;  // occluded or a hole
       const double gu = bilinear(key.grad_u, pu, pv), gv = bilinear(key.grad_v, pu, pv);
       if (gu * gu + gv * gv < min_grad2) continue;
       const double r = bilinear(key.intensity, pu, pv) - intensity_row[u];
       if (std::abs(r) > gate) continue;
       // (∂π/∂x)ᵀ∇I, then into the current frame's axes.
-      const Eigen::Vector3d g_x(gu * K.fx * iz, gv * K.fy * iz, -(gu * K.fx * x.x() + gv * K.fy * x.y()) * iz * iz);
+      const Eigen::Vector3d g_x(gu * K.fx * iz, gv * K.fy * iz,
+                                -(gu * K.fx * x.x() + gv * K.fy * x.y()) * iz * iz);
       const Eigen::Vector3d a = R.transpose() * g_x;
       Vector6d J;
       J << a, p.cross(a);
-      q.JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J, 1.0);
-      q.Jtr += r * J;
-      q.sum_r2 += r * r;
-      q.sum_r2_unweighted += r * r;
-      q.sum_depth += p.z();
-      ++q.inliers;
+      q.add(J, r, 1.0, p.z());
     }
   }
-  q.JtJ = q.JtJ.selfadjointView<Eigen::Lower>();
+  q.finish();
   return q;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "parse_options.hpp"
+
 namespace raymcl::vo {
 
 namespace po = boost::program_options;
@@ -56,18 +58,7 @@ std::optional<VoOptions> parse_vo_options(int argc, const char* const* argv, std
       ("tum-out", po::value<std::string>(&o.tum_out), "write the composed VO trajectory (TUM, first pose = identity)")
       ("quiet,q", "no summary");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    throw UsageError(e.what());
-  }
-  if (vm.count("help")) {
-    std::ostringstream ss;
-    ss << options;
-    help_out = ss.str();
-    return std::nullopt;
-  }
+  if (!tools::parse_options<UsageError>(argc, argv, options, vm, help_out)) return std::nullopt;
   const auto m = parse_odometry_method(method);
   if (!m) throw UsageError("--method '" + method + "' is not one of icp, fast-icp, rgbd, rgbd-icp");
   p.method = *m;

@@ -5,7 +5,6 @@
 /// on), and band-limited by the pixel footprint, as a camera's pixels average what they see.
 /// Deterministic and seed-free: the same map point is always the same brightness. I/O-free.
 #include <Eigen/Core>
-
 #include <vector>
 
 namespace raymcl {
@@ -19,13 +18,13 @@ enum class SurfaceTextureKind {
 
 struct SurfaceTextureOptions {
   SurfaceTextureKind kind = SurfaceTextureKind::kNone;  ///< kNone keeps the mesh colour unchanged.
-  float contrast = 0.6f;               ///< Brightness factor range [1 − contrast, 1]: darkening only, so
-                                       ///< light walls do not saturate at 255.
+  float contrast = 0.6f;  ///< Brightness factor range [1 − contrast, 1]: darkening only, so
+                          ///< light walls do not saturate at 255.
   float coarsest_wavelength_m = 1.0f;  ///< Lattice spacing of the first octave (m).
-  int octaves = 5;                     ///< Each octave halves the wavelength: 1 m … 6 cm by default.
-  float persistence = 0.75f;           ///< Amplitude ratio between successive octaves.
-  float min_wavelength_px = 2.0f;      ///< An octave fades out between 2× and 1× this many pixels per
-                                       ///< wavelength (a pixel averages finer detail away).
+  int octaves = 5;                 ///< Each octave halves the wavelength: 1 m … 6 cm by default.
+  float persistence = 0.75f;       ///< Amplitude ratio between successive octaves.
+  float min_wavelength_px = 2.0f;  ///< An octave fades out between 2× and 1× this many pixels per
+                                   ///< wavelength (a pixel averages finer detail away).
 };
 
 /// Thread-safe after construction.
@@ -38,7 +37,8 @@ class SurfaceTexture {
   /// Brightness factor in [1 − contrast, 1] at map point `p_map` of a surface with normal
   /// `normal_map` (any length or sign: it picks the projection plane), where one image pixel covers
   /// `footprint_m` metres of the surface. Exactly 1 for kNone.
-  float brightness(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map, float footprint_m) const;
+  float brightness(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map,
+                   float footprint_m) const;
 
   bool enabled() const { return options_.kind != SurfaceTextureKind::kNone; }
   const SurfaceTextureOptions& options() const { return options_; }
