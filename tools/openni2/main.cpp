@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 
+#include "command_line.hpp"
 #include "frame_output.hpp"
 #include "frame_pairer.hpp"
 #include "jpeg_encoder.hpp"
@@ -54,18 +55,8 @@ extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
 
 int main(int argc, char** argv) {
   Openni2Options o;
-  try {
-    std::string help;
-    const auto parsed = parse_openni2_options(argc, argv, help);
-    if (!parsed) {
-      std::cout << help << "\n";
-      return 0;
-    }
-    o = *parsed;
-  } catch (const UsageError& e) {
-    std::cerr << "raymcl-openni2: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const auto code = tools::parse_command_line<UsageError>("raymcl-openni2", parse_openni2_options, argc, argv, o))
+    return *code;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

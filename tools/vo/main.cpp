@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "command_line.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 #include "vo_options.hpp"
 #include "vo_pipeline.hpp"
@@ -144,18 +145,8 @@ int run_bus(const VoOptions& o, VoPipeline& vo) {
 
 int main(int argc, char** argv) {
   VoOptions o;
-  try {
-    std::string help;
-    const auto parsed = parse_vo_options(argc, argv, help);
-    if (!parsed) {
-      std::cout << help << "\n";
-      return 0;
-    }
-    o = *parsed;
-  } catch (const UsageError& e) {
-    std::cerr << "raymcl-vo: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const auto code = tools::parse_command_line<UsageError>("raymcl-vo", parse_vo_options, argc, argv, o))
+    return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

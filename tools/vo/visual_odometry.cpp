@@ -57,28 +57,22 @@ void VisualOdometry::configure(int width, int height) {
   const auto& a = params_.alignment;
   const float min_d = static_cast<float>(a.min_depth_m), max_d = static_cast<float>(a.max_depth_m);
   const float diff = static_cast<float>(params_.max_depth_diff_m), part = static_cast<float>(params_.max_points_part);
+  // The motion limits of the three methods that have them (FastICP has none).
+  const auto limited = [this](auto odometry) {
+    odometry->setMaxTranslation(params_.max_translation_m);
+    odometry->setMaxRotation(params_.max_rotation_deg);
+    return odometry;
+  };
   switch (params_.method) {
-    case OdometryMethod::kRgbd: {
-      auto o = cv::rgbd::RgbdOdometry::create(K, min_d, max_d, diff, {}, {}, part);
-      o->setMaxTranslation(params_.max_translation_m);
-      o->setMaxRotation(params_.max_rotation_deg);
-      odometry_ = o;
+    case OdometryMethod::kRgbd:
+      odometry_ = limited(cv::rgbd::RgbdOdometry::create(K, min_d, max_d, diff, {}, {}, part));
       break;
-    }
-    case OdometryMethod::kIcp: {
-      auto o = cv::rgbd::ICPOdometry::create(K, min_d, max_d, diff, part);
-      o->setMaxTranslation(params_.max_translation_m);
-      o->setMaxRotation(params_.max_rotation_deg);
-      odometry_ = o;
+    case OdometryMethod::kIcp:
+      odometry_ = limited(cv::rgbd::ICPOdometry::create(K, min_d, max_d, diff, part));
       break;
-    }
-    case OdometryMethod::kRgbdIcp: {
-      auto o = cv::rgbd::RgbdICPOdometry::create(K, min_d, max_d, diff, part);
-      o->setMaxTranslation(params_.max_translation_m);
-      o->setMaxRotation(params_.max_rotation_deg);
-      odometry_ = o;
+    case OdometryMethod::kRgbdIcp:
+      odometry_ = limited(cv::rgbd::RgbdICPOdometry::create(K, min_d, max_d, diff, part));
       break;
-    }
     case OdometryMethod::kFastIcp:
       odometry_ = cv::rgbd::FastICPOdometry::create(K, diff);
       break;
