@@ -1,21 +1,22 @@
 #include "raymcl/mesh.hpp"
 
+#include <assimp/BaseImporter.h>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
-#include <bit>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <set>
-#include <sstream>
+#include <iterator>
 #include <stdexcept>
+
+#include "ply_format.hpp"
 
 namespace raymcl {
 
@@ -77,60 +78,12 @@ std::size_t TriangleMesh::drop_degenerate(float min_area) {
 
 namespace {
 
-/// True when some line of `head` is "end_header" (leading blanks and trailing blanks or CR
-/// allowed), as assimp's PLY reader needs to stop reading the header.
-/// What is wrong with the header of a PLY file (its first bytes, `head`), or "" when assimp
-/// may read it. Two shapes make assimp 5.2's PLY reader loop forever instead of failing (found
-/// by tests/fuzz/fuzz_mesh): no "end_header" line, and a "property" before any "element" in a
-/// header that ends the file; an element declared twice makes it overflow the heap. None is a
-/// valid PLY file, so all are refused here.
-/// Whether assimp may take `head` for a PLY file: "ply" in any case after optional white space
-/// (a "Ply" file without end_header hangs it too; found by tests/fuzz/fuzz_mesh).
-bool looks_like_ply(const std::string& head) {
-  std::size_t i = head.find_first_not_of(" \t\r\n");
-  if (i == std::string::npos || head.size() - i < 3) return false;
-  for (const char c : {'p', 'l', 'y'})
-    if (std::tolower(static_cast<unsigned char>(head[i++])) != c) return false;
+/// Whether the file name ends in `extension` (lower case), in any case.
+bool has_extension(const std::string& path, const std::string& extension) {
+  if (path.size() < extension.size()) return false;
+  for (std::size_t i = 0; i < extension.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - extension.size() + i])) != extension[i]) return false;
   return true;
-}
-
-std::string ply_header_problem(const std::string& head) {
-  bool in_element = false;
-  std::set<std::string> element_names;
-  int line_number = 0;
-  for (std::size_t start = 0; start < head.size(); ++line_number) {
-    std::size_t end = head.find('\n', start);
-    const bool terminated = end != std::string::npos;
-    if (!terminated) end = head.size();
-    std::size_t a = start;
-    while (a < end && (head[a] == ' ' || head[a] == '\t')) ++a;
-    std::size_t b = end;
-    while (b > a && (head[b - 1] == ' ' || head[b - 1] == '\t' || head[b - 1] == '\r')) --b;
-    const std::string line = head.substr(a, b - a);
-    std::string keyword = line.substr(0, line.find_first_of(" \t"));
-    // Case-blind, to refuse more: only an exact "end_header" counts as the end.
-    for (char& c : keyword) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (line == "end_header")
-      return terminated ? "" : "PLY header ends the file (no data after end_header)";
-    if (keyword == "element") {
-      in_element = true;
-      // assimp sizes a vertex buffer by the first "element vertex" and fills it from every one:
-      // a second declaration of an element overflows the heap (found by tests/fuzz/fuzz_mesh
-      // under valgrind). Element names are unique in a valid PLY file.
-      std::istringstream fields(line);
-      std::string element_keyword, name;
-      fields >> element_keyword >> name;
-      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (!element_names.insert(name).second)
-        return "PLY header line " + std::to_string(line_number + 1) + ": element '" + name +
-               "' declared twice";
-    }
-    if (keyword == "property" && !in_element)
-      return "PLY header line " + std::to_string(line_number + 1) + ": property before any element";
-    start = end + 1;
-  }
-  return "PLY header has no end_header line in its first " + std::to_string(head.size()) +
-         " bytes (truncated or corrupt file)";
 }
 
 /// Rotation taking the file's up axis onto map +Z; always proper (det +1) so handedness and
@@ -227,22 +180,36 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not a mesh file");
+  bool is_ply = false;
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
     if (probe.peek() == std::ifstream::traits_type::eof()) throw std::runtime_error(path + ": empty file");
-    // Headers assimp's PLY reader would hang on are refused here (ply_header_problem). Headers
-    // are a few hundred bytes.
-    std::string head(1 << 16, '\0');
+    std::string head(64, '\0');
     probe.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(probe.gcount()));
-    if (looks_like_ply(head)) {
-      const std::string problem = ply_header_problem(head);
+    is_ply = detail::looks_like_ply(head) || has_extension(path, ".ply");
+    if (is_ply) {
+      // assimp's PLY reader trusts the file (ply_format.hpp): it sees only files that pass.
+      probe.clear();
+      probe.seekg(0);
+      const std::string bytes((std::istreambuf_iterator<char>(probe)), std::istreambuf_iterator<char>());
+      if (probe.bad()) throw std::runtime_error(path + ": read failed: " + std::strerror(errno));
+      const std::string problem = detail::ply_problem(bytes);
       if (!problem.empty()) throw std::runtime_error(path + ": " + problem);
     }
   }
 
   Assimp::Importer importer;
+  if (!is_ply) {
+    // assimp guesses the format of a file whose extension it does not know from its first bytes
+    // and would take one with "ply" anywhere in them for PLY: take its PLY reader out, so only
+    // checked files reach it. Unregistering hands the reader back to us to delete.
+    if (Assimp::BaseImporter* ply_reader = importer.GetImporter("ply")) {
+      importer.UnregisterLoader(ply_reader);
+      delete ply_reader;
+    }
+  }
   // Normals, UVs etc. are not needed and would stop JoinIdenticalVertices from welding
   // (STL stores a normal per face corner).
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
@@ -296,46 +263,6 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
                              std::to_string(mesh.degenerate_dropped) + " degenerate dropped)");
   }
   return mesh;
-}
-
-namespace {
-
-/// Appends the little-endian bytes of a 4-byte or 1-byte value.
-template <typename T>
-void put_le(std::string& buf, T value) {
-  static_assert(sizeof(T) == 4 || sizeof(T) == 1);
-  unsigned char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(bytes, bytes + sizeof(T));
-  buf.append(reinterpret_cast<const char*>(bytes), sizeof(T));
-}
-
-}  // namespace
-
-void write_ply(const TriangleMesh& mesh, const std::string& path) {
-  const bool with_colors = !mesh.colors.empty() && mesh.colors.size() == mesh.vertices.size();
-  std::string buf;
-  buf.reserve(256 + mesh.vertices.size() * (with_colors ? 15 : 12) + mesh.triangles.size() * 13);
-  buf += "ply\nformat binary_little_endian 1.0\ncomment written by raymcl\n";
-  buf += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
-  buf += "property float x\nproperty float y\nproperty float z\n";
-  if (with_colors) buf += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  buf += "element face " + std::to_string(mesh.triangles.size()) + "\n";
-  buf += "property list uchar int vertex_indices\nend_header\n";
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int k = 0; k < 3; ++k) put_le(buf, mesh.vertices[i][k]);
-    if (with_colors)
-      for (int k = 0; k < 3; ++k) put_le(buf, mesh.colors[i][k]);
-  }
-  for (const auto& t : mesh.triangles) {
-    put_le(buf, static_cast<std::uint8_t>(3));
-    for (int k = 0; k < 3; ++k) put_le(buf, static_cast<std::int32_t>(t[k]));
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
 }
 
 }  // namespace raymcl

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -315,7 +316,7 @@ TEST(Mesh, ErrorsNameThePath) {
              "property float x\nend_header\n0\n1\n2\n");
   expect_error(dir + "/twice.ply", "line 5: element 'vertex' declared twice");
   write_text(dir + "/capitals.ply", "Ply\nformat ascii 1.0\nelement vertex 3\n");
-  expect_error(dir + "/capitals.ply", "no end_header line");
+  expect_error(dir + "/capitals.ply", "line 1: a PLY file starts with a line 'ply'");
   write_text(dir + "/points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   expect_error(dir + "/points.obj", "");
   write_text(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
@@ -358,3 +359,152 @@ TEST(Mesh, ColoursSurviveAtSharedPositions) {
   }
   EXPECT_NE(loaded.colors[loaded.triangles[0][0]], loaded.colors[loaded.triangles[1][0]]);
 }
+
+namespace {
+
+/// A tetrahedron as PLY: `vertex_props` / `face_props` are extra header lines of those elements,
+/// `vertices` / `faces` the ascii data lines.
+const char* const kPlyHead = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+const char* const kTetraVertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+const char* const kFaceHead = "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+const char* const kTetraFaces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+std::string load_error(const std::string& path, const std::string& text) {
+  write_text(path, text);
+  try {
+    load_mesh(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Mesh, PlyCheckRefusesWhatAssimpWouldTrust) {
+  // Each file is refused before assimp reads it, with a line naming the file and the place.
+  const std::string dir = test::temp_dir("mesh_ply_check");
+  const std::string path = dir + "/bad.ply";
+  const std::string head = kPlyHead, verts = kTetraVertices, faces = kTetraFaces;
+  const auto expect_error = [&](const std::string& text, const std::string& reason) {
+    const std::string what = load_error(path, text);
+    EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << "want '" << reason << "', got: " << what;
+  };
+  // A vertex index far beyond the vertices: assimp allocated by it (24 GB for 600 bytes; found
+  // by tests/fuzz/fuzz_mesh, tests/fuzz/regression/mesh/ply_huge_vertex_index_out_of_memory).
+  expect_error(head + kFaceHead + verts + "3 0 2 3333333333\n" + faces.substr(8),
+               "element 'face' 0: 'vertex_indices' item 2 missing, malformed or out of range");
+  expect_error(head + kFaceHead + verts + "3 0 2 1\n3 0 1 4\n" + faces.substr(16),
+               "element 'face' 1: vertex index 4 is outside the 4 vertices");
+  expect_error(head + kFaceHead + verts + "3 0 -1 1\n" + faces.substr(8), "vertex index -1 is outside");
+  expect_error(head + kFaceHead + verts + "0\n" + faces.substr(8), "element 'face' 0: 'vertex_indices' is empty");
+  // Counts the data does not hold.
+  expect_error("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+               "property float z\n" + std::string(kFaceHead) + verts + faces,
+               "element 'vertex' claims 4000000000 instances but only 56 bytes follow");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 99999999999\n", "line 3: expected 'element <name> <count>'");
+  expect_error(head + kFaceHead + verts + faces.substr(0, 16), "element 'face' 2: missing (file truncated)");
+  expect_error(head + kFaceHead + verts + faces + "3 0 1 2\n", "data continues after the last element");
+  // Values that are not of their type.
+  expect_error(head + kFaceHead + "0 0 0\n1 zero 0\n" + verts.substr(12) + faces,
+               "element 'vertex' 1: property 'y' missing, malformed");
+  expect_error(head + kFaceHead + "0 0 0 7\n" + verts.substr(6) + faces, "element 'vertex' 0: more values");
+  expect_error(head + kFaceHead + verts + "300 0 1 2\n" + faces.substr(8), "element 'face' 0: list 'vertex_indices' has no valid count");
+  expect_error(head + kFaceHead + verts + "3 0 1.5 2\n" + faces.substr(8), "'vertex_indices' item 1 missing, malformed");
+  // Header grammar.
+  expect_error("ply\nformat ascii 2.0\n", "line 2: expected 'format");
+  expect_error("ply\nformat xml 1.0\n", "line 2: unknown format 'xml'");
+  expect_error("ply\nelement vertex 4\nproperty float x\nend_header\n0\n", "line 4: end_header before a format line");
+  expect_error(head + "property float x\n" + kFaceHead + verts + faces, "line 7: property 'x' declared twice");
+  expect_error(head + "property half w\n" + kFaceHead, "line 7: unknown property type 'half'");
+  expect_error(head + "property list float int w\n" + kFaceHead, "line 7: expected 'property list <integer type>");
+  expect_error(head + "element face 4\nproperty list uchar float vertex_indices\nend_header\n",
+               "line 8: 'vertex_indices' must be a list of integers");
+  expect_error(head + "\n" + kFaceHead, "line 7: blank line");
+  expect_error(head + "texture foo.png\n" + kFaceHead, "line 7: unknown keyword 'texture'");
+  expect_error(head + "element empty 3\n" + kFaceHead + verts + faces, "line 7: element 'empty' has instances but no properties");
+  // Not a mesh.
+  expect_error("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n",
+               "no 'element vertex'");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+               "line 3: element 'vertex' has no scalar property 'z'");
+  expect_error(head + "end_header\n" + verts, "no faces");
+  expect_error("ply\nformat ascii 1.0\nelement face 4\nproperty list uchar int vertex_indices\nelement vertex 4\n"
+               "property float x\nproperty float y\nproperty float z\nend_header\n" + faces + verts,
+               "line 3: element 'face' comes before element 'vertex'");
+  // Binary: too few bytes for the claimed vertices.
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                       "property float z\n" + std::string(kFaceHead);
+  for (int i = 0; i < 11; ++i) append_raw(binary, 0.f);
+  expect_error(binary, "element 'vertex' 3: property 'z' missing");
+}
+
+TEST(Mesh, PlyCheckAcceptsTheFormatsVariety) {
+  // What real writers produce passes the check and loads through assimp: comments, obj_info,
+  // CRLF line ends, extra properties and elements, double coordinates, uint and short indices,
+  // quads, big-endian binary.
+  const std::string dir = test::temp_dir("mesh_ply_variety");
+  const auto load_text = [&](const std::string& name, const std::string& text) {
+    write_text(dir + "/" + name, text);
+    return load_mesh(dir + "/" + name);
+  };
+  const std::string faces = kTetraFaces;
+  TriangleMesh m = load_text("ascii.ply", std::string(kPlyHead) + kFaceHead + kTetraVertices + faces);
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_NEAR(area_normal(m).normal_sum.norm(), 0.0, 1e-6);  // Closed and consistently wound.
+
+  m = load_text("crlf.ply",
+                "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nobj_info test\r\nelement vertex 4\r\n"
+                "property double x\r\nproperty double y\r\nproperty double z\r\nproperty float nx\r\n"
+                "element face 4\r\nproperty list uchar uint vertex_index\r\nproperty uchar flags\r\n"
+                "element edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\nend_header\r\n"
+                "0 0 0 1\r\n1 0 0 1\r\n0 1 0 1\r\n0 0 1.5e0 1\r\n"
+                "3 0 2 1 0\r\n3 0 1 3 0\r\n3 0 3 2 0\r\n3 1 2 3 0\r\n0 1\r\n");
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_NEAR(m.bounds().max().z(), 1.5f, 1e-6f);
+
+  m = load_text("quad.ply", std::string(kPlyHead) + "element face 1\nproperty list uchar short vertex_indices\nend_header\n" +
+                                "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  EXPECT_EQ(m.triangles.size(), 2u);
+  EXPECT_NEAR(area_normal(m).area, 1.0, 1e-6);
+
+  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto put_be = [&](auto value) {
+    char b[sizeof(value)];
+    std::memcpy(b, &value, sizeof(value));
+    std::reverse(b, b + sizeof(value));
+    big.append(b, sizeof(value));
+  };
+  const float xyz[4][3] = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 2}};
+  for (const auto& v : xyz)
+    for (int k = 0; k < 3; ++k) put_be(v[k]);
+  const int tetra[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& f : tetra) {
+    big += '\3';
+    for (int k = 0; k < 3; ++k) put_be(static_cast<std::int32_t>(f[k]));
+  }
+  write_text(dir + "/big.ply", big);
+  m = load_mesh(dir + "/big.ply");
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_NEAR(m.bounds().max().x(), 2.f, 1e-6f);
+  EXPECT_NEAR(area_normal(m).normal_sum.norm(), 0.0, 1e-6);
+}
+
+TEST(Mesh, PlyOnlyThroughTheCheck) {
+  // A file assimp would guess is PLY from "ply" in its first bytes never reaches assimp's PLY
+  // reader unchecked: by its magic or its extension it is checked, otherwise PLY is not guessed.
+  const std::string dir = test::temp_dir("mesh_ply_route");
+  const std::string bad_index = std::string(kPlyHead) + kFaceHead + kTetraVertices + "3 0 2 3333333333\n" +
+                                std::string(kTetraFaces).substr(8);
+  for (const std::string name : {"a.dat", "b.PLY", "c"}) {
+    const std::string what = load_error(dir + "/" + name, bad_index);
+    EXPECT_NE(what.find("element 'face' 0: 'vertex_indices' item 2 missing"), std::string::npos) << name << ": " << what;
+  }
+  // "ply" not at the start: not a PLY file, and assimp does not take it for one.
+  const std::string what = load_error(dir + "/d.dat", "# a ply\n" + bad_index);
+  EXPECT_EQ(what.rfind(dir + "/d.dat: ", 0), 0u) << what;
+  EXPECT_EQ(what.find("PLY"), std::string::npos) << what;
+}
+

@@ -36,7 +36,12 @@ struct TriangleMesh {
 
 /// Loads PLY (ascii/binary), OBJ, STL, Collada, glTF and anything else assimp reads, merging all
 /// meshes of the scene with their node transforms, triangulated, degenerate triangles dropped.
-/// Throws std::runtime_error("<path>: <reason>") for a missing, unreadable or empty file.
+/// A PLY file (by its magic or a .ply extension) is checked whole first — header grammar, counts
+/// against the bytes present, values against their types, face indices against the vertex count
+/// — because assimp's PLY reader trusts it (hangs, a heap overflow and a 24 GB allocation found
+/// by fuzzing); files of other extensions never reach that reader.
+/// Throws std::runtime_error("<path>: <reason>") for a missing, unreadable, malformed or empty
+/// file.
 TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options = {});
 
 /// Writes binary little-endian PLY (vertex x y z float [+ red green blue uchar], face list).
