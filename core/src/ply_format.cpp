@@ -95,6 +95,14 @@ Line line_at(std::string_view bytes, std::size_t pos) {
   return line;
 }
 
+/// A data token for an error message, in quotes, cut at 32 characters.
+std::string quoted(std::string_view token) {
+  std::string text(1, '\'');
+  text.append(token.substr(0, 32));
+  text += '\'';
+  return text;
+}
+
 template <typename T>
 bool parse_integer(std::string_view text, T& value) {
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
@@ -254,16 +262,28 @@ class DataReader {
     return encoding_ != Encoding::kAscii || next_token_ == tokens_.size();
   }
 
-  /// Reads an integer of `type`; false when it is missing, malformed or out of range.
+  /// Reads an integer of `type`; false when it is missing, malformed or out of range (why()).
   bool read_integer(const ScalarType& type, std::int64_t& value) {
     if (encoding_ == Encoding::kAscii) {
-      if (next_token_ >= tokens_.size() || !parse_integer(tokens_[next_token_++], value))
-        return false;
+      if (next_token_ >= tokens_.size()) return fail("missing (the line ends)");
+      const std::string_view token = tokens_[next_token_++];
+      if (!parse_integer(token, value)) {
+        // Digits beyond int64 are still an integer, just out of range.
+        const std::string_view unsigned_part =
+            !token.empty() && (token.front() == '+' || token.front() == '-') ? token.substr(1)
+                                                                             : token;
+        const bool digits = !unsigned_part.empty() &&
+                            unsigned_part.find_first_not_of("0123456789") == std::string_view::npos;
+        return fail(quoted(token) +
+                    (digits ? " is out of range for its type" : " is not an integer"));
+      }
       const int bits = 8 * type.bytes;
       const std::int64_t lo = type.is_signed ? -(std::int64_t{1} << (bits - 1)) : 0;
       const std::int64_t hi =
           type.is_signed ? (std::int64_t{1} << (bits - 1)) - 1 : (std::int64_t{1} << bits) - 1;
-      return value >= lo && value <= hi;
+      if (value < lo || value > hi)
+        return fail(std::to_string(value) + " is out of range for its type");
+      return true;
     }
     std::uint64_t raw = 0;
     if (!read_raw(type.bytes, raw)) return false;
@@ -276,7 +296,7 @@ class DataReader {
     }
     return true;
   }
-  /// Reads any value of `type` without keeping it; false when missing or malformed.
+  /// Reads any value of `type` without keeping it; false when missing or malformed (why()).
   bool skip_value(const ScalarType& type) {
     if (type.is_integer) {
       std::int64_t ignored = 0;
@@ -286,7 +306,7 @@ class DataReader {
       std::uint64_t ignored = 0;
       return read_raw(type.bytes, ignored);
     }
-    if (next_token_ >= tokens_.size()) return false;
+    if (next_token_ >= tokens_.size()) return fail("missing (the line ends)");
     const std::string_view token = tokens_[next_token_++];
     const std::string_view digits =
         !token.empty() && token.front() == '+' ? token.substr(1) : token;
@@ -294,15 +314,24 @@ class DataReader {
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
     // Out of range (1e999) is still a number; assimp reads it as infinity, drop_degenerate drops
     // it.
-    return (ec == std::errc() || ec == std::errc::result_out_of_range) &&
-           end == digits.data() + digits.size() && !digits.empty();
+    if ((ec == std::errc() || ec == std::errc::result_out_of_range) &&
+        end == digits.data() + digits.size() && !digits.empty())
+      return true;
+    return fail(quoted(token) + " is not a number");
   }
+  /// Why the last read failed.
+  const std::string& why() const { return why_; }
   /// Bytes left after the data (only white space is allowed after ascii data).
   std::string_view rest() const { return bytes_.substr(std::min(pos_, bytes_.size())); }
 
  private:
+  bool fail(std::string why) {
+    why_ = std::move(why);
+    return false;
+  }
   bool read_raw(int size, std::uint64_t& raw) {
-    if (bytes_.size() - pos_ < static_cast<std::size_t>(size)) return false;
+    if (bytes_.size() - pos_ < static_cast<std::size_t>(size))
+      return fail("missing (the file ends)");
     unsigned char b[8];
     std::memcpy(b, bytes_.data() + pos_, static_cast<std::size_t>(size));
     pos_ += static_cast<std::size_t>(size);
@@ -319,6 +348,7 @@ class DataReader {
   Encoding encoding_;
   std::vector<std::string_view> tokens_;
   std::size_t next_token_ = 0;
+  std::string why_;
 };
 
 std::string check_data(std::string_view bytes, const Header& header) {
@@ -341,24 +371,24 @@ std::string check_data(std::string_view bytes, const Header& header) {
       for (const Property& property : element.properties) {
         if (!property.count) {
           if (!reader.skip_value(property.value))
-            return at() + "property '" + property.name + "' missing, malformed or out of range";
+            return at() + "property '" + property.name + "': " + reader.why();
           continue;
         }
         std::int64_t n = 0;
-        if (!reader.read_integer(*property.count, n) || n < 0)
-          return at() + "list '" + property.name + "' has no valid count";
+        if (!reader.read_integer(*property.count, n))
+          return at() + "count of list '" + property.name + "': " + reader.why();
+        if (n < 0) return at() + "list '" + property.name + "' has a negative count";
         if (n == 0 && property.is_vertex_index) return at() + "'" + property.name + "' is empty";
         for (std::int64_t k = 0; k < n; ++k) {
           if (!property.is_vertex_index) {
             if (!reader.skip_value(property.value))
-              return at() + "list '" + property.name + "' item " + std::to_string(k) +
-                     " missing or malformed";
+              return at() + "list '" + property.name + "' item " + std::to_string(k) + ": " +
+                     reader.why();
             continue;
           }
           std::int64_t index = 0;
           if (!reader.read_integer(property.value, index))
-            return at() + "'" + property.name + "' item " + std::to_string(k) +
-                   " missing, malformed or out of range";
+            return at() + "'" + property.name + "' item " + std::to_string(k) + ": " + reader.why();
           const bool restart = element.name == "tristrips" && index == -1;
           if (!restart && (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count))
             return at() + "vertex index " + std::to_string(index) + " is outside the " +

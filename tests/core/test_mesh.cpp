@@ -394,10 +394,13 @@ TEST(Mesh, PlyCheckRefusesWhatAssimpWouldTrust) {
   // A vertex index far beyond the vertices: assimp allocated by it (24 GB for 600 bytes; found
   // by tests/fuzz/fuzz_mesh, tests/fuzz/regression/mesh/ply_huge_vertex_index_out_of_memory).
   expect_error(head + kFaceHead + verts + "3 0 2 3333333333\n" + faces.substr(8),
-               "element 'face' 0: 'vertex_indices' item 2 missing, malformed or out of range");
+               "element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range for its type");
   expect_error(head + kFaceHead + verts + "3 0 2 1\n3 0 1 4\n" + faces.substr(16),
                "element 'face' 1: vertex index 4 is outside the 4 vertices");
   expect_error(head + kFaceHead + verts + "3 0 -1 1\n" + faces.substr(8), "vertex index -1 is outside");
+  expect_error(head + kFaceHead + verts + "3 0 1\n" + faces.substr(8), "element 'face' 0: 'vertex_indices' item 2: missing (the line ends)");
+  expect_error(head + "element face 1\nproperty list char int vertex_indices\nend_header\n" + verts + "-3 0 1 2\n",
+               "element 'face' 0: list 'vertex_indices' has a negative count");
   expect_error(head + kFaceHead + verts + "0\n" + faces.substr(8), "element 'face' 0: 'vertex_indices' is empty");
   // Counts the data does not hold.
   expect_error("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
@@ -408,10 +411,10 @@ TEST(Mesh, PlyCheckRefusesWhatAssimpWouldTrust) {
   expect_error(head + kFaceHead + verts + faces + "3 0 1 2\n", "data continues after the last element");
   // Values that are not of their type.
   expect_error(head + kFaceHead + "0 0 0\n1 zero 0\n" + verts.substr(12) + faces,
-               "element 'vertex' 1: property 'y' missing, malformed");
+               "element 'vertex' 1: property 'y': 'zero' is not a number");
   expect_error(head + kFaceHead + "0 0 0 7\n" + verts.substr(6) + faces, "element 'vertex' 0: more values");
-  expect_error(head + kFaceHead + verts + "300 0 1 2\n" + faces.substr(8), "element 'face' 0: list 'vertex_indices' has no valid count");
-  expect_error(head + kFaceHead + verts + "3 0 1.5 2\n" + faces.substr(8), "'vertex_indices' item 1 missing, malformed");
+  expect_error(head + kFaceHead + verts + "300 0 1 2\n" + faces.substr(8), "element 'face' 0: count of list 'vertex_indices': 300 is out of range for its type");
+  expect_error(head + kFaceHead + verts + "3 0 1.5 2\n" + faces.substr(8), "'vertex_indices' item 1: '1.5' is not an integer");
   // Header grammar.
   expect_error("ply\nformat ascii 2.0\n", "line 2: expected 'format");
   expect_error("ply\nformat xml 1.0\n", "line 2: unknown format 'xml'");
@@ -437,7 +440,7 @@ TEST(Mesh, PlyCheckRefusesWhatAssimpWouldTrust) {
   std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
                        "property float z\n" + std::string(kFaceHead);
   for (int i = 0; i < 11; ++i) append_raw(binary, 0.f);
-  expect_error(binary, "element 'vertex' 3: property 'z' missing");
+  expect_error(binary, "element 'vertex' 3: property 'z': missing (the file ends)");
 }
 
 TEST(Mesh, PlyCheckAcceptsTheFormatsVariety) {
@@ -500,7 +503,7 @@ TEST(Mesh, PlyOnlyThroughTheCheck) {
                                 std::string(kTetraFaces).substr(8);
   for (const std::string name : {"a.dat", "b.PLY", "c"}) {
     const std::string what = load_error(dir + "/" + name, bad_index);
-    EXPECT_NE(what.find("element 'face' 0: 'vertex_indices' item 2 missing"), std::string::npos) << name << ": " << what;
+    EXPECT_NE(what.find("element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range"), std::string::npos) << name << ": " << what;
   }
   // "ply" not at the start: not a PLY file, and assimp does not take it for one.
   const std::string what = load_error(dir + "/d.dat", "# a ply\n" + bad_index);
