@@ -26,10 +26,14 @@ constexpr std::size_t kParticleGrain = 32;
 
 const char* to_string(FilterStatus status) {
   switch (status) {
-    case FilterStatus::kInitializing: return "INITIALIZING";
-    case FilterStatus::kTracking: return "TRACKING";
-    case FilterStatus::kUncertain: return "UNCERTAIN";
-    case FilterStatus::kLost: return "LOST";
+    case FilterStatus::kInitializing:
+      return "INITIALIZING";
+    case FilterStatus::kTracking:
+      return "TRACKING";
+    case FilterStatus::kUncertain:
+      return "UNCERTAIN";
+    case FilterStatus::kLost:
+      return "LOST";
   }
   return "UNKNOWN";
 }
@@ -67,6 +71,7 @@ void ParticleFilter::restart_cloud(int n, Draw draw) {
   log_likelihood_.assign(n, 0.0);
   w_slow_ = w_fast_ = 0.0;
   recovering_ = false;
+  search_pending_ = false;
   recovered_streak_ = 0;
   estimate_ = FilterEstimate{};
   estimate_.particle_count = n;
@@ -111,6 +116,7 @@ void ParticleFilter::init_global(double height_min, double height_max, int parti
   global_height_max_ = height_max;
   const int n = particles > 0 ? particles : config_.global_particles;
   restart_cloud(n, [this](RandomStream& rng) { return sample_global(rng); });
+  search_pending_ = config_.global_search.rounds > 0;
 }
 
 void ParticleFilter::predict(const std::optional<Odometry>& odometry, double dt) {
@@ -186,7 +192,8 @@ constexpr double kCompactCloud = 4.0 * kTraceCell;
 /// Particles traced one after another then see the same walls, so the BVH nodes and triangles
 /// they touch are still in cache (−5 % ray-casting time for a global cloud on Willow Garage).
 /// Only the order of the work changes: each particle's weight is its own.
-void coherent_particle_order(const std::vector<Particle>& particles, std::vector<std::uint64_t>& order,
+void coherent_particle_order(const std::vector<Particle>& particles,
+                             std::vector<std::uint64_t>& order,
                              std::vector<std::uint64_t>& scratch) {
   const std::size_t n = particles.size();
   order.resize(n);
@@ -196,7 +203,8 @@ void coherent_particle_order(const std::vector<Particle>& particles, std::vector
     lo_x = std::min(lo_x, t.x()), hi_x = std::max(hi_x, t.x());
     lo_y = std::min(lo_y, t.y()), hi_y = std::max(hi_y, t.y());
   }
-  const bool compact = !(hi_x - lo_x > kCompactCloud || hi_y - lo_y > kCompactCloud);  // NaN: compact
+  const bool compact =
+      !(hi_x - lo_x > kCompactCloud || hi_y - lo_y > kCompactCloud);  // NaN: compact
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t key = 0;
     if (!compact) {
@@ -205,7 +213,8 @@ void coherent_particle_order(const std::vector<Particle>& particles, std::vector
       const auto cell = [](double v, double lo) {
         return static_cast<std::uint32_t>(std::clamp((v - lo) / kTraceCell, 0.0, 16383.0));
       };
-      const std::uint32_t octant = (f.x() < 0.0) << 2 | (f.y() < 0.0) << 1 | (std::abs(f.x()) < std::abs(f.y()));
+      const std::uint32_t octant =
+          (f.x() < 0.0) << 2 | (f.y() < 0.0) << 1 | (std::abs(f.x()) < std::abs(f.y()));
       key = (spread_bits(cell(t.x(), lo_x)) | spread_bits(cell(t.y(), lo_y)) << 1) << 3 | octant;
     }
     order[i] = key << 32 | i;
@@ -220,6 +229,37 @@ void coherent_particle_order(const std::vector<Particle>& particles, std::vector
     for (const std::uint64_t e : order) scratch[start[(e >> shift) & 0xff]++] = e;
     order.swap(scratch);
   }
+}
+
+/// The largest temperature tau in (0, 1] at which weights ∝ prior · exp(tau · log_likelihood)
+/// keep an effective sample size of at least target_ess (adaptive tempering, Jasra et al.
+/// 2011); ESS falls as tau grows, so bisection finds it. `weights` receives those weights.
+double adaptive_temperature(const std::vector<double>& log_prior,
+                            const std::vector<double>& log_likelihood, double target_ess,
+                            std::vector<double>& weights) {
+  const std::size_t n = log_likelihood.size();
+  weights.resize(n);
+  const auto ess_at = [&](double tau) {
+    double peak = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i)
+      peak = std::max(peak, log_prior[i] + tau * log_likelihood[i]);
+    double sum = 0.0, sum_sq = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      sum += weights[i] = std::exp(log_prior[i] + tau * log_likelihood[i] - peak);
+    for (double& w : weights) {
+      w /= sum;
+      sum_sq += w * w;
+    }
+    return 1.0 / sum_sq;
+  };
+  if (ess_at(1.0) >= target_ess) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (ess_at(mid) >= target_ess ? lo : hi) = mid;
+  }
+  ess_at(lo);
+  return lo;
 }
 
 }  // namespace
@@ -275,6 +315,10 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
     if (std::isfinite(d) && d >= lp.d_min && d <= lp.d_max) ++valid_pixels;
 
   auto start = Clock::now();
+  if (valid_pixels > 0 && search_pending_) {
+    search_global(measured_depth_m);
+    search_pending_ = false;
+  }
   if (valid_pixels > 0) {
     weigh(measured_depth_m);
   } else {
@@ -332,7 +376,8 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
       recovering_ = true;
       recovered_streak_ = 0;
     } else if (recovering_) {
-      recovered_streak_ = likelihood_ratio >= config_.recovered_likelihood_ratio ? recovered_streak_ + 1 : 0;
+      recovered_streak_ =
+          likelihood_ratio >= config_.recovered_likelihood_ratio ? recovered_streak_ + 1 : 0;
       if (recovered_streak_ >= config_.recovered_updates) recovering_ = false;
     }
   }
@@ -353,6 +398,50 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   if (valid_pixels > 0) resample_and_recover();
   timings_.resample_ms = ms_since(start);
   return estimate_;
+}
+
+void ParticleFilter::search_global(const std::vector<float>& measured_depth_m) {
+  // Annealed importance sampling on one frame (GlobalSearchParams): round r weighs the cloud by
+  // exp((tau_r − tau_{r−1}) · log_likelihood), tau_r chosen adaptively, resamples and jitters, so
+  // that the frame has counted once (tau = 1) when the rounds end; the cloud then meets the
+  // frame again in the update proper, which estimates from it as from any other.
+  const GlobalSearchParams& gs = config_.global_search;
+  const std::size_t n = particles_.size();
+  const double target_ess = gs.ess_fraction * static_cast<double>(n);
+  const std::vector<double> uniform_log_prior(n, 0.0);
+  std::vector<double> weights(n), scaled(n);
+  double power = 0.0, jitter = 1.0;
+  for (int round = 0; round < gs.rounds && power < 1.0; ++round, jitter *= gs.shrink) {
+    weigh(measured_depth_m);
+    double step = adaptive_temperature(uniform_log_prior, log_likelihood_, target_ess, weights);
+    if (power + step > 1.0) {
+      step = 1.0 - power;
+      for (std::size_t i = 0; i < n; ++i) scaled[i] = step * log_likelihood_[i];
+      normalize_log_weights(scaled, weights);
+    }
+    power += step;
+    ++frame_;  // Fresh random streams for each round.
+    const std::uint64_t frame = frame_;
+    RandomStream comb_rng(config_.seed, frame, 0, StreamPurpose::kResample);
+    const auto picked = low_variance_resample(weights, n, comb_rng.uniform());
+    std::vector<Particle> next(n);
+    parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        RandomStream rng(config_.seed, frame, i, StreamPurpose::kSearch);
+        Particle p = particles_[picked[i]];
+        // Map-frame jitter (yaw about map Z), as init_gaussian applies its sigmas.
+        const double droll = rng.normal(0, jitter * gs.sigma_tilt);
+        const double dpitch = rng.normal(0, jitter * gs.sigma_tilt);
+        const double dyaw = rng.normal(0, jitter * gs.sigma_yaw);
+        p.T_map_cam.linear() = rpy_to_rotation(droll, dpitch, dyaw) * p.T_map_cam.linear();
+        p.T_map_cam.translation() += Eigen::Vector3d(rng.normal(0, jitter * gs.sigma_xy),
+                                                     rng.normal(0, jitter * gs.sigma_xy),
+                                                     rng.normal(0, jitter * gs.sigma_z));
+        next[i] = p;
+      }
+    });
+    particles_ = std::move(next);
+  }
 }
 
 void ParticleFilter::resample_and_recover() {
@@ -386,8 +475,8 @@ void ParticleFilter::resample_and_recover() {
   if (config_.recovery && free_space_ != nullptr && !free_space_->empty() && w_slow_ > 0.0 &&
       estimate_.odometry_used) {
     const double floor = recovering_ ? config_.recovery_min_injection : 0.0;
-    inject_probability = std::min(std::max(1.0 - w_fast_ / w_slow_, floor),
-                                  config_.max_injection_fraction);
+    inject_probability =
+        std::min(std::max(1.0 - w_fast_ / w_slow_, floor), config_.max_injection_fraction);
   }
   const double inject_offset = rng.uniform();
   const auto injected_count = [&](std::size_t size) {
@@ -408,7 +497,8 @@ void ParticleFilter::resample_and_recover() {
     for (int round = 0; round < 16; ++round) {
       draw_pool(injected_count(n_next), config_.adaptive);
       if (!config_.adaptive) break;
-      const auto grown = static_cast<std::size_t>(kld_sample_size(histogram.occupied(), config_.kld));
+      const auto grown =
+          static_cast<std::size_t>(kld_sample_size(histogram.occupied(), config_.kld));
       if (grown <= n_next) break;
       n_next = grown;
     }

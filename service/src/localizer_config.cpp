@@ -240,6 +240,22 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get_positive("lost_sigma_xy", f.lost_sigma_xy);
   }
   {
+    Section s = top.child("global_search");
+    GlobalSearchParams& g = c.filter.global_search;
+    s.get("rounds", g.rounds);
+    if (g.rounds < 0 || g.rounds > 100) s.fail("global_search.rounds", "must be in [0, 100]");
+    s.get_fraction("ess_fraction", g.ess_fraction);
+    if (!(g.ess_fraction > 0)) s.fail("global_search.ess_fraction", "must be in (0, 1]");
+    s.get("sigma_xy", g.sigma_xy);
+    s.get("sigma_z", g.sigma_z);
+    s.get("sigma_yaw", g.sigma_yaw);
+    s.get("sigma_tilt", g.sigma_tilt);
+    for (const auto& [key, value] : {std::pair{"sigma_xy", g.sigma_xy}, std::pair{"sigma_z", g.sigma_z},
+                                     std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
+      if (!(value >= 0 && value <= 100)) s.fail(s.join(key), "must be in [0, 100]");
+    s.get_fraction("shrink", g.shrink);
+  }
+  {
     Section s = top.child("kld");
     KldParams& k = c.filter.kld;
     s.get_positive("epsilon", k.epsilon);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "raymcl/parallel.hpp"
 #include "raymcl/particle_filter.hpp"
@@ -97,6 +98,42 @@ TEST(ParticleFilter, GlobalInitialisationConverges) {
   EXPECT_LT(filter.particles().size(), 3000u);
 }
 
+// GlobalSearchParams: with 8,000 particles for the building, the first update of a plain global
+// cloud mostly keeps no particle near the camera (it collapses onto whatever fit best); after the
+// annealed first-frame search, the cloud mostly holds the camera's pose among its hypotheses.
+TEST(ParticleFilter, GlobalSearchKeepsTheCameraAmongItsHypotheses) {
+  Scene& s = scene();
+  const auto truth = test::corridor_walk(50);
+  int kept[2] = {0, 0}, found[2] = {0, 0};
+  for (int rounds : {0, 6}) {
+    for (int k = 0; k < 50; k += 5) {
+      FilterConfig config;
+      config.global_particles = 8000;
+      config.seed = 40 + k;
+      config.global_search.rounds = rounds;
+      ParticleFilter filter(s.map, &s.free_space, s.camera, config);
+      filter.init_global(1.3, 1.5);
+      RandomStream rng(17, k, 0, StreamPurpose::kTest);
+      const auto depth_mm = test::render_depth_mm(s.map, s.sensor, truth[k], 0.01, 0.05, rng);
+      std::vector<float> measured;
+      s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
+      const FilterEstimate& est = filter.update(measured);
+      const auto near_camera = [&](const Pose3d& T) {
+        const double yaw_error = std::acos(std::clamp(T.linear().col(2).dot(truth[k].linear().col(2)), -1.0, 1.0));
+        return (T.translation() - truth[k].translation()).norm() < 0.3 && yaw_error < 10 * M_PI / 180;
+      };
+      kept[rounds > 0] += std::any_of(filter.particles().begin(), filter.particles().end(),
+                                      [&](const Particle& p) { return near_camera(p.T_map_cam); });
+      found[rounds > 0] += near_camera(est.pose.T_map_cam);
+    }
+  }
+  std::printf("camera kept among the hypotheses after the first frame: %d / 10 without the search, %d / 10 with "
+              "it (estimate at the camera: %d and %d)\n", kept[0], kept[1], found[0], found[1]);
+  EXPECT_GE(kept[1], 7);
+  EXPECT_GE(kept[1], kept[0] + 4);
+  EXPECT_GE(found[1], found[0] + 3);
+}
+
 TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
   Scene& s = scene();
   FilterConfig config;
@@ -120,6 +157,30 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
         << "frame " << k;
     EXPECT_TRUE(runs[0][k].pose.covariance == runs[1][k].pose.covariance) << "frame " << k;
   }
+  ASSERT_EQ(clouds[0].size(), clouds[1].size());
+  for (std::size_t i = 0; i < clouds[0].size(); ++i)
+    ASSERT_TRUE(clouds[0][i].T_map_cam.matrix() == clouds[1][i].T_map_cam.matrix());
+}
+
+TEST(ParticleFilter, GlobalSearchIdenticalForOneAndTwoThreads) {
+  Scene& s = scene();
+  FilterConfig config;
+  config.global_particles = 3000;
+  config.seed = 8;
+  std::vector<std::vector<Particle>> clouds(2);
+  std::vector<Pose3d> estimates(2);
+  for (int threads = 1; threads <= 2; ++threads) {
+    ThreadLimit limit(threads);
+    ParticleFilter filter(s.map, &s.free_space, s.camera, config);
+    filter.init_global(1.3, 1.5);
+    RandomStream rng(5, 0, 0, StreamPurpose::kTest);
+    const auto depth_mm = test::render_depth_mm(s.map, s.sensor, test::corridor_walk(1)[0], 0.01, 0.05, rng);
+    std::vector<float> measured;
+    s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
+    estimates[threads - 1] = filter.update(measured).pose.T_map_cam;
+    clouds[threads - 1] = filter.particles();
+  }
+  EXPECT_TRUE(estimates[0].matrix() == estimates[1].matrix());
   ASSERT_EQ(clouds[0].size(), clouds[1].size());
   for (std::size_t i = 0; i < clouds[0].size(); ++i)
     ASSERT_TRUE(clouds[0][i].T_map_cam.matrix() == clouds[1][i].T_map_cam.matrix());

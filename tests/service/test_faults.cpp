@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "fovis/update_t.hpp"
@@ -251,7 +253,7 @@ TEST(Faults, BadInputsAreCountedReportedAndSkipped) {
 // recovery must report UNCERTAIN or LOST and find the camera again within 5 s.
 // (The bundled office is no place for this test: most of that extruded floor plan is a row of
 // look-alike rooms, and a camera carried into one of them locks onto a twin that fits exactly as
-// well; global initialisation there converges within 10 s from 1 start in 10. See the report.)
+// well; global initialisation there needs the first-frame search, GlobalInitialisationInTheOffice.)
 TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
   const std::string dir = fresh_dir(unique_test_dir_name("faults"));
   // The map: maps/room (6.5 × 5.5 m) and, 12 m further along x, a stretched copy of it
@@ -353,6 +355,46 @@ TEST(Faults, GlobalInitialisationConvergesInTheRoomWithin10s) {
   const double converged = converged_after(errors, errors.front().first, 0.3);
   EXPECT_LT(converged, 10.0);
   std::printf("global init (room): converged after %.1f s of log\n", converged);
+}
+
+// The bundled office (40 × 30 m, a row of look-alike rooms): from a cold start, global
+// initialisation finds the camera within 10 s on most short tours thanks to the first-frame search
+// (GlobalSearchParams); without it, on few. Tours: raymcl-sim --path random, seeds 7–12.
+TEST(Faults, GlobalInitialisationInTheOfficeWithAndWithoutTheSearch) {
+  const std::string dir = fresh_dir(unique_test_dir_name("faults"));
+  const std::string office = source("maps/office/office.ply");
+  {
+    // The bundled config with the search off.
+    std::ifstream in(source("maps/office/raymcl.yaml"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("  rounds: 6");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 11, "  rounds: 0");
+    std::ofstream(dir + "/no_search.yaml") << text;
+  }
+  int within_10s[2] = {0, 0};
+  for (int seed = 7; seed <= 12; ++seed) {
+    const std::string tour = dir + "/tour" + std::to_string(seed);
+    auto r = run(bin("raymcl-sim") + " --map " + office + " --path random --frames 100 --rate 10 --seed " +
+                 std::to_string(seed) + " --intrinsics " + kTestIntrinsics + " --no-rgb --quiet --out-log " + tour +
+                 ".lcm --gt-tum " + tour + "_gt.txt");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (int search = 0; search < 2; ++search) {
+      const std::string config = search ? source("maps/office/raymcl.yaml") : dir + "/no_search.yaml";
+      const std::string est = tour + "_est" + std::to_string(search) + ".txt";
+      r = run(bin("raymcl-replay") + " --config " + config + " --map " + office + " --intrinsics " + kTestIntrinsics +
+              " --log " + tour + ".lcm --init-global --quiet --tum-out " + est);
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+      const auto errors = errors_over_time(est, tour + "_gt.txt");
+      ASSERT_EQ(errors.size(), 100u);
+      const double converged = converged_after(errors, errors.front().first, 0.3);
+      within_10s[search] += converged < 10.0;
+      std::printf("global init (office), tour %d, %s search: converged after %.1f s\n", seed,
+                  search ? "with" : "without", converged);
+    }
+  }
+  EXPECT_GE(within_10s[1], 5) << "of 6 tours, with the search";
+  EXPECT_GE(within_10s[1], within_10s[0] + 3);
 }
 
 // A missing, empty or corrupt map, config or log: one clear error naming the file, exit 1.

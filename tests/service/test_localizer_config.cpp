@@ -41,6 +41,13 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.filter.likelihood.sigma2, d.filter.likelihood.sigma2);
     EXPECT_EQ(c.filter.likelihood.beta, d.filter.likelihood.beta);
     EXPECT_EQ(c.filter.kld.n_max, d.filter.kld.n_max);
+    EXPECT_EQ(c.filter.global_search.rounds, d.filter.global_search.rounds);
+    EXPECT_EQ(c.filter.global_search.ess_fraction, d.filter.global_search.ess_fraction);
+    EXPECT_EQ(c.filter.global_search.sigma_xy, d.filter.global_search.sigma_xy);
+    EXPECT_EQ(c.filter.global_search.sigma_z, d.filter.global_search.sigma_z);
+    EXPECT_EQ(c.filter.global_search.sigma_yaw, d.filter.global_search.sigma_yaw);
+    EXPECT_EQ(c.filter.global_search.sigma_tilt, d.filter.global_search.sigma_tilt);
+    EXPECT_EQ(c.filter.global_search.shrink, d.filter.global_search.shrink);
     EXPECT_EQ(c.decimation.width, 20);
     EXPECT_EQ(c.decimation.height, 15);
     EXPECT_EQ(c.intrinsics.width, 640);
@@ -56,6 +63,11 @@ TEST(LocalizerConfig, ErrorsNameFileAndKey) {
             "test.yaml: filter.global_particles: at most 1000000");
   EXPECT_EQ(error_of("kld:\n  n_max: 1000001\n"), "test.yaml: kld.n_max: at most 1000000");
   EXPECT_EQ(error_of("likelihood:\n  window: 4\n"), "test.yaml: likelihood.window: must be odd");
+  EXPECT_EQ(error_of("global_search:\n  rounds: 101\n"), "test.yaml: global_search.rounds: must be in [0, 100]");
+  EXPECT_EQ(error_of("global_search:\n  ess_fraction: 0\n"), "test.yaml: global_search.ess_fraction: must be in (0, 1]");
+  EXPECT_EQ(error_of("global_search:\n  sigma_yaw: -1\n"), "test.yaml: global_search.sigma_yaw: must be in [0, 100]");
+  EXPECT_EQ(error_of("global_search:\n  shrink: 2\n"), "test.yaml: global_search.shrink: must be in [0, 1]");
+  EXPECT_EQ(error_of("global_search:\n  roundz: 2\n"), "test.yaml: global_search.roundz: unknown key");
   EXPECT_EQ(error_of("init:\n  mode: lost\n"), "test.yaml: init.mode: expected none, pose or global, got 'lost'");
   EXPECT_EQ(error_of("camera:\n  intrinsics: [1, 2]\n"), "test.yaml: camera.intrinsics: expected 6 numbers");
   EXPECT_NE(error_of("filter: [1, 2\n").find("YAML syntax error"), std::string::npos);

@@ -143,6 +143,9 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   config.global_particles = particles;
   config.adaptive = false;           // N stays fixed, so every repeat costs the same.
   config.resample_ess_ratio = 1.0;   // ESS < N always: the resample stage runs every step.
+  // The step on a global cloud, not the one-time first-frame search after init_global (which
+  // costs up to `rounds` more ray-cast stages; README "Tuning").
+  config.global_search.rounds = 0;
   std::vector<float> measured;
   camera.decimate(scene.depth_mm.data(), config.likelihood.d_min, config.likelihood.d_max, measured);
   for (float d : measured)

@@ -23,6 +23,7 @@ enum class StreamPurpose : std::uint64_t {
   kRecovery = 4,
   kSimulator = 5,
   kTest = 6,
+  kSearch = 7,
 };
 
 /// A small, fast generator seeded from a key. xoshiro256** (Blackman & Vigna 2018) state is

@@ -32,6 +32,14 @@ filter:                   # SPEC §3
   tracking_sigma_xy: 0.5  # position sigma (m) below which one cluster is TRACKING
   tracking_cluster_mass: 0.8
   lost_sigma_xy: 3.0      # position sigma (m) above which the status is LOST
+global_search:            # first frame after a global init: annealed search (README "Tuning")
+  rounds: 6               # annealing rounds, each one more weighing of the global cloud (0: off)
+  ess_fraction: 0.1       # ESS share each round keeps (sets its likelihood power step)
+  sigma_xy: 0.3           # first-round jitter (m), shrinking by `shrink` each round
+  sigma_z: 0.05           # m
+  sigma_yaw: 0.15         # rad
+  sigma_tilt: 0.02        # rad, roll and pitch
+  shrink: 0.6
 kld:                      # Fox 2003
   epsilon: 0.05
   z_quantile: 2.33
