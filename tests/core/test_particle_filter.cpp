@@ -36,13 +36,26 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// The decimated image the scene's camera measures at T_map_cam (noisy depth from `rng`).
+std::vector<float> measured_at(const Pose3d& T_map_cam, RandomStream& rng) {
+  Scene& s = scene();
+  const auto depth_mm = test::render_depth_mm(s.map, s.sensor, T_map_cam, 0.01, 0.05, rng);
+  std::vector<float> measured;
+  s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
+  return measured;
+}
+
+void expect_same_clouds(const std::vector<Particle>& a, const std::vector<Particle>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_TRUE(a[i].T_map_cam.matrix() == b[i].T_map_cam.matrix()) << i;
+}
+
 /// Runs the filter along the corridor walk; returns the position error per frame.
 std::vector<double> run_walk(ParticleFilter& filter, int frames, std::uint64_t data_seed,
                              std::vector<FilterEstimate>* estimates = nullptr) {
-  Scene& s = scene();
   const auto truth = test::corridor_walk(frames);
   std::vector<double> errors;
-  std::vector<float> measured;
   for (int k = 0; k < frames; ++k) {
     RandomStream rng(data_seed, k, 0, StreamPurpose::kTest);
     if (k > 0) {
@@ -50,9 +63,7 @@ std::vector<double> run_walk(ParticleFilter& filter, int frames, std::uint64_t d
       odo.T_prev_curr = test::noisy_delta(truth[k - 1], truth[k], 0.01, 0.005, rng);
       filter.predict(odo, 0.1);
     }
-    const auto depth_mm = test::render_depth_mm(s.map, s.sensor, truth[k], 0.01, 0.05, rng);
-    s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
-    const FilterEstimate& est = filter.update(measured);
+    const FilterEstimate& est = filter.update(measured_at(truth[k], rng));
     if (estimates) estimates->push_back(est);
     errors.push_back((est.pose.T_map_cam.translation() - truth[k].translation()).norm());
   }
@@ -114,21 +125,23 @@ TEST(ParticleFilter, GlobalSearchKeepsTheCameraAmongItsHypotheses) {
       ParticleFilter filter(s.map, &s.free_space, s.camera, config);
       filter.init_global(1.3, 1.5);
       RandomStream rng(17, k, 0, StreamPurpose::kTest);
-      const auto depth_mm = test::render_depth_mm(s.map, s.sensor, truth[k], 0.01, 0.05, rng);
-      std::vector<float> measured;
-      s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
-      const FilterEstimate& est = filter.update(measured);
+      const FilterEstimate& est = filter.update(measured_at(truth[k], rng));
       const auto near_camera = [&](const Pose3d& T) {
-        const double yaw_error = std::acos(std::clamp(T.linear().col(2).dot(truth[k].linear().col(2)), -1.0, 1.0));
-        return (T.translation() - truth[k].translation()).norm() < 0.3 && yaw_error < 10 * M_PI / 180;
+        const double yaw_error =
+            std::acos(std::clamp(T.linear().col(2).dot(truth[k].linear().col(2)), -1.0, 1.0));
+        return (T.translation() - truth[k].translation()).norm() < 0.3 &&
+               yaw_error < 10 * M_PI / 180;
       };
       kept[rounds > 0] += std::any_of(filter.particles().begin(), filter.particles().end(),
                                       [&](const Particle& p) { return near_camera(p.T_map_cam); });
       found[rounds > 0] += near_camera(est.pose.T_map_cam);
     }
   }
-  std::printf("camera kept among the hypotheses after the first frame: %d / 10 without the search, %d / 10 with "
-              "it (estimate at the camera: %d and %d)\n", kept[0], kept[1], found[0], found[1]);
+  std::printf(
+      "camera kept among the hypotheses after the first frame: %d / 10 without the search, %d / 10 "
+      "with "
+      "it (estimate at the camera: %d and %d)\n",
+      kept[0], kept[1], found[0], found[1]);
   EXPECT_GE(kept[1], 7);
   EXPECT_GE(kept[1], kept[0] + 4);
   EXPECT_GE(found[1], found[0] + 3);
@@ -139,8 +152,10 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
   FilterConfig config;
   config.initial_particles = 600;
   config.seed = 21;
+  config.global_particles = 3000;
   std::vector<std::vector<FilterEstimate>> runs(2);
-  std::vector<std::vector<Particle>> clouds(2);
+  std::vector<std::vector<Particle>> clouds(2),
+      searched(2);  // After a walk; after a global search.
   for (int threads = 1; threads <= 2; ++threads) {
     ThreadLimit limit(threads);
     ParticleFilter filter(s.map, &s.free_space, s.camera, config);
@@ -149,6 +164,10 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
     filter.init_gaussian(test::corridor_walk(1)[0], sigma);
     run_walk(filter, 12, 4, &runs[threads - 1]);
     clouds[threads - 1] = filter.particles();
+    filter.init_global(1.3, 1.5);  // The first-frame search's rounds, too.
+    RandomStream rng(5, 0, 0, StreamPurpose::kTest);
+    runs[threads - 1].push_back(filter.update(measured_at(test::corridor_walk(1)[0], rng)));
+    searched[threads - 1] = filter.particles();
   }
   ASSERT_EQ(runs[0].size(), runs[1].size());
   for (std::size_t k = 0; k < runs[0].size(); ++k) {
@@ -157,33 +176,8 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
         << "frame " << k;
     EXPECT_TRUE(runs[0][k].pose.covariance == runs[1][k].pose.covariance) << "frame " << k;
   }
-  ASSERT_EQ(clouds[0].size(), clouds[1].size());
-  for (std::size_t i = 0; i < clouds[0].size(); ++i)
-    ASSERT_TRUE(clouds[0][i].T_map_cam.matrix() == clouds[1][i].T_map_cam.matrix());
-}
-
-TEST(ParticleFilter, GlobalSearchIdenticalForOneAndTwoThreads) {
-  Scene& s = scene();
-  FilterConfig config;
-  config.global_particles = 3000;
-  config.seed = 8;
-  std::vector<std::vector<Particle>> clouds(2);
-  std::vector<Pose3d> estimates(2);
-  for (int threads = 1; threads <= 2; ++threads) {
-    ThreadLimit limit(threads);
-    ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-    filter.init_global(1.3, 1.5);
-    RandomStream rng(5, 0, 0, StreamPurpose::kTest);
-    const auto depth_mm = test::render_depth_mm(s.map, s.sensor, test::corridor_walk(1)[0], 0.01, 0.05, rng);
-    std::vector<float> measured;
-    s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
-    estimates[threads - 1] = filter.update(measured).pose.T_map_cam;
-    clouds[threads - 1] = filter.particles();
-  }
-  EXPECT_TRUE(estimates[0].matrix() == estimates[1].matrix());
-  ASSERT_EQ(clouds[0].size(), clouds[1].size());
-  for (std::size_t i = 0; i < clouds[0].size(); ++i)
-    ASSERT_TRUE(clouds[0][i].T_map_cam.matrix() == clouds[1][i].T_map_cam.matrix());
+  expect_same_clouds(clouds[0], clouds[1]);
+  expect_same_clouds(searched[0], searched[1]);
 }
 
 TEST(ParticleFilter, ConstantVelocityWithoutVo) {
@@ -198,19 +192,17 @@ TEST(ParticleFilter, ConstantVelocityWithoutVo) {
   Vector6d sigma;
   sigma << 0.1, 0.1, 0.02, 0.01, 0.01, 0.02;
   filter.init_gaussian(truth[0], sigma);
-  std::vector<float> measured;
   std::vector<double> errors;
   for (int k = 0; k < frames; ++k) {
     RandomStream rng(8, k, 0, StreamPurpose::kTest);
     if (k > 0) {
       // VO drops out between frames 15 and 35 (2 s): constant velocity carries the cloud.
       std::optional<Odometry> odo;
-      if (k < 15 || k >= 35) odo = Odometry{test::noisy_delta(truth[k - 1], truth[k], 0.01, 0.005, rng), {}};
+      if (k < 15 || k >= 35)
+        odo = Odometry{test::noisy_delta(truth[k - 1], truth[k], 0.01, 0.005, rng), {}};
       filter.predict(odo, 0.1);
     }
-    const auto depth_mm = test::render_depth_mm(s.map, s.sensor, truth[k], 0.01, 0.05, rng);
-    s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
-    const auto& est = filter.update(measured);
+    const auto& est = filter.update(measured_at(truth[k], rng));
     if (k > 0) {
       EXPECT_EQ(est.odometry_used, k < 15 || k >= 35) << k;
     }
