@@ -65,9 +65,10 @@ struct Header {
   std::size_t data_offset = 0;  ///< First byte after the end_header line.
 };
 
-/// Splits `line` at blanks (spaces and tabs).
-std::vector<std::string_view> split_blanks(std::string_view line) {
-  std::vector<std::string_view> words;
+/// Splits `line` at blanks (spaces and tabs) into `words` (cleared first; its storage is reused
+/// line after line).
+void split_blanks(std::string_view line, std::vector<std::string_view>& words) {
+  words.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
@@ -75,7 +76,6 @@ std::vector<std::string_view> split_blanks(std::string_view line) {
     while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
     if (i > start) words.push_back(line.substr(start, i - start));
   }
-  return words;
 }
 
 /// One line of `bytes` from `pos`: its text without the line end (and a CR before it), whether a
@@ -110,16 +110,26 @@ bool parse_integer(std::string_view text, T& value) {
   return ec == std::errc() && end == text.data() + text.size();
 }
 
+/// "PLY header line N: ", the start of every header error.
+std::string at_line(int n) { return "PLY header line " + std::to_string(n) + ": "; }
+
+/// The element called `name`, or null.
+const Element* find_element(const Header& header, std::string_view name) {
+  for (const Element& e : header.elements)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
 /// Why the header is not one we hand to assimp, or "" with `header` filled.
 std::string parse_header(std::string_view bytes, Header& header) {
-  const auto at_line = [](int n) { return "PLY header line " + std::to_string(n) + ": "; };
   bool have_format = false;
   std::size_t pos = 0;
+  std::vector<std::string_view> words;
   for (int n = 1;; ++n) {
     if (pos >= bytes.size()) return "PLY header has no end_header line (truncated or corrupt file)";
     const Line line = line_at(bytes, pos);
     pos = line.next;
-    const std::vector<std::string_view> words = split_blanks(line.text);
+    split_blanks(line.text, words);
     const std::string_view keyword = words.empty() ? std::string_view() : words[0];
     if (n == 1) {
       if (words.size() != 1 || keyword != "ply")
@@ -153,9 +163,8 @@ std::string parse_header(std::string_view bytes, Header& header) {
       element.header_line = n;
       // assimp sizes a vertex buffer by the first "element vertex" and fills it from every one:
       // a second declaration overflowed the heap (found by tests/fuzz/fuzz_mesh, valgrind).
-      for (const Element& e : header.elements)
-        if (e.name == element.name)
-          return at_line(n) + "element '" + element.name + "' declared twice";
+      if (find_element(header, element.name) != nullptr)
+        return at_line(n) + "element '" + element.name + "' declared twice";
       header.elements.push_back(std::move(element));
       continue;
     }
@@ -209,19 +218,14 @@ std::string parse_header(std::string_view bytes, Header& header) {
 
 /// The mesh-level requirements: positions and faces with indices.
 std::string check_semantics(const Header& header) {
-  const auto find = [&](std::string_view name) -> const Element* {
-    for (const Element& e : header.elements)
-      if (e.name == name) return &e;
-    return nullptr;
-  };
-  const Element* vertex = find("vertex");
+  const Element* vertex = find_element(header, "vertex");
   if (vertex == nullptr) return "PLY file has no 'element vertex'";
   for (const char* axis : {"x", "y", "z"}) {
     const auto it = std::find_if(vertex->properties.begin(), vertex->properties.end(),
                                  [&](const Property& p) { return p.name == axis; });
     if (it == vertex->properties.end() || it->count)
-      return "PLY header line " + std::to_string(vertex->header_line) +
-             ": element 'vertex' has no scalar property '" + axis + "'";
+      return at_line(vertex->header_line) + "element 'vertex' has no scalar property '" + axis +
+             "'";
   }
   bool any_indices = false, vertex_seen = false;
   for (const Element& e : header.elements) {
@@ -230,14 +234,12 @@ std::string check_semantics(const Header& header) {
       any_indices |= p.is_vertex_index;
       // assimp refuses this order too, less clearly.
       if (p.is_vertex_index && !vertex_seen)
-        return "PLY header line " + std::to_string(e.header_line) + ": element '" + e.name +
-               "' comes before element 'vertex'";
+        return at_line(e.header_line) + "element '" + e.name + "' comes before element 'vertex'";
     }
   }
   if (!any_indices)
     return "PLY file has no faces (no 'vertex_indices' list in an element 'face' or 'tristrips'): "
-           "a point "
-           "cloud, not a mesh";
+           "a point cloud, not a mesh";
   return "";
 }
 
@@ -253,7 +255,7 @@ class DataReader {
     if (pos_ >= bytes_.size()) return false;
     const Line line = line_at(bytes_, pos_);
     pos_ = line.next;
-    tokens_ = split_blanks(line.text);
+    split_blanks(line.text, tokens_);
     next_token_ = 0;
     return true;
   }
@@ -352,9 +354,8 @@ class DataReader {
 };
 
 std::string check_data(std::string_view bytes, const Header& header) {
-  std::uint64_t vertex_count = 0;
-  for (const Element& e : header.elements)
-    if (e.name == "vertex") vertex_count = e.count;
+  const std::uint64_t vertex_count =
+      find_element(header, "vertex")->count;  // check_semantics: present.
   DataReader reader(bytes, header.data_offset, header.encoding);
   for (const Element& element : header.elements) {
     // Each instance needs at least one byte per property (a digit or a byte), so a count beyond
