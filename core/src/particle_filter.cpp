@@ -231,21 +231,18 @@ void coherent_particle_order(const std::vector<Particle>& particles,
   }
 }
 
-/// The largest temperature tau in (0, 1] at which weights ∝ prior · exp(tau · log_likelihood)
-/// keep an effective sample size of at least target_ess (adaptive tempering, Jasra et al.
-/// 2011); ESS falls as tau grows, so bisection finds it. `weights` receives those weights.
-double adaptive_temperature(const std::vector<double>& log_prior,
-                            const std::vector<double>& log_likelihood, double target_ess,
+/// The largest power tau in (0, 1] at which weights ∝ exp(tau · log_likelihood) keep an effective
+/// sample size of at least target_ess (adaptive tempering, Jasra et al. 2011); ESS falls as tau
+/// grows, so bisection finds it. `weights` receives those weights, normalised.
+double adaptive_temperature(const std::vector<double>& log_likelihood, double target_ess,
                             std::vector<double>& weights) {
   const std::size_t n = log_likelihood.size();
   weights.resize(n);
+  const double peak = *std::max_element(log_likelihood.begin(), log_likelihood.end());
   const auto ess_at = [&](double tau) {
-    double peak = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i)
-      peak = std::max(peak, log_prior[i] + tau * log_likelihood[i]);
     double sum = 0.0, sum_sq = 0.0;
     for (std::size_t i = 0; i < n; ++i)
-      sum += weights[i] = std::exp(log_prior[i] + tau * log_likelihood[i] - peak);
+      sum += weights[i] = std::exp(tau * log_likelihood[i] - tau * peak);
     for (double& w : weights) {
       w /= sum;
       sum_sq += w * w;
@@ -408,12 +405,11 @@ void ParticleFilter::search_global(const std::vector<float>& measured_depth_m) {
   const GlobalSearchParams& gs = config_.global_search;
   const std::size_t n = particles_.size();
   const double target_ess = gs.ess_fraction * static_cast<double>(n);
-  const std::vector<double> uniform_log_prior(n, 0.0);
   std::vector<double> weights(n), scaled(n);
   double power = 0.0, jitter = 1.0;
   for (int round = 0; round < gs.rounds && power < 1.0; ++round, jitter *= gs.shrink) {
     weigh(measured_depth_m);
-    double step = adaptive_temperature(uniform_log_prior, log_likelihood_, target_ess, weights);
+    double step = adaptive_temperature(log_likelihood_, target_ess, weights);
     if (power + step > 1.0) {
       step = 1.0 - power;
       for (std::size_t i = 0; i < n; ++i) scaled[i] = step * log_likelihood_[i];
