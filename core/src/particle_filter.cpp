@@ -84,8 +84,12 @@ void ParticleFilter::init_gaussian(const Pose3d& T_map_cam, const Vector6d& sigm
   const int n = particles > 0 ? particles : config_.initial_particles;
   restart_cloud(n, [&](RandomStream& rng) {
     Particle p;
-    const Eigen::Vector3d dp(rng.normal(0, sigma[0]), rng.normal(0, sigma[1]),
-                             rng.normal(0, sigma[2]));
+    // One draw per statement (C++ leaves the order of constructor arguments unspecified: clang
+    // drew x first where g++ drew z first, so one seed gave two clouds); z, y, x is g++'s order.
+    const double dz = rng.normal(0, sigma[2]);
+    const double dy = rng.normal(0, sigma[1]);
+    const double dx = rng.normal(0, sigma[0]);
+    const Eigen::Vector3d dp(dx, dy, dz);
     const double droll = rng.normal(0, sigma[3]), dpitch = rng.normal(0, sigma[4]),
                  dyaw = rng.normal(0, sigma[5]);
     // Perturbations in the map frame: yaw about map Z, as the sigmas are documented.
@@ -430,9 +434,11 @@ void ParticleFilter::search_global(const std::vector<float>& measured_depth_m) {
         const double dpitch = rng.normal(0, jitter * gs.sigma_tilt);
         const double dyaw = rng.normal(0, jitter * gs.sigma_yaw);
         p.T_map_cam.linear() = rpy_to_rotation(droll, dpitch, dyaw) * p.T_map_cam.linear();
-        p.T_map_cam.translation() += Eigen::Vector3d(rng.normal(0, jitter * gs.sigma_xy),
-                                                     rng.normal(0, jitter * gs.sigma_xy),
-                                                     rng.normal(0, jitter * gs.sigma_z));
+        // One draw per statement, z first, as init_gaussian (and for the same reason).
+        const double dz = rng.normal(0, jitter * gs.sigma_z);
+        const double dy = rng.normal(0, jitter * gs.sigma_xy);
+        const double dx = rng.normal(0, jitter * gs.sigma_xy);
+        p.T_map_cam.translation() += Eigen::Vector3d(dx, dy, dz);
         next[i] = p;
       }
     });
