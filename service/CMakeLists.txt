@@ -8,7 +8,7 @@ file(GLOB RAYMCL_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(raymcl_service STATIC ${RAYMCL_SERVICE_SOURCES})
 add_library(raymcl::service ALIAS raymcl_service)
 target_include_directories(raymcl_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(raymcl_service PUBLIC raymcl::core raymcl::lcmtypes lcm::lcm ZLIB::ZLIB Boost::program_options PRIVATE yaml-cpp)
+target_link_libraries(raymcl_service PUBLIC raymcl::core raymcl::mesh_io raymcl::lcmtypes lcm::lcm ZLIB::ZLIB Boost::program_options PRIVATE yaml-cpp)
 
 # The daemon's main (SPEC §5 raymcl-daemon).
 add_executable(raymcl-daemon daemon/main.cpp daemon/daemon.cpp)

@@ -25,19 +25,21 @@ endfunction()
 file(GLOB RAYMCL_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(raymcl_test_support STATIC ${RAYMCL_TEST_SUPPORT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.hpp)
 target_include_directories(raymcl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(raymcl_test_support PUBLIC raymcl::core GTest::gtest)
+target_link_libraries(raymcl_test_support PUBLIC raymcl::core raymcl::mesh_io raymcl::simulation GTest::gtest)
 target_compile_definitions(raymcl_test_support PRIVATE
   RAYMCL_SHARED_DATA_DIR="${RAYMCL_TEST_DATA_DIR}"
   RAYMCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RAYMCL_BINARY_DIR="${CMAKE_BINARY_DIR}")
 set_target_properties(raymcl_test_support PROPERTIES LINKER_LANGUAGE CXX)
 
-raymcl_add_test_dir(core raymcl::core)
+raymcl_add_test_dir(core raymcl::core raymcl::mesh_io)
+raymcl_add_test_dir(core/mesh_io raymcl::mesh_io)
+raymcl_add_test_dir(core/simulation raymcl::simulation raymcl::mesh_io)
 if(TARGET raymcl::service)
   raymcl_add_test_dir(service raymcl::service)
 endif()
 if(RAYMCL_BUILD_TOOLS)
-  raymcl_add_test_dir(tools raymcl::core)
+  raymcl_add_test_dir(tools raymcl::core raymcl::mesh_io raymcl::simulation)
 endif()
 
 # Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and

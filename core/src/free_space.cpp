@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "embree_ray.hpp"
+#include "raymcl/detail/embree_ray.hpp"
 #include "raymcl/parallel.hpp"
 
 namespace raymcl {

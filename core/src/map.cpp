@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "embree_ray.hpp"
+#include "raymcl/detail/embree_ray.hpp"
 
 namespace raymcl {
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "raymcl/free_space.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "test_support.hpp"
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "raymcl/camera_model.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/random.hpp"
 #include "raymcl/ray_caster.hpp"

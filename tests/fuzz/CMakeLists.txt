@@ -14,7 +14,7 @@ set(RAYMCL_FUZZ_CORE_TARGETS mesh)
 
 foreach(name IN LISTS RAYMCL_FUZZ_SERVICE_TARGETS RAYMCL_FUZZ_CORE_TARGETS)
   if(name IN_LIST RAYMCL_FUZZ_CORE_TARGETS)
-    set(libs raymcl::core)
+    set(libs raymcl::core raymcl::mesh_io)
   else()
     set(libs raymcl::service)
   endif()

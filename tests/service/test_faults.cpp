@@ -13,7 +13,7 @@
 #include "kinect/frame_msg_t.hpp"
 #include "pipeline_test_support.hpp"
 #include "raymcl/estimate_t.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/status_t.hpp"
 
 using namespace raymcl;

@@ -3,7 +3,7 @@
 /// Helpers shared by tests: synthetic scenes and paths to test data.
 #include <string>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 
 namespace raymcl::test {
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "program_runner.hpp"
 #include "test_support.hpp"
 

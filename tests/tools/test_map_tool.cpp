@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "program_runner.hpp"
 #include "test_support.hpp"
 

@@ -26,7 +26,7 @@
 #include "raymcl/depth_renderer.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 #include "program_runner.hpp"

@@ -11,6 +11,7 @@
 
 #include "raymcl/depth_renderer.hpp"
 #include "raymcl/kinect_noise.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/particle_filter.hpp"
 #include "raymcl/random.hpp"

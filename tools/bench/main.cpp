@@ -16,6 +16,7 @@
 #include "progress_bar.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/ray_caster.hpp"
+#include "usage_error.hpp"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -24,10 +25,7 @@ using namespace raymcl::bench;
 
 namespace {
 
-/// Thrown for bad arguments: exit 2.
-struct UsageError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+using raymcl::tools::UsageError;
 
 // Splits repeated and comma-separated values ("--x a,b --x c") into items; empty items are errors.
 std::vector<std::string> split_list(const std::vector<std::string>& values, const std::string& flag) {

@@ -10,13 +10,11 @@
 
 #include "raymcl/service/localizer_config.hpp"
 #include "raymcl/service/trajectory_metrics.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::eval {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 struct EvalOptions {
   std::string log_path;                 ///< --log: LCM log with depth frames and VO.

@@ -7,4 +7,4 @@ add_executable(raymcl-map
   box_list_io.cpp
   yaml_fields.cpp)
 target_include_directories(raymcl-map PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-map PRIVATE raymcl::core raymcl::tools_common yaml-cpp Boost::program_options)
+target_link_libraries(raymcl-map PRIVATE raymcl::core raymcl::mesh_io raymcl::simulation raymcl::tools_common yaml-cpp Boost::program_options)

@@ -15,8 +15,9 @@
 #include "json_text.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/mesh_builder.hpp"
+#include "usage_error.hpp"
 
 namespace po = boost::program_options;
 
@@ -24,10 +25,7 @@ namespace {
 
 constexpr const char* kProgram = "raymcl-map";
 
-/// Bad command line: exit code 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using raymcl::tools::UsageError;
 
 constexpr const char* kUsage =
     "usage: raymcl-map <command> [options]\n"

@@ -5,13 +5,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include "usage_error.hpp"
 
 namespace raymcl::openni2 {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 struct Openni2Options {
   std::string device;                     ///< --device: OpenNI2 URI, .oni path or "Dummy"; "" = first device.

@@ -17,5 +17,5 @@ add_executable(raymcl-sim
   pcd_writer.cpp
   progress_bar.cpp)
 target_include_directories(raymcl-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-sim PRIVATE raymcl::core raymcl::service raymcl::lcmtypes lcm::lcm
+target_link_libraries(raymcl-sim PRIVATE raymcl::core raymcl::simulation raymcl::mesh_io raymcl::service raymcl::tools_common raymcl::lcmtypes lcm::lcm
                       opencv_core opencv_imgcodecs ZLIB::ZLIB Boost::program_options)

@@ -25,7 +25,7 @@
 #include "raymcl/free_space.hpp"
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/service/kinect_frame_encoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"

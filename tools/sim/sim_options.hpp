@@ -9,15 +9,13 @@
 
 #include "raymcl/camera_model.hpp"
 #include "raymcl/kinect_noise.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/surface_texture.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::sim {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 /// How a generated path chooses where to go.
 enum class PathKind {

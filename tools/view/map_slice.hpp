@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 
 namespace raymcl::view {
 

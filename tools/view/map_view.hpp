@@ -11,7 +11,7 @@
 
 #include "particles_log.hpp"
 #include "raymcl/free_space.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 
 namespace raymcl::view {

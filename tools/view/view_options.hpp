@@ -9,13 +9,11 @@
 
 #include "depth_view.hpp"
 #include "raymcl/service/localizer_config.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::view {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 enum class ViewMode { kDepth, kMap };
 

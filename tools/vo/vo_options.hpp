@@ -7,13 +7,11 @@
 
 #include "raymcl/camera_model.hpp"
 #include "visual_odometry.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::vo {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 struct VoOptions {
   std::string lcm_url;                          ///< --lcm-url: bus to subscribe on ("" = LCM's default).

@@ -7,7 +7,7 @@
 #include <mutex>
 #include <string>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl {
 

@@ -9,7 +9,7 @@
 
 #include "raymcl/camera_model.hpp"
 #include "raymcl/free_space.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/particle_filter.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"

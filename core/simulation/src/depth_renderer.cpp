@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "embree_packet.hpp"
+#include "raymcl/detail/embree_packet.hpp"
 #include "raymcl/parallel.hpp"
 
 namespace raymcl {

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 
 namespace raymcl {
 namespace detail {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl {
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file embree_packet.hpp
-/// Private to core/src: Embree ray-packet plumbing shared by the packet tracers (ray_caster,
+/// Internal to the raymcl libraries (not part of the API): Embree ray-packet plumbing shared by the packet tracers (ray_caster,
 /// depth_renderer): one trait per packet width, the packet width a device and CPU support best,
 /// and the per-lane fields that stay constant while a packet is re-used.
 #include <embree3/rtcore.h>

@@ -1,11 +1,10 @@
 #pragma once
-/// \file mesh.hpp
-/// A triangle mesh in the map frame (metres, Z up), and loading it with assimp.
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-#include <cstdint>
+/// \file mesh_io.hpp
+/// Reading meshes with assimp (behind a whole-file PLY check) and writing binary PLY: the
+/// raymcl::mesh_io library, kept out of the I/O-free engine.
 #include <string>
-#include <vector>
+
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl {
 
@@ -18,20 +17,6 @@ UpAxis parse_up_axis(const std::string& text);
 struct MeshLoadOptions {
   double scale = 1.0;         ///< Multiplies every coordinate (e.g. 0.0254 for inches to metres).
   UpAxis up_axis = UpAxis::kZ;  ///< The file's up axis; Y-up files (glTF, many OBJ) become Z-up.
-};
-
-struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices;                ///< Map frame, metres.
-  std::vector<Eigen::Vector3i> triangles;               ///< Indices into `vertices`, CCW.
-  std::vector<Eigen::Matrix<std::uint8_t, 3, 1>> colors;  ///< Per-vertex RGB, empty when absent.
-  std::size_t degenerate_dropped = 0;  ///< Triangles removed by load/cleanup (zero area, bad index).
-
-  /// Axis-aligned bounds; both zero for an empty mesh.
-  Eigen::AlignedBox3f bounds() const;
-  /// Appends another mesh (indices shifted). Colours are kept only if both have them.
-  void append(const TriangleMesh& other);
-  /// Removes triangles of (near-)zero area or with out-of-range indices; returns how many.
-  std::size_t drop_degenerate(float min_area = 1e-10f);
 };
 
 /// Loads PLY (ascii/binary), OBJ, STL, Collada, glTF and anything else assimp reads, merging all

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "test_support.hpp"
 
 using namespace raymcl;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file ply_format.hpp
-/// Private to core/src: the PLY format (Turk 1994) — a strict check of a whole file before
+/// Private to raymcl::mesh_io: the PLY format (Turk 1994) — a strict check of a whole file before
 /// assimp reads it, and the binary writer behind write_ply.
 ///
 /// Why a check of our own: Debian's assimp 5.2 PLY reader trusts the file. Fuzzing
