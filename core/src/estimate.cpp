@@ -156,12 +156,27 @@ PoseEstimate weighted_mean(const std::vector<Pose3d>& poses, const std::vector<d
   }
 
   PoseEstimate estimate;
-  estimate.T_map_cam = Pose3d::Identity();
-  estimate.T_map_cam.linear() = R_mean;
-  estimate.T_map_cam.translation() = mean_position;
+  estimate.T_map_body = Pose3d::Identity();
+  estimate.T_map_body.linear() = R_mean;
+  estimate.T_map_body.translation() = mean_position;
   estimate.covariance = covariance / total;
   estimate.weight = total;
   return estimate;
+}
+
+PoseEstimate attached_estimate(const PoseEstimate& body, const Pose3d& T_body_x) {
+  PoseEstimate out;
+  out.T_map_body = body.T_map_body * T_body_x;
+  out.weight = body.weight;
+  const Eigen::Vector3d offset = body.T_map_body.linear() * T_body_x.translation();
+  Eigen::Matrix3d offset_cross;
+  offset_cross << 0, -offset.z(), offset.y(),  //
+      offset.z(), 0, -offset.x(),              //
+      -offset.y(), offset.x(), 0;
+  Matrix6d J = Matrix6d::Identity();
+  J.topRightCorner<3, 3>() = -offset_cross;
+  out.covariance = J * body.covariance * J.transpose();
+  return out;
 }
 
 int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& params,
@@ -183,7 +198,7 @@ int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& par
   parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d p = poses[i].translation();
-      double yaw_deg = camera_yaw(poses[i]) * (180.0 / M_PI);
+      double yaw_deg = body_heading(poses[i]) * (180.0 / M_PI);
       if (yaw_deg < 0.0) yaw_deg += 360.0;
       if (yaw_deg >= 360.0) yaw_deg -= 360.0;
       cell_of_particle[i] = {cell_index(p.x(), params.cell_xy), cell_index(p.y(), params.cell_xy),

@@ -51,11 +51,11 @@ KldHistogram::KldHistogram(const KldParams& params) : params_(params) {
   }
 }
 
-std::uint64_t KldHistogram::key(const Pose3d& T_map_cam) const {
-  const Eigen::Vector3d p = T_map_cam.translation();
+std::uint64_t KldHistogram::key(const Pose3d& T_map_body) const {
+  const Eigen::Vector3d p = T_map_body.translation();
   if (!p.allFinite()) throw std::invalid_argument("KldHistogram: non-finite pose");
-  // Camera heading, (−180, 180] → [0, 360). The second test catches −tiny + 360 rounding to 360.
-  double yaw_deg = camera_yaw(T_map_cam) * (180.0 / M_PI);
+  // Body heading, (−180, 180] → [0, 360). The second test catches −tiny + 360 rounding to 360.
+  double yaw_deg = body_heading(T_map_body) * (180.0 / M_PI);
   if (yaw_deg < 0.0) yaw_deg += 360.0;
   if (yaw_deg >= 360.0) yaw_deg -= 360.0;
   const int yaw_bins = static_cast<int>(std::ceil(360.0 / params_.bin_yaw_deg));
@@ -66,6 +66,6 @@ std::uint64_t KldHistogram::key(const Pose3d& T_map_cam) const {
          (static_cast<std::uint64_t>(yaw_index) & kYawMask);
 }
 
-bool KldHistogram::add(const Pose3d& T_map_cam) { return bins_.insert(key(T_map_cam)).second; }
+bool KldHistogram::add(const Pose3d& T_map_body) { return bins_.insert(key(T_map_body)).second; }
 
 }  // namespace raymcl

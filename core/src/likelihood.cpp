@@ -46,6 +46,11 @@ double log_normal_mass(double lo, double hi) {
   return std::log1p(-tails);
 }
 
+/// 1 / (1 + e^−x) without overflow for large |x|.
+double logistic(double x) {
+  return x >= 0.0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x));
+}
+
 /// Standard-normal density.
 double std_normal_pdf(double x) { return std::exp(-0.5 * x * x - kLogSqrtTwoPi); }
 
@@ -321,6 +326,23 @@ double InverseDepthLikelihood::log_likelihood(const Prepared& measured,
     score_block(measured.z.data() + j, s, count, acc);
   }
   return finish(acc);
+}
+
+double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
+                                                  const float* simulated_depth_m) const {
+  const int m = static_cast<int>(measured.size());
+  if (m == 0) return 0.0;
+  if (simulated_depth_m == nullptr) throw std::invalid_argument("explained_fraction: null image");
+  double sum = 0.0;
+  for (int j = 0; j < m; ++j) {
+    const double z_hat = simulated_inverse_depth(simulated_depth_m[measured.pixels[j]]);
+    const double d = measured.z[j] - z_hat;
+    // Responsibility of the normal term = logistic(log gain − misfit), eq. 2.3, relative to
+    // that of a perfect match.
+    const double gain = log_gain_exact(z_hat);
+    sum += logistic(gain - d * d * inv_two_sigma2_) / logistic(gain);
+  }
+  return sum / m;
 }
 
 double normalize_log_weights(const std::vector<double>& log_weights, std::vector<double>& weights) {

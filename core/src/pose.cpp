@@ -43,9 +43,34 @@ Eigen::Matrix3d R_body_optical() {
   return R;
 }
 
+Pose3d default_T_body_cam() {
+  Pose3d T = Pose3d::Identity();
+  T.linear() = R_body_optical();
+  return T;
+}
+
 double camera_yaw(const Pose3d& T_map_cam) {
   const Eigen::Vector3d forward = T_map_cam.linear().col(2);
   return std::atan2(forward.y(), forward.x());
+}
+
+double body_heading(const Pose3d& T_map_body) {
+  const Eigen::Vector3d forward = T_map_body.linear().col(0);
+  return std::atan2(forward.y(), forward.x());
+}
+
+Matrix6d adjoint(const Pose3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d t = T.translation();
+  Eigen::Matrix3d t_cross;
+  t_cross << 0, -t.z(), t.y(),  //
+      t.z(), 0, -t.x(),         //
+      -t.y(), t.x(), 0;
+  Matrix6d ad = Matrix6d::Zero();
+  ad.topLeftCorner<3, 3>() = R;
+  ad.topRightCorner<3, 3>() = t_cross * R;
+  ad.bottomRightCorner<3, 3>() = R;
+  return ad;
 }
 
 Pose3d exp_twist(const Vector6d& twist) {

@@ -105,7 +105,7 @@ void Daemon::publish_status_if_due(bool force) {
     last_line_utime_ = now;
     const ServiceStats& s = localizer_.stats();
     const auto& est = localizer_.filter().estimate();
-    const Eigen::Vector3d p = est.pose.T_map_cam.translation();
+    const Eigen::Vector3d p = est.pose.T_map_body.translation();
     std::fprintf(stderr,
                  "raymcl-daemon: %s  frames %lld in, %lld done, %lld dropped, %lld rejected  "
                  "particles %zu  pos %.2f %.2f %.2f  latency %.1f ms\n",

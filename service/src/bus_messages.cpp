@@ -97,17 +97,29 @@ raymcl::estimate_t make_estimate_msg(const LocalizerOutput& out, double latency_
   const FilterEstimate& e = out.estimate;
   msg.utime = out.utime;
   msg.frame_index = out.frame_index;
-  const Eigen::Vector3d p = e.pose.T_map_cam.translation();
-  const Eigen::Quaterniond q(e.pose.T_map_cam.linear());
-  for (int i = 0; i < 3; ++i) msg.pos[i] = p[i];
-  msg.orientation[0] = q.w();
-  msg.orientation[1] = q.x();
-  msg.orientation[2] = q.y();
-  msg.orientation[3] = q.z();
+  const auto put_pose = [](const Pose3d& T, double* pos, double* orientation) {
+    const Eigen::Vector3d p = T.translation();
+    const Eigen::Quaterniond q(T.linear());
+    for (int i = 0; i < 3; ++i) pos[i] = p[i];
+    orientation[0] = q.w();
+    orientation[1] = q.x();
+    orientation[2] = q.y();
+    orientation[3] = q.z();
+  };
+  put_pose(out.T_map_body, msg.pos, msg.orientation);
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) msg.covariance[r][c] = e.pose.covariance(r, c);
+  msg.camera_index = static_cast<int8_t>(e.camera);
+  put_pose(out.T_map_cam, msg.camera_pos, msg.camera_orientation);
   msg.status = static_cast<int8_t>(e.status);
   msg.particle_count = e.particle_count;
+  msg.particle_ceiling = out.particle_ceiling;
+  msg.fit = e.recovery.fit;
+  msg.fit_fast = e.recovery.fit_fast;
+  msg.relocalizing = e.relocalizing ? 1 : 0;
+  msg.relocalized = e.relocalized ? 1 : 0;
+  msg.searches = e.searches;
+  msg.odometry_used = e.odometry_used ? 1 : 0;
   msg.effective_sample_size = e.effective_sample_size;
   msg.cluster_mass = e.cluster_mass;
   msg.cluster_count = e.cluster_count;
@@ -116,6 +128,7 @@ raymcl::estimate_t make_estimate_msg(const LocalizerOutput& out, double latency_
   msg.predict_ms = out.timings.predict_ms;
   msg.raycast_ms = out.timings.raycast_ms;
   msg.score_ms = out.timings.score_ms;
+  msg.relocalize_ms = out.timings.relocalize_ms;
   msg.resample_ms = out.timings.resample_ms;
   msg.estimate_ms = out.timings.estimate_ms;
   msg.total_ms = out.timings.total_ms();
@@ -158,11 +171,11 @@ raymcl::particles_t make_particles_msg(std::int64_t utime, const ParticleFilter&
   msg.weight.resize(n);
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t i = j * total / n;  // Even subsample.
-    const Eigen::Vector3d p = particles[i].T_map_cam.translation();
+    const Eigen::Vector3d p = particles[i].T_map_body.translation();
     msg.x[j] = static_cast<float>(p.x());
     msg.y[j] = static_cast<float>(p.y());
     msg.z[j] = static_cast<float>(p.z());
-    msg.yaw[j] = static_cast<float>(camera_yaw(particles[i].T_map_cam));
+    msg.yaw[j] = static_cast<float>(body_heading(particles[i].T_map_body));
     msg.weight[j] = static_cast<float>(i < weights.size() ? weights[i] : 0.0);
   }
   return msg;
@@ -191,6 +204,10 @@ raymcl::status_t make_status_msg(const ServiceStats& stats, std::int64_t utime, 
   msg.filter_status = static_cast<int8_t>(filter.initialized() ? filter.estimate().status
                                                                : FilterStatus::kInitializing);
   msg.particle_count = static_cast<int32_t>(filter.particles().size());
+  msg.particle_ceiling = filter.particle_ceiling();
+  msg.step_ms_median = stats.step_ms.median();
+  msg.step_ms_max = stats.step_ms.max();
+  msg.frame_period_ms = stats.frame_period_ms.median();
   return msg;
 }
 

@@ -30,11 +30,11 @@ Localizer::Localizer(const LocalizerConfig& config)
   free_options.min_height = std::min(free_options.min_height, config_.init.height_min);
   free_options.max_height = std::max(free_options.max_height, config_.init.height_max);
   free_space_ = std::make_unique<FreeSpace>(*map_, free_options);
-  camera_ = std::make_unique<DecimatedCamera>(config_.intrinsics, config_.decimation);
   FilterConfig filter_config = config_.filter;
-  filter_config.global_height_min = config_.init.height_min;
-  filter_config.global_height_max = config_.init.height_max;
-  filter_ = std::make_unique<ParticleFilter>(*map_, free_space_.get(), *camera_, filter_config);
+  filter_config.global_prior = {config_.init.height_min, config_.init.height_max};
+  const CameraSensorParams camera{config_.intrinsics, config_.decimation, config_.T_body_cam};
+  filter_ = std::make_unique<ParticleFilter>(*map_, free_space_.get(),
+                                             std::vector<CameraSensorParams>{camera}, filter_config);
   initialize_from_config();
 }
 
@@ -46,8 +46,10 @@ void Localizer::initialize_from_config() {
     case InitMode::kNone:
       return;
     case InitMode::kPose: {
-      const Pose3d T = init.tum_file.empty() ? init.T_map_cam : read_tum(init.tum_file).front().T_map_cam;
-      filter_->init_gaussian(T, init.sigma);
+      // The init pose is the camera's optical frame; the filter's state is the body.
+      const Pose3d T_map_cam =
+          init.tum_file.empty() ? init.T_map_cam : read_tum(init.tum_file).front().T_map_cam;
+      filter_->init_gaussian(T_map_cam * config_.T_body_cam.inverse(), init.sigma);
       break;
     }
     case InitMode::kGlobal:
@@ -86,7 +88,8 @@ bool Localizer::handle_init(const raymcl::init_t& msg) {
   // RAYMCL_INIT cannot make every later step cost seconds (found by tests/fuzz/fuzz_bus_pipeline:
   // 10^6 particles were accepted).
   const FilterConfig& fc = config_.filter;
-  const int max_particles = std::max({fc.kld.n_max, fc.global_particles, fc.initial_particles});
+  const int max_particles =
+      std::max({fc.resampling.kld.n_max, fc.global_particles, fc.initial_particles});
   if (msg.particles < 0 || msg.particles > max_particles)
     return reject("bad_init", "particles " + std::to_string(msg.particles) + " not in [0, " +
                                   std::to_string(max_particles) + "] (filter.global_particles, kld.n_max)");
@@ -122,7 +125,12 @@ bool Localizer::handle_init(const raymcl::init_t& msg) {
                                       std::to_string(cap) + ")");
       sigma[i] = msg.sigma[i] > 0.0 ? msg.sigma[i] : config_.init.sigma[i];
     }
-    filter_->init_gaussian(make_pose(p, q), sigma, msg.particles);
+    if (msg.pose_frame != raymcl::init_t::FRAME_CAMERA && msg.pose_frame != raymcl::init_t::FRAME_BODY)
+      return reject("bad_init", "unknown pose_frame " + std::to_string(msg.pose_frame));
+    const Pose3d T = make_pose(p, q);
+    filter_->init_gaussian(
+        msg.pose_frame == raymcl::init_t::FRAME_BODY ? T : T * config_.T_body_cam.inverse(), sigma,
+        msg.particles);
   } else {
     return reject("bad_init", "unknown mode " + std::to_string(msg.mode));
   }
@@ -165,11 +173,13 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
     return std::nullopt;
   }
 
-  camera_->decimate(image.depth_mm.data(), config_.filter.likelihood.d_min,
-                    config_.filter.likelihood.d_max, measured_depth_m_);
+  filter_->sensor(0).camera().decimate(image.depth_mm.data(), config_.filter.likelihood.d_min,
+                                       config_.filter.likelihood.d_max, measured_depth_m_);
   if (last_frame_utime_) {
     const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
-    const std::optional<Odometry> odometry = odometry_.take(*last_frame_utime_, image.utime);
+    // VO measures the camera's motion: the filter moves bodies (docs/frames.md).
+    std::optional<Odometry> odometry = odometry_.take(*last_frame_utime_, image.utime);
+    if (odometry) odometry = camera_to_body_odometry(*odometry, config_.T_body_cam);
     filter_->predict(odometry, dt);
   } else {
     odometry_.consume(image.utime);
@@ -179,7 +189,14 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
   out.timings = filter_->timings();
   out.utime = image.utime;
   out.frame_index = frames_processed_++;
-  out.T_map_body = out.estimate.pose.T_map_cam * config_.T_body_cam.inverse();
+  out.T_map_body = out.estimate.pose.T_map_body;
+  const PoseEstimate camera = attached_estimate(out.estimate.pose, filter_->sensor(0).T_body_cam());
+  out.T_map_cam = camera.T_map_body;
+  out.camera_covariance = camera.covariance;
+  out.particle_ceiling = filter_->particle_ceiling();
+  stats_.step_ms.add(out.timings.total_ms());
+  if (last_frame_utime_)
+    stats_.frame_period_ms.add(static_cast<double>(image.utime - *last_frame_utime_) * 1e-3);
   if (out.estimate.odometry_rejected) {
     ++stats_.odometry_rejected;
     stats_.reject({"implausible_jump", config_.channels.odometry +

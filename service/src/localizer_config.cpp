@@ -132,10 +132,7 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
 
 }  // namespace
 
-LocalizerConfig::LocalizerConfig() {
-  // SPEC §1: default camera at the body origin looking along body +X.
-  T_body_cam.linear() = R_body_optical();
-}
+LocalizerConfig::LocalizerConfig() : T_body_cam(default_T_body_cam()) {}
 
 Pose3d parse_pose7(const std::string& text, const std::string& what) {
   std::vector<double> v;
@@ -218,26 +215,53 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     FilterConfig& f = c.filter;
     s.get_positive("particles", f.initial_particles);
     s.get_positive("global_particles", f.global_particles);
+    s.get_positive("global_particles_min", f.global_particles_min);
     for (const auto& [key, value] : {std::pair{"particles", f.initial_particles},
-                                     std::pair{"global_particles", f.global_particles}})
+                                     std::pair{"global_particles", f.global_particles},
+                                     std::pair{"global_particles_min", f.global_particles_min}})
       if (value > kMaxParticleCount)
         s.fail(s.join(key), "at most " + std::to_string(kMaxParticleCount));
+    s.get("global_particles_per_m2", f.global_particles_per_m2);
+    if (!(f.global_particles_per_m2 >= 0.0 && f.global_particles_per_m2 <= 1e4))
+      s.fail(s.join("global_particles_per_m2"), "must be in [0, 10000]");
     s.get("seed", f.seed);
-    s.get("adaptive", f.adaptive);
-    s.get_fraction("resample_ess_ratio", f.resample_ess_ratio);
-    s.get("recovery", f.recovery);
-    s.get_fraction("alpha_slow", f.alpha_slow);
-    s.get_fraction("alpha_fast", f.alpha_fast);
-    s.get_fraction("max_injection_fraction", f.max_injection_fraction);
-    s.get_fraction("uncertain_likelihood_ratio", f.uncertain_likelihood_ratio);
-    s.get_fraction("recovered_likelihood_ratio", f.recovered_likelihood_ratio);
-    s.get_positive("recovered_updates", f.recovered_updates);
-    s.get_fraction("lost_likelihood_ratio", f.lost_likelihood_ratio);
-    s.get_fraction("recovery_min_injection", f.recovery_min_injection);
-    s.get_positive("tracking_sigma_xy", f.tracking_sigma_xy);
-    s.get_fraction("tracking_cluster_mass", f.tracking_cluster_mass);
-    s.get("lost_pixel_log_likelihood", f.lost_pixel_log_likelihood);
-    s.get_positive("lost_sigma_xy", f.lost_sigma_xy);
+    s.get("adaptive", f.resampling.adaptive);
+    s.get_fraction("resample_ess_ratio", f.resampling.ess_ratio);
+    s.get("recovery", f.relocalization.enabled);
+  }
+  {
+    Section s = top.child("recovery");
+    RecoveryMonitorParams& m = c.filter.monitor;
+    s.get("fast_time_s", m.fast_time_s);
+    s.get("slow_time_s", m.slow_time_s);
+    if (!(m.fast_time_s >= 0.0 && m.fast_time_s <= m.slow_time_s && m.slow_time_s <= 1e4))
+      s.fail(s.join("fast_time_s"), "need 0 <= fast_time_s <= slow_time_s <= 10000");
+    s.get_fraction("drop_ratio", m.drop_ratio);
+    s.get_fraction("min_fit", m.min_fit);
+    s.get("hold_s", m.hold_s);
+    if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");
+    s.get("min_valid_pixels", m.min_valid_pixels);
+    if (m.min_valid_pixels < 0) s.fail(s.join("min_valid_pixels"), "must be non-negative");
+    RelocalizerParams& r = c.filter.relocalization;
+    s.get_positive("switch_log_ratio", r.switch_log_ratio);
+    s.get("min_lead_s", r.min_lead_s);
+    s.get_positive("max_search_s", r.max_search_s);
+    if (!(r.min_lead_s >= 0.0 && r.min_lead_s < r.max_search_s && r.max_search_s <= 1e4))
+      s.fail(s.join("min_lead_s"), "need 0 <= min_lead_s < max_search_s <= 10000");
+    s.get("cooldown_s", r.cooldown_s);
+    if (!(r.cooldown_s >= 0.0 && r.cooldown_s <= 1e4)) s.fail(s.join("cooldown_s"), "must be in [0, 10000]");
+    s.get("confirm_distance_m", r.confirm_distance_m);
+    s.get("confirm_heading_deg", r.confirm_heading_deg);
+    if (!(r.confirm_distance_m >= 0.0) || !(r.confirm_heading_deg >= 0.0))
+      s.fail(s.join("confirm_distance_m"), "confirmation bounds must be non-negative");
+  }
+  {
+    Section s = top.child("status");
+    StatusParams& st = c.filter.status;
+    s.get_positive("tracking_sigma_xy", st.tracking_sigma_xy);
+    s.get_fraction("tracking_cluster_mass", st.tracking_cluster_mass);
+    s.get_positive("lost_sigma_xy", st.lost_sigma_xy);
+    s.get_fraction("lost_fit", st.lost_fit);
   }
   {
     Section s = top.child("global_search");
@@ -257,7 +281,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
   }
   {
     Section s = top.child("kld");
-    KldParams& k = c.filter.kld;
+    KldParams& k = c.filter.resampling.kld;
     s.get_positive("epsilon", k.epsilon);
     s.get_positive("z_quantile", k.z_quantile);
     s.get_positive("bin_xyz", k.bin_xyz);
@@ -275,16 +299,23 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
   {
     Section s = top.child("motion");
     MotionNoiseParams& m = c.filter.motion;
-    s.get("alpha_trans_from_trans", m.alpha_trans_from_trans);
-    s.get("alpha_trans_from_rot", m.alpha_trans_from_rot);
-    s.get("alpha_rot_from_rot", m.alpha_rot_from_rot);
-    s.get("alpha_rot_from_trans", m.alpha_rot_from_trans);
-    s.get("floor_trans", m.floor_trans);
-    s.get("floor_rot", m.floor_rot);
-    s.get_positive("constant_velocity_inflation", m.constant_velocity_inflation);
+    for (const auto& [key, value] :
+         {std::pair<const char*, double*>{"trans_per_metre", &m.trans_per_metre},
+          {"trans_per_radian", &m.trans_per_radian},
+          {"rot_per_radian", &m.rot_per_radian},
+          {"rot_per_metre", &m.rot_per_metre},
+          {"trans_per_second", &m.trans_per_second},
+          {"rot_per_second", &m.rot_per_second},
+          {"accel_trans", &m.accel_trans},
+          {"accel_rot", &m.accel_rot},
+          {"no_odometry_inflation", &m.no_odometry_inflation},
+          {"initial_speed_sigma", &m.initial_speed_sigma},
+          {"initial_turn_sigma", &m.initial_turn_sigma}}) {
+      s.get(key, *value);
+      if (!(*value >= 0.0 && *value <= 1e3)) s.fail(s.join(key), "must be in [0, 1000]");
+    }
     s.get_positive("max_speed", m.max_speed);
     s.get_positive("max_turn_rate", m.max_turn_rate);
-    s.get_fraction("velocity_decay", m.velocity_decay);
     s.get("use_message_covariance", m.use_message_covariance);
   }
   {

@@ -201,7 +201,8 @@ bool walk_status(Walker& w) {
     if (!w.string(f + ".reason[" + std::to_string(i) + "]")) return false;
   }
   return w.skip(static_cast<std::size_t>(n) * 8, f + ".reason_count") &&
-         w.string(f + ".last_error") && w.skip(1 + 4, f + ".filter_status/particle_count");
+         w.string(f + ".last_error") &&
+         w.skip(1 + 4 + 4 + 3 * 8, f + ".filter_status..frame_period_ms");
 }
 
 /// Types without variable-length fields: the size of a default instance is the size of all.

@@ -19,10 +19,10 @@ double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b);
 }
 
-/// A level camera at (x, y, z) looking along map heading `yaw_deg`.
-Pose3d camera_at(double x, double y, double z, double yaw_deg) {
+/// A level body at (x, y, z) heading along map yaw `yaw_deg`.
+Pose3d body_at(double x, double y, double z, double yaw_deg) {
   Pose3d T = Pose3d::Identity();
-  T.linear() = rpy_to_rotation(0.0, 0.0, yaw_deg * M_PI / 180.0) * R_body_optical();
+  T.linear() = rpy_to_rotation(0.0, 0.0, yaw_deg * M_PI / 180.0);
   T.translation() = Eigen::Vector3d(x, y, z);
   return T;
 }
@@ -76,7 +76,7 @@ TEST(WeightedMean, PositionCovarianceOfKnownSets) {
     poses.push_back(p);
   }
   const PoseEstimate e = weighted_mean(poses, {0.5, 0.5});
-  EXPECT_NEAR((e.T_map_cam.translation() - centre.translation()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((e.T_map_body.translation() - centre.translation()).norm(), 0.0, 1e-15);
   EXPECT_NEAR(e.covariance(0, 0), a * a, 1e-15);
   EXPECT_NEAR(e.covariance.norm() - e.covariance(0, 0), 0.0, 1e-15);  // everything else 0
   EXPECT_NEAR(e.weight, 1.0, 1e-15);
@@ -84,7 +84,7 @@ TEST(WeightedMean, PositionCovarianceOfKnownSets) {
   // Unequal weights: points 0 and 1 on y with weights 1/4, 3/4 → mean 0.75, variance 3/16.
   const PoseEstimate f = weighted_mean({make_pose_rpy(0, 0, 0, 0, 0, 0), make_pose_rpy(0, 1, 0, 0, 0, 0)},
                                        {0.5, 1.5});  // unnormalised is fine
-  EXPECT_NEAR(f.T_map_cam.translation().y(), 0.75, 1e-15);
+  EXPECT_NEAR(f.T_map_body.translation().y(), 0.75, 1e-15);
   EXPECT_NEAR(f.covariance(1, 1), 3.0 / 16.0, 1e-15);
   EXPECT_NEAR(f.weight, 2.0, 1e-15);
 }
@@ -99,7 +99,7 @@ TEST(WeightedMean, RotationCovarianceOfKnownSets) {
     poses.push_back(p);
   }
   const PoseEstimate e = weighted_mean(poses, {1.0, 1.0});
-  EXPECT_NEAR((e.T_map_cam.linear() - R0).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((e.T_map_body.linear() - R0).norm(), 0.0, 1e-12);
   EXPECT_NEAR(e.covariance(5, 5), theta * theta, 1e-12);  // yaw about map Z
   EXPECT_NEAR(e.covariance.norm() - e.covariance(5, 5), 0.0, 1e-12);
 
@@ -119,7 +119,7 @@ TEST(WeightedMean, RotationCovarianceOfKnownSets) {
 
 TEST(WeightedMean, GaussianCloudMatchesItsSpread) {
   RandomStream rng(17);
-  const Pose3d centre = camera_at(3.0, -2.0, 1.2, 40.0);
+  const Pose3d centre = body_at(3.0, -2.0, 1.2, 40.0);
   std::vector<Pose3d> poses;
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
@@ -133,7 +133,7 @@ TEST(WeightedMean, GaussianCloudMatchesItsSpread) {
     poses.push_back(p);
   }
   const PoseEstimate e = weighted_mean(poses, std::vector<double>(n, 1.0));
-  EXPECT_LT((e.T_map_cam.translation() - centre.translation()).norm(), 0.01);
+  EXPECT_LT((e.T_map_body.translation() - centre.translation()).norm(), 0.01);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::sqrt(e.covariance(k, k)), 0.2, 0.006) << k;
   for (int k = 3; k < 6; ++k) EXPECT_NEAR(std::sqrt(e.covariance(k, k)), 0.05, 0.0015) << k;
 }
@@ -145,7 +145,7 @@ TEST(Clustering, TwoBlobsPickTheHeavier) {
   for (int i = 0; i < 200; ++i) {
     const bool second = i % 2 == 1;  // interleaved, so numbering follows the first particle
     const double cx = second ? 10.0 : 0.0;
-    poses.push_back(camera_at(cx + rng.uniform(-0.3, 0.3), 5.0 + rng.uniform(-0.3, 0.3), 1.2,
+    poses.push_back(body_at(cx + rng.uniform(-0.3, 0.3), 5.0 + rng.uniform(-0.3, 0.3), 1.2,
                               90.0 + rng.uniform(-5.0, 5.0)));
     weights.push_back(second ? 0.7 / 100 : 0.3 / 100);
   }
@@ -159,9 +159,9 @@ TEST(Clustering, TwoBlobsPickTheHeavier) {
   EXPECT_EQ(count, 2);
   EXPECT_NEAR(mass, 0.7, 1e-12);
   EXPECT_NEAR(e.weight, 0.7, 1e-12);
-  EXPECT_NEAR(e.T_map_cam.translation().x(), 10.0, 0.1);
-  EXPECT_NEAR(e.T_map_cam.translation().y(), 5.0, 0.1);
-  EXPECT_NEAR(camera_yaw(e.T_map_cam), M_PI / 2, 0.05);
+  EXPECT_NEAR(e.T_map_body.translation().x(), 10.0, 0.1);
+  EXPECT_NEAR(e.T_map_body.translation().y(), 5.0, 0.1);
+  EXPECT_NEAR(body_heading(e.T_map_body), M_PI / 2, 0.05);
   EXPECT_LT(e.covariance(0, 0), 0.05);
 }
 
@@ -169,17 +169,17 @@ TEST(Clustering, NeighbourhoodAndYawWrap) {
   const ClusterParams params;  // 0.5 m, 30°
   std::vector<int> c;
   // Headings 359° and 1° sit in the last and first yaw cells: neighbours through the wrap.
-  EXPECT_EQ(cluster_particles({camera_at(0.1, 0.1, 0, 359.0), camera_at(0.1, 0.1, 0, 1.0)}, params, c), 1);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 359.0), body_at(0.1, 0.1, 0, 1.0)}, params, c), 1);
   // Opposite headings at one place: separate clusters.
-  EXPECT_EQ(cluster_particles({camera_at(0.1, 0.1, 0, 0.0), camera_at(0.1, 0.1, 0, 180.0)}, params, c), 2);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 0.0), body_at(0.1, 0.1, 0, 180.0)}, params, c), 2);
   // Diagonal cell neighbours (26-neighbourhood) join; a gap of one empty cell separates.
-  EXPECT_EQ(cluster_particles({camera_at(0.1, 0.1, 0, 10.0), camera_at(0.6, 0.6, 0, 40.0)}, params, c), 1);
-  EXPECT_EQ(cluster_particles({camera_at(0.1, 0.1, 0, 10.0), camera_at(1.1, 0.1, 0, 10.0)}, params, c), 2);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(0.6, 0.6, 0, 40.0)}, params, c), 1);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(1.1, 0.1, 0, 10.0)}, params, c), 2);
   // Negative coordinates: cells −1 and 0 touch.
-  EXPECT_EQ(cluster_particles({camera_at(-0.1, -0.1, 0, 10.0), camera_at(0.1, 0.1, 0, 10.0)}, params, c), 1);
+  EXPECT_EQ(cluster_particles({body_at(-0.1, -0.1, 0, 10.0), body_at(0.1, 0.1, 0, 10.0)}, params, c), 1);
   // A chain of touching cells is one cluster however long.
   std::vector<Pose3d> chain;
-  for (int i = 0; i < 40; ++i) chain.push_back(camera_at(0.45 * i, 0.0, 0.0, 7.0 * i));
+  for (int i = 0; i < 40; ++i) chain.push_back(body_at(0.45 * i, 0.0, 0.0, 7.0 * i));
   EXPECT_EQ(cluster_particles(chain, params, c), 1);
   EXPECT_EQ(cluster_particles({}, params, c), 0);
   ClusterParams bad;
@@ -188,14 +188,14 @@ TEST(Clustering, NeighbourhoodAndYawWrap) {
 }
 
 TEST(Clustering, SingleClusterEqualsWeightedMean) {
-  const std::vector<Pose3d> poses = {camera_at(0.1, 0.1, 1, 10), camera_at(0.3, 0.2, 1, 20),
-                                     camera_at(0.2, 0.4, 1.1, 15)};
+  const std::vector<Pose3d> poses = {body_at(0.1, 0.1, 1, 10), body_at(0.3, 0.2, 1, 20),
+                                     body_at(0.2, 0.4, 1.1, 15)};
   const std::vector<double> w = {0.2, 0.5, 0.3};
   double mass = 0.0;
   const PoseEstimate a = heaviest_cluster_estimate(poses, w, ClusterParams{}, &mass);
   const PoseEstimate b = weighted_mean(poses, w);
   EXPECT_NEAR(mass, 1.0, 1e-15);
-  EXPECT_NEAR((a.T_map_cam.matrix() - b.T_map_cam.matrix()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((a.T_map_body.matrix() - b.T_map_body.matrix()).norm(), 0.0, 1e-15);
   EXPECT_NEAR((a.covariance - b.covariance).norm(), 0.0, 1e-15);
 }
 
@@ -209,7 +209,7 @@ TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
     RandomStream rng(static_cast<std::uint64_t>(cell_yaw));
     std::vector<Pose3d> poses;
     for (int i = 0; i < 400; ++i)
-      poses.push_back(camera_at(rng.uniform(-8.0, 8.0), rng.uniform(-6.0, 6.0), 1.0, rng.uniform(0.0, 360.0)));
+      poses.push_back(body_at(rng.uniform(-8.0, 8.0), rng.uniform(-6.0, 6.0), 1.0, rng.uniform(0.0, 360.0)));
     std::vector<int> got;
     const int clusters = cluster_particles(poses, params, got);
 
@@ -218,7 +218,7 @@ TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
     };
     std::vector<Cell> cell(poses.size());
     for (std::size_t i = 0; i < poses.size(); ++i) {
-      double yaw_deg = camera_yaw(poses[i]) * 180.0 / M_PI;
+      double yaw_deg = body_heading(poses[i]) * 180.0 / M_PI;
       if (yaw_deg < 0.0) yaw_deg += 360.0;
       if (yaw_deg >= 360.0) yaw_deg -= 360.0;
       cell[i] = {static_cast<long>(std::floor(poses[i].translation().x() / params.cell_xy)),
@@ -250,4 +250,23 @@ TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
     EXPECT_EQ(got, want) << cell_yaw;
     EXPECT_GT(labels, 1) << cell_yaw;  // the test means something
   }
+}
+
+TEST(Estimate, AttachedFrameCarriesTheCovarianceThroughItsOffset) {
+  // A body with yaw uncertainty only: a camera 1 m ahead of it swings sideways by 1 m per
+  // radian, so its y variance is the yaw variance, and its rotation covariance is the body's.
+  PoseEstimate body;
+  body.T_map_body = body_at(2.0, 3.0, 1.0, 0.0);
+  body.covariance(5, 5) = 0.01;
+  Pose3d T_body_x = Pose3d::Identity();
+  T_body_x.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
+  const PoseEstimate camera = attached_estimate(body, T_body_x);
+  EXPECT_NEAR((camera.T_map_body.translation() - Eigen::Vector3d(3.0, 3.0, 1.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(camera.covariance(1, 1), 0.01, 1e-12);
+  EXPECT_NEAR(camera.covariance(0, 0), 0.0, 1e-12);
+  EXPECT_NEAR(camera.covariance(5, 5), 0.01, 1e-12);
+  EXPECT_NEAR(camera.covariance(1, 5), 0.01, 1e-12);  // sideways and yaw move together
+  // Without an offset nothing changes.
+  const PoseEstimate same = attached_estimate(body, Pose3d::Identity());
+  EXPECT_NEAR((same.covariance - body.covariance).norm(), 0.0, 1e-15);
 }

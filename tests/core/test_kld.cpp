@@ -9,10 +9,10 @@ using namespace raymcl;
 
 namespace {
 
-/// A level camera at (x, y, z) looking along map heading `yaw_deg`.
-Pose3d camera_at(double x, double y, double z, double yaw_deg) {
+/// A level body at (x, y, z) heading along map yaw `yaw_deg`.
+Pose3d body_at(double x, double y, double z, double yaw_deg) {
   Pose3d T = Pose3d::Identity();
-  T.linear() = rpy_to_rotation(0.0, 0.0, yaw_deg * M_PI / 180.0) * R_body_optical();
+  T.linear() = rpy_to_rotation(0.0, 0.0, yaw_deg * M_PI / 180.0);
   T.translation() = Eigen::Vector3d(x, y, z);
   return T;
 }
@@ -72,29 +72,29 @@ TEST(Kld, SampleSizeIsClamped) {
 
 TEST(Kld, YawBinsWrap) {
   const KldHistogram h{KldParams{}};  // 10° yaw bins
-  const std::uint64_t k_359 = h.key(camera_at(1.0, 1.0, 1.0, 359.9));
-  const std::uint64_t k_0 = h.key(camera_at(1.0, 1.0, 1.0, 0.1));
+  const std::uint64_t k_359 = h.key(body_at(1.0, 1.0, 1.0, 359.9));
+  const std::uint64_t k_0 = h.key(body_at(1.0, 1.0, 1.0, 0.1));
   EXPECT_NE(k_359, k_0);
   EXPECT_EQ(yaw_field(k_359), 35u);  // last bin …
   EXPECT_EQ(yaw_field(k_0), 0u);     // … next to the first
   EXPECT_EQ(k_359 >> 10, k_0 >> 10);  // same x, y, z
   // Headings 360° + x and −360° + x are x.
   for (double yaw : {0.1, 5.0, 93.0, 181.0, 275.0}) {
-    EXPECT_EQ(h.key(camera_at(1.0, 1.0, 1.0, 360.0 + yaw)), h.key(camera_at(1.0, 1.0, 1.0, yaw)));
-    EXPECT_EQ(h.key(camera_at(1.0, 1.0, 1.0, yaw - 360.0)), h.key(camera_at(1.0, 1.0, 1.0, yaw)));
+    EXPECT_EQ(h.key(body_at(1.0, 1.0, 1.0, 360.0 + yaw)), h.key(body_at(1.0, 1.0, 1.0, yaw)));
+    EXPECT_EQ(h.key(body_at(1.0, 1.0, 1.0, yaw - 360.0)), h.key(body_at(1.0, 1.0, 1.0, yaw)));
   }
   // Negative headings land in [0, 360): −5° is bin 35, −15° bin 34.
-  EXPECT_EQ(yaw_field(h.key(camera_at(0, 0, 0, -5.0))), 35u);
-  EXPECT_EQ(yaw_field(h.key(camera_at(0, 0, 0, -15.0))), 34u);
-  EXPECT_EQ(yaw_field(h.key(camera_at(0, 0, 0, 185.0))), 18u);
+  EXPECT_EQ(yaw_field(h.key(body_at(0, 0, 0, -5.0))), 35u);
+  EXPECT_EQ(yaw_field(h.key(body_at(0, 0, 0, -15.0))), 34u);
+  EXPECT_EQ(yaw_field(h.key(body_at(0, 0, 0, 185.0))), 18u);
 }
 
 TEST(Kld, NegativeCoordinatesAndNoCollisions) {
   const KldHistogram h{KldParams{}};  // 0.25 m bins
-  EXPECT_NE(h.key(camera_at(-0.1, 0, 0, 0)), h.key(camera_at(0.1, 0, 0, 0)));
-  EXPECT_EQ(h.key(camera_at(-0.1, 0, 0, 0)), h.key(camera_at(-0.2, 0, 0, 0)));
-  EXPECT_NE(h.key(camera_at(0, -0.1, 0, 0)), h.key(camera_at(0, 0.1, 0, 0)));
-  EXPECT_NE(h.key(camera_at(0, 0, -0.1, 0)), h.key(camera_at(0, 0, 0.1, 0)));
+  EXPECT_NE(h.key(body_at(-0.1, 0, 0, 0)), h.key(body_at(0.1, 0, 0, 0)));
+  EXPECT_EQ(h.key(body_at(-0.1, 0, 0, 0)), h.key(body_at(-0.2, 0, 0, 0)));
+  EXPECT_NE(h.key(body_at(0, -0.1, 0, 0)), h.key(body_at(0, 0.1, 0, 0)));
+  EXPECT_NE(h.key(body_at(0, 0, -0.1, 0)), h.key(body_at(0, 0, 0.1, 0)));
   // Every bin of a building-sized grid (±60 m, ±3 m, all headings) gets its own key.
   std::set<std::uint64_t> keys;
   int bins = 0;
@@ -102,7 +102,7 @@ TEST(Kld, NegativeCoordinatesAndNoCollisions) {
     for (double y = -60.0; y < 60.0; y += 2.5) {
       for (double z = -3.0; z < 3.0; z += 0.75) {
         for (double yaw = 5.0; yaw < 360.0; yaw += 10.0) {
-          keys.insert(h.key(camera_at(x + 0.1, y + 0.1, z + 0.1, yaw)));
+          keys.insert(h.key(body_at(x + 0.1, y + 0.1, z + 0.1, yaw)));
           ++bins;
         }
       }
@@ -110,19 +110,19 @@ TEST(Kld, NegativeCoordinatesAndNoCollisions) {
   }
   EXPECT_EQ(static_cast<int>(keys.size()), bins);
   // Far apart but within the documented ±2¹⁷ bins: still distinct.
-  EXPECT_NE(h.key(camera_at(-30000.0, 0, 0, 0)), h.key(camera_at(30000.0, 0, 0, 0)));
+  EXPECT_NE(h.key(body_at(-30000.0, 0, 0, 0)), h.key(body_at(30000.0, 0, 0, 0)));
 }
 
 TEST(Kld, HistogramCountsOccupiedBins) {
   KldHistogram h{KldParams{}};
-  EXPECT_TRUE(h.add(camera_at(0.1, 0.1, 1.1, 3.0)));
-  EXPECT_FALSE(h.add(camera_at(0.2, 0.2, 1.2, 7.0)));  // same bin
-  EXPECT_TRUE(h.add(camera_at(0.3, 0.2, 1.2, 7.0)));   // next x bin
-  EXPECT_TRUE(h.add(camera_at(0.2, 0.2, 1.2, 12.0)));  // next yaw bin
+  EXPECT_TRUE(h.add(body_at(0.1, 0.1, 1.1, 3.0)));
+  EXPECT_FALSE(h.add(body_at(0.2, 0.2, 1.2, 7.0)));  // same bin
+  EXPECT_TRUE(h.add(body_at(0.3, 0.2, 1.2, 7.0)));   // next x bin
+  EXPECT_TRUE(h.add(body_at(0.2, 0.2, 1.2, 12.0)));  // next yaw bin
   EXPECT_EQ(h.occupied(), 3);
   h.clear();
   EXPECT_EQ(h.occupied(), 0);
-  Pose3d bad = camera_at(0, 0, 0, 0);
+  Pose3d bad = body_at(0, 0, 0, 0);
   bad.translation().x() = NAN;
   EXPECT_THROW(h.add(bad), std::invalid_argument);
   KldParams p;

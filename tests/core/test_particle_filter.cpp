@@ -1,5 +1,7 @@
-// End-to-end tests of the filter on a synthetic building (issue 2): tracking with noisy VO,
-// global initialisation, determinism across thread counts.
+// End-to-end tests of the filter on a synthetic building: tracking with noisy odometry (level and
+// tilted mounts, 10 and 30 Hz), without odometry, global initialisation and its search, a
+// kidnapping found again, no false alarm when the view is blocked, KLD shrinking while tracking,
+// determinism across thread counts. Statistical properties are asserted over several seeds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,16 +16,14 @@ using namespace raymcl;
 
 namespace {
 
+constexpr double kDeg = M_PI / 180.0;
+
 struct Scene {
-  Scene()
-      : map(test::corridor_and_rooms()),
-        free_space(map, FreeSpaceOptions{}),
-        sensor(Intrinsics{}.scaled(80, 60)),
-        camera(sensor, DecimationOptions{20, 15, 3}) {}
+  Scene() : map(test::corridor_and_rooms()), free_space(map, FreeSpaceOptions{}) {}
   Map map;
   FreeSpace free_space;
-  Intrinsics sensor;  ///< A low-resolution "full" image keeps the test fast.
-  DecimatedCamera camera;
+  /// A low-resolution "full" image keeps the test fast.
+  Intrinsics sensor = Intrinsics{}.scaled(80, 60);
 };
 
 Scene& scene() {
@@ -31,148 +31,367 @@ Scene& scene() {
   return s;
 }
 
+CameraSensorParams camera(const Pose3d& T_body_cam = default_T_body_cam()) {
+  return CameraSensorParams{scene().sensor, DecimationOptions{20, 15, 3}, T_body_cam};
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
-/// The decimated image the scene's camera measures at T_map_cam (noisy depth from `rng`).
-std::vector<float> measured_at(const Pose3d& T_map_cam, RandomStream& rng) {
+/// What a walk feeds the filter, frame by frame.
+struct Walk {
+  std::vector<Pose3d> T_map_body;  ///< Truth.
+  double rate_hz = 10.0;
+  Pose3d T_body_cam = default_T_body_cam();
+  bool odometry = true;            ///< Odometry on every step (unless a dropout says otherwise).
+  std::pair<int, int> dropout{-1, -1};  ///< Frames [first, last) without odometry.
+  int kidnap_frame = -1;           ///< The odometry of this step hides the jump in the truth.
+  /// An occluder the map lacks: a box right in front of the camera on frames [first, last).
+  std::pair<int, int> occluded{-1, -1};
+};
+
+/// The decimated image a camera measures from T_map_cam (noisy depth from `rng`); `occlude`
+/// puts a 1 m wide box 1.2 m in front of the camera, covering much of the view.
+std::vector<float> measured_at(const Pose3d& T_map_cam, RandomStream& rng, bool occlude = false) {
   Scene& s = scene();
-  const auto depth_mm = test::render_depth_mm(s.map, s.sensor, T_map_cam, 0.01, 0.05, rng);
+  std::vector<std::uint16_t> depth_mm;
+  if (occlude) {
+    TriangleMesh world = test::corridor_and_rooms();
+    const Eigen::Vector3d ahead = T_map_cam * Eigen::Vector3d(0.0, 0.0, 1.2);
+    const Eigen::Vector3f c = ahead.cast<float>();
+    add_box(world, Eigen::AlignedBox3f(c - Eigen::Vector3f(0.5, 0.5, 1.5),
+                                       c + Eigen::Vector3f(0.5, 0.5, 0.5)));
+    const Map occluded_world(world);
+    depth_mm = test::render_depth_mm(occluded_world, s.sensor, T_map_cam, 0.01, 0.05, rng);
+  } else {
+    depth_mm = test::render_depth_mm(s.map, s.sensor, T_map_cam, 0.01, 0.05, rng);
+  }
+  const DecimatedCamera decimated(s.sensor, DecimationOptions{20, 15, 3});
   std::vector<float> measured;
-  s.camera.decimate(depth_mm.data(), 0.5, 8.0, measured);
+  decimated.decimate(depth_mm.data(), 0.5, 8.0, measured);
   return measured;
+}
+
+/// Runs the filter along a walk; returns the position error per frame (and the estimates).
+std::vector<double> run_walk(ParticleFilter& filter, const Walk& walk, std::uint64_t data_seed,
+                             std::vector<FilterEstimate>* estimates = nullptr) {
+  std::vector<double> errors;
+  const double dt = 1.0 / walk.rate_hz;
+  for (std::size_t k = 0; k < walk.T_map_body.size(); ++k) {
+    RandomStream rng(data_seed, k, 0, StreamPurpose::kTest);
+    if (k > 0) {
+      std::optional<Odometry> odometry;
+      const bool dropped = static_cast<int>(k) >= walk.dropout.first &&
+                           static_cast<int>(k) < walk.dropout.second;
+      if (walk.odometry && !dropped) {
+        // VO of the camera (its optical frame) with noise; at a kidnapping it reports the
+        // previous step's motion again: the jump is not seen.
+        const std::size_t from = static_cast<int>(k) == walk.kidnap_frame ? k - 2 : k - 1;
+        const Pose3d body_delta = walk.T_map_body[from].inverse() * walk.T_map_body[from + 1];
+        const Pose3d camera_delta = walk.T_body_cam.inverse() * body_delta * walk.T_body_cam;
+        const Odometry vo{test::noisy_delta(Pose3d::Identity(), camera_delta, 0.003, 0.002, rng),
+                          {}};
+        odometry = camera_to_body_odometry(vo, walk.T_body_cam);
+      }
+      filter.predict(odometry, dt);
+    }
+    const bool occlude = static_cast<int>(k) >= walk.occluded.first &&
+                         static_cast<int>(k) < walk.occluded.second;
+    const FilterEstimate& est =
+        filter.update(measured_at(walk.T_map_body[k] * walk.T_body_cam, rng, occlude));
+    if (estimates) estimates->push_back(est);
+    errors.push_back(
+        (est.pose.T_map_body.translation() - walk.T_map_body[k].translation()).norm());
+  }
+  return errors;
+}
+
+Vector6d sigma_of(double xy, double z, double tilt_deg, double yaw_deg) {
+  Vector6d sigma;
+  sigma << xy, xy, z, tilt_deg * kDeg, tilt_deg * kDeg, yaw_deg * kDeg;
+  return sigma;
+}
+
+/// A slow sideways walk in the furnished room above the corridor (x 7.2–13.5 m), facing its two
+/// cabinets: n frames at rate_hz, 0.4 m/s.
+std::vector<Pose3d> room_walk(int n, double rate_hz = 10.0) {
+  std::vector<Pose3d> poses;
+  for (int k = 0; k < n; ++k) {
+    const double t = k / rate_hz;
+    poses.push_back(test::level_body(11.0 - 0.4 * t, 8.3 + 0.2 * std::sin(0.5 * t), 1.4,
+                                     M_PI / 2 + 0.4 * std::sin(0.4 * t)));
+  }
+  return poses;
+}
+
+/// A kidnapping: the corridor walk to frame `at`, then a jump into the room walk, `after` more
+/// frames.
+std::vector<Pose3d> kidnap_walk(int at, int after) {
+  std::vector<Pose3d> poses = test::corridor_body_walk(at);
+  for (const Pose3d& T : room_walk(after)) poses.push_back(T);
+  return poses;
 }
 
 void expect_same_clouds(const std::vector<Particle>& a, const std::vector<Particle>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
-    ASSERT_TRUE(a[i].T_map_cam.matrix() == b[i].T_map_cam.matrix()) << i;
-}
-
-/// Runs the filter along the corridor walk; returns the position error per frame.
-std::vector<double> run_walk(ParticleFilter& filter, int frames, std::uint64_t data_seed,
-                             std::vector<FilterEstimate>* estimates = nullptr) {
-  const auto truth = test::corridor_walk(frames);
-  std::vector<double> errors;
-  for (int k = 0; k < frames; ++k) {
-    RandomStream rng(data_seed, k, 0, StreamPurpose::kTest);
-    if (k > 0) {
-      Odometry odo;
-      odo.T_prev_curr = test::noisy_delta(truth[k - 1], truth[k], 0.01, 0.005, rng);
-      filter.predict(odo, 0.1);
-    }
-    const FilterEstimate& est = filter.update(measured_at(truth[k], rng));
-    if (estimates) estimates->push_back(est);
-    errors.push_back((est.pose.T_map_cam.translation() - truth[k].translation()).norm());
-  }
-  return errors;
+    ASSERT_TRUE(a[i].T_map_body.matrix() == b[i].T_map_body.matrix()) << i;
 }
 
 }  // namespace
 
 TEST(ParticleFilter, TracksCorridorWalkWithNoisyVo) {
   Scene& s = scene();
-  FilterConfig config;
-  config.initial_particles = 500;
-  config.adaptive = false;
-  config.seed = 7;
-  ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-  const auto truth = test::corridor_walk(1);
-  Vector6d sigma;
-  sigma << 0.3, 0.3, 0.05, 2 * M_PI / 180, 2 * M_PI / 180, 5 * M_PI / 180;
-  RandomStream rng(99);
-  Pose3d start = truth[0];
-  start.translation() += Eigen::Vector3d(0.2, -0.15, 0.02);  // Start off the truth.
-  filter.init_gaussian(start, sigma);
-  const auto errors = run_walk(filter, 50, 11);
-  const double med = median(errors);
-  EXPECT_LT(med, 0.2) << "median position error over 50 frames";
-  EXPECT_LT(errors.back(), 0.3);
-  EXPECT_EQ(filter.particles().size(), 500u);
-  EXPECT_EQ(filter.estimate().status, FilterStatus::kTracking);
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(50);
+  for (std::uint64_t seed : {7, 8, 9}) {
+    FilterConfig config;
+    config.initial_particles = 500;
+    config.resampling.adaptive = false;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    Pose3d start = walk.T_map_body[0];
+    start.translation() += Eigen::Vector3d(0.2, -0.15, 0.02);  // Start off the truth.
+    filter.init_gaussian(start, sigma_of(0.3, 0.05, 2, 5));
+    const auto errors = run_walk(filter, walk, 10 + seed);
+    EXPECT_LT(median(errors), 0.15) << "median position error over 50 frames, seed " << seed;
+    EXPECT_LT(errors.back(), 0.3) << seed;
+    EXPECT_EQ(filter.particles().size(), 500u);
+    EXPECT_EQ(filter.estimate().status, FilterStatus::kTracking) << seed;
+    EXPECT_EQ(filter.estimate().searches, 0) << "no false alarm on a tracked walk, seed " << seed;
+  }
+}
+
+TEST(ParticleFilter, TracksWithATiltedAndRolledMount) {
+  // A robot camera: pitched 20° down, rolled 5°, 0.5 m above and 0.1 m ahead of a body at
+  // 0.9 m; the VO is the camera's, the filter moves bodies.
+  Scene& s = scene();
+  Walk walk;
+  walk.T_body_cam = Pose3d::Identity();
+  walk.T_body_cam.linear() = rpy_to_rotation(5 * kDeg, 20 * kDeg, 0.0) * R_body_optical();
+  walk.T_body_cam.translation() = Eigen::Vector3d(0.1, 0.0, 0.5);
+  walk.T_map_body = test::corridor_body_walk(40);
+  for (Pose3d& T : walk.T_map_body) T.translation().z() = 0.9;
+  int good = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    FilterConfig config;
+    config.initial_particles = 500;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera(walk.T_body_cam)}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.2, 0.05, 2, 5));
+    const auto errors = run_walk(filter, walk, 30 + seed);
+    std::printf("tilted mount, seed %d: median error %.3f m\n", static_cast<int>(seed),
+                median(errors));
+    good += median(errors) < 0.15;
+  }
+  EXPECT_EQ(good, 3);
+}
+
+TEST(ParticleFilter, KldShrinksTheCloudWhileTracking) {
+  Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(30);
+  for (std::uint64_t seed : {4, 5}) {
+    FilterConfig config;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.3, 0.05, 2, 5), 2000);
+    std::vector<FilterEstimate> estimates;
+    run_walk(filter, walk, 50 + seed, &estimates);
+    // One compact cluster: the KLD bound asks for its minimum, n_min = 100 by default.
+    EXPECT_LE(filter.particles().size(), 300u) << seed;
+    EXPECT_GE(filter.particles().size(), 100u) << seed;
+    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << seed;
+  }
 }
 
 TEST(ParticleFilter, GlobalInitialisationConverges) {
   Scene& s = scene();
-  FilterConfig config;
-  config.global_particles = 8000;
-  config.seed = 3;
-  config.kld.n_max = 8000;
-  ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-  filter.init_global(1.3, 1.5);
-  const auto errors = run_walk(filter, 50, 5);
-  EXPECT_LT(errors.back(), 0.3) << "final error after global initialisation";
-  EXPECT_LT(median({errors.end() - 10, errors.end()}), 0.3);
-  // KLD: a converged cloud needs far fewer particles than the global one.
-  EXPECT_LT(filter.particles().size(), 3000u);
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(40);
+  int converged = 0;
+  for (std::uint64_t seed : {3, 4, 5}) {
+    FilterConfig config;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_global(1.3, 1.5, 8000);
+    const auto errors = run_walk(filter, walk, seed);
+    converged += median({errors.end() - 10, errors.end()}) < 0.3;
+    // KLD: a converged cloud needs far fewer particles than the global one.
+    EXPECT_LT(filter.particles().size(), 3000u) << seed;
+  }
+  EXPECT_GE(converged, 3);
 }
 
-// GlobalSearchParams: with 8,000 particles for the building, the first update of a plain global
-// cloud mostly keeps no particle near the camera (it collapses onto whatever fit best); after the
-// annealed first-frame search, the cloud mostly holds the camera's pose among its hypotheses.
+// With 8,000 particles for the building, the first update of a plain global cloud mostly keeps
+// no particle near the camera (it collapses onto whatever fit best); after the annealed search,
+// the cloud mostly holds the camera's pose among its hypotheses. The search's weights carry the
+// frame once: its ESS stays at the search's target (a second weighing would collapse it).
 TEST(ParticleFilter, GlobalSearchKeepsTheCameraAmongItsHypotheses) {
   Scene& s = scene();
-  const auto truth = test::corridor_walk(50);
+  const auto truth = test::corridor_body_walk(50);
   int kept[2] = {0, 0}, found[2] = {0, 0};
   for (int rounds : {0, 6}) {
     for (int k = 0; k < 50; k += 5) {
       FilterConfig config;
-      config.global_particles = 8000;
       config.seed = 40 + k;
       config.global_search.rounds = rounds;
-      ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-      filter.init_global(1.3, 1.5);
+      ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+      filter.init_global(1.3, 1.5, 8000);
       RandomStream rng(17, k, 0, StreamPurpose::kTest);
-      const FilterEstimate& est = filter.update(measured_at(truth[k], rng));
+      const FilterEstimate& est = filter.update(measured_at(truth[k] * default_T_body_cam(), rng));
+      if (rounds > 0) {
+        EXPECT_GE(est.effective_sample_size, 0.9 * config.global_search.ess_fraction * 8000)
+            << "the searched frame must count once, frame " << k;
+      }
       const auto near_camera = [&](const Pose3d& T) {
-        const double yaw_error =
-            std::acos(std::clamp(T.linear().col(2).dot(truth[k].linear().col(2)), -1.0, 1.0));
+        const double heading_error =
+            std::acos(std::clamp(T.linear().col(0).dot(truth[k].linear().col(0)), -1.0, 1.0));
         return (T.translation() - truth[k].translation()).norm() < 0.3 &&
-               yaw_error < 10 * M_PI / 180;
+               heading_error < 10 * kDeg;
       };
       kept[rounds > 0] += std::any_of(filter.particles().begin(), filter.particles().end(),
-                                      [&](const Particle& p) { return near_camera(p.T_map_cam); });
-      found[rounds > 0] += near_camera(est.pose.T_map_cam);
+                                      [&](const Particle& p) { return near_camera(p.T_map_body); });
+      found[rounds > 0] += near_camera(est.pose.T_map_body);
     }
   }
   std::printf(
-      "camera kept among the hypotheses after the first frame: %d / 10 without the search, %d / 10 "
-      "with "
-      "it (estimate at the camera: %d and %d)\n",
+      "camera kept among the hypotheses after the first frame: %d / 10 without the search, "
+      "%d / 10 with it (estimate at the camera: %d and %d)\n",
       kept[0], kept[1], found[0], found[1]);
   EXPECT_GE(kept[1], 7);
   EXPECT_GE(kept[1], kept[0] + 4);
   EXPECT_GE(found[1], found[0] + 3);
 }
 
-TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
+TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
+  // At frame 25 the camera is carried from the corridor into a room 4 m away and turned
+  // around; the odometry does not see it. Found again = within 0.75 m from then on (the far
+  // walls of a room pin the position less tightly than the corridor's).
   Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = kidnap_walk(25, 50);
+  walk.kidnap_frame = 25;
+  int found = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    FilterConfig config;
+    config.initial_particles = 300;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.2, 0.05, 2, 5));
+    std::vector<FilterEstimate> estimates;
+    const auto errors = run_walk(filter, walk, 70 + seed, &estimates);
+    EXPECT_GT(errors[26], 2.0) << "the jump is a kidnapping";
+    int settled = static_cast<int>(errors.size());
+    while (settled > 0 && errors[settled - 1] < 0.75) --settled;
+    const double after_s = (settled - 25) * 0.1;
+    std::printf("kidnap, seed %d: found again %.1f s after the jump, %d searches\n",
+                static_cast<int>(seed), after_s, estimates.back().searches);
+    found += settled < static_cast<int>(errors.size()) && after_s <= 3.0;
+    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << seed;
+  }
+  EXPECT_EQ(found, 3);
+}
+
+TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
+  // For 1 s a box the map lacks stands right in front of the camera: the fit collapses, a search
+  // may run, but nothing better than the tracked place exists, so the cloud is never replaced.
+  Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(50);
+  walk.occluded = {20, 30};
+  for (std::uint64_t seed : {1, 2}) {
+    FilterConfig config;
+    config.initial_particles = 300;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.1, 0.02, 1, 3));
+    std::vector<FilterEstimate> estimates;
+    const auto errors = run_walk(filter, walk, 90 + seed, &estimates);
+    for (const FilterEstimate& e : estimates) EXPECT_FALSE(e.relocalized) << seed;
+    EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.3) << seed;
+    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << seed;
+  }
+}
+
+TEST(ParticleFilter, TracksWithoutAnyOdometry) {
+  // A camera only, at 30 Hz: each particle carries its own velocity, drawn at the start and
+  // random-walking since; the ones that match the camera's survive. (Along a featureless corridor
+  // the view would barely change with the position: the room's cabinets make the motion seen.)
+  Scene& s = scene();
+  Walk walk;
+  walk.rate_hz = 30.0;
+  walk.odometry = false;
+  walk.T_map_body = room_walk(120, 30.0);
+  for (std::uint64_t seed : {5, 6}) {
+    FilterConfig config;
+    config.initial_particles = 500;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.1, 0.02, 1, 3));
+    std::vector<FilterEstimate> estimates;
+    const auto errors = run_walk(filter, walk, 20 + seed, &estimates);
+    std::printf("no odometry, seed %d: median error %.3f m, max %.3f m\n", static_cast<int>(seed),
+                median(errors), *std::max_element(errors.begin(), errors.end()));
+
+    // Without odometry the cloud lags the camera by up to a few tenths of a metre where the
+    // frames change little with the position (depth along the view, height): tracked, not lost.
+    EXPECT_LT(median(errors), 0.3) << seed;
+    EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.5) << seed;
+    EXPECT_FALSE(estimates.back().odometry_used);
+    EXPECT_EQ(estimates.back().searches, 0) << seed;
+  }
+}
+
+TEST(ParticleFilter, ConstantVelocityBridgesAVoDropout) {
+  Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(40);
+  walk.dropout = {15, 35};  // 2 s without VO
+  FilterConfig config;
+  config.initial_particles = 500;
+  config.resampling.adaptive = false;
+  config.seed = 5;
+  ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+  filter.init_gaussian(walk.T_map_body[0], sigma_of(0.1, 0.02, 0.6, 1.1));
+  std::vector<FilterEstimate> estimates;
+  const auto errors = run_walk(filter, walk, 8, &estimates);
+  for (int k = 1; k < 40; ++k) EXPECT_EQ(estimates[k].odometry_used, k < 15 || k >= 35) << k;
+  EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.5);
+}
+
+TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
+  // A walk with a kidnapping (so the relocalizer's search and candidate run too), then a global
+  // initialisation's search.
+  Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = kidnap_walk(10, 12);
+  walk.kidnap_frame = 10;
   FilterConfig config;
   config.initial_particles = 600;
   config.seed = 21;
   config.global_particles = 3000;
   std::vector<std::vector<FilterEstimate>> runs(2);
-  std::vector<std::vector<Particle>> clouds(2),
-      searched(2);  // After a walk; after a global search.
+  std::vector<std::vector<Particle>> clouds(2), searched(2);
   for (int threads = 1; threads <= 2; ++threads) {
     ThreadLimit limit(threads);
-    ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-    Vector6d sigma;
-    sigma << 0.5, 0.5, 0.05, 0.03, 0.03, 0.2;
-    filter.init_gaussian(test::corridor_walk(1)[0], sigma);
-    run_walk(filter, 12, 4, &runs[threads - 1]);
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.5, 0.05, 1.7, 11));
+    run_walk(filter, walk, 4, &runs[threads - 1]);
     clouds[threads - 1] = filter.particles();
-    filter.init_global(1.3, 1.5);  // The first-frame search's rounds, too.
+    filter.init_global(1.3, 1.5);
     RandomStream rng(5, 0, 0, StreamPurpose::kTest);
-    runs[threads - 1].push_back(filter.update(measured_at(test::corridor_walk(1)[0], rng)));
+    runs[threads - 1].push_back(
+        filter.update(measured_at(walk.T_map_body[0] * default_T_body_cam(), rng)));
     searched[threads - 1] = filter.particles();
   }
+  EXPECT_GT(runs[0][21].searches, 0) << "the kidnapping started a search";
   ASSERT_EQ(runs[0].size(), runs[1].size());
   for (std::size_t k = 0; k < runs[0].size(); ++k) {
     EXPECT_EQ(runs[0][k].particle_count, runs[1][k].particle_count);
-    EXPECT_TRUE(runs[0][k].pose.T_map_cam.matrix() == runs[1][k].pose.T_map_cam.matrix())
+    EXPECT_TRUE(runs[0][k].pose.T_map_body.matrix() == runs[1][k].pose.T_map_body.matrix())
         << "frame " << k;
     EXPECT_TRUE(runs[0][k].pose.covariance == runs[1][k].pose.covariance) << "frame " << k;
   }
@@ -180,47 +399,62 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
   expect_same_clouds(searched[0], searched[1]);
 }
 
-TEST(ParticleFilter, ConstantVelocityWithoutVo) {
-  Scene& s = scene();
-  FilterConfig config;
-  config.initial_particles = 500;
-  config.adaptive = false;
-  config.seed = 5;
-  ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-  const int frames = 40;
-  const auto truth = test::corridor_walk(frames);
-  Vector6d sigma;
-  sigma << 0.1, 0.1, 0.02, 0.01, 0.01, 0.02;
-  filter.init_gaussian(truth[0], sigma);
-  std::vector<double> errors;
-  for (int k = 0; k < frames; ++k) {
-    RandomStream rng(8, k, 0, StreamPurpose::kTest);
-    if (k > 0) {
-      // VO drops out between frames 15 and 35 (2 s): constant velocity carries the cloud.
-      std::optional<Odometry> odo;
-      if (k < 15 || k >= 35)
-        odo = Odometry{test::noisy_delta(truth[k - 1], truth[k], 0.01, 0.005, rng), {}};
-      filter.predict(odo, 0.1);
-    }
-    const auto& est = filter.update(measured_at(truth[k], rng));
-    if (k > 0) {
-      EXPECT_EQ(est.odometry_used, k < 15 || k >= 35) << k;
-    }
-    errors.push_back((est.pose.T_map_cam.translation() - truth[k].translation()).norm());
-  }
-  EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.5);
-}
-
 TEST(ParticleFilter, RejectsImplausibleVoJump) {
   Scene& s = scene();
   FilterConfig config;
   config.initial_particles = 100;
-  ParticleFilter filter(s.map, &s.free_space, s.camera, config);
-  filter.init_gaussian(test::corridor_walk(1)[0], Vector6d::Constant(0.01));
+  ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+  filter.init_gaussian(test::corridor_body_walk(1)[0], Vector6d::Constant(0.01));
   Odometry jump;
-  jump.T_prev_curr.translation() = Eigen::Vector3d(0, 0, 10.0);  // 10 m in 0.1 s.
-  const Eigen::Vector3d before = filter.particles()[0].T_map_cam.translation();
+  jump.T_prev_curr.translation() = Eigen::Vector3d(10.0, 0, 0);  // 10 m in 0.1 s.
+  const Eigen::Vector3d before = filter.particles()[0].T_map_body.translation();
   filter.predict(jump, 0.1);
-  const Eigen::Vector3d after = filter.particles()[0].T_map_cam.translation();
+  const Eigen::Vector3d after = filter.particles()[0].T_map_body.translation();
   EXPECT_LT((after - before).norm(), 0.5);
+}
+
+TEST(ParticleFilter, PreconditionsAreChecked) {
+  Scene& s = scene();
+  FilterConfig config;
+  EXPECT_THROW(ParticleFilter(s.map, &s.free_space, {}, config), std::invalid_argument);
+  ParticleFilter filter(s.map, nullptr, {camera()}, config);
+  EXPECT_THROW(filter.init_global(), std::logic_error);
+  EXPECT_THROW(filter.update(std::vector<float>(300, 2.0f)), std::logic_error);
+  filter.init_gaussian(test::corridor_body_walk(1)[0], Vector6d::Constant(0.01), 50);
+  EXPECT_THROW(filter.update(std::vector<float>(10, 2.0f)), std::invalid_argument);
+  EXPECT_THROW(filter.update(std::vector<float>(300, 2.0f), 1), std::invalid_argument);
+}
+
+TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {
+  Scene& s = scene();
+  const int at = std::getenv("AT") ? std::atoi(std::getenv("AT")) : 25;
+  const int after = std::getenv("AFTER") ? std::atoi(std::getenv("AFTER")) : 50;
+  const double sxy = std::getenv("SXY") ? std::atof(std::getenv("SXY")) : 0.2;
+  const int n0 = std::getenv("N0") ? std::atoi(std::getenv("N0")) : 300;
+  const int seed0 = std::getenv("SEED") ? std::atoi(std::getenv("SEED")) : 1;
+  Walk walk;
+  walk.T_map_body = kidnap_walk(at, after);
+  walk.kidnap_frame = at;
+  for (std::uint64_t seed : {seed0}) {
+    FilterConfig config;
+    config.initial_particles = n0;
+    config.seed = seed;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    if (std::getenv("GLOBAL")) {
+      walk.T_map_body = test::corridor_body_walk(40);
+      walk.kidnap_frame = -1;
+      filter.init_global(1.3, 1.5, 8000);
+    } else {
+      filter.init_gaussian(walk.T_map_body[0], sigma_of(sxy, 0.05, 2, 5));
+    }
+    std::vector<FilterEstimate> estimates;
+    const auto errors = run_walk(filter, walk, std::getenv("GLOBAL") ? seed : 70 + seed, &estimates);
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+      const auto& e = estimates[k];
+      std::printf("%2zu err %6.2f fit %.2f fast %.2f slow %.2f sus %d reloc %d sw %d srch %d n %d st %d mass %.2f\n", k,
+                  errors[k], e.recovery.fit, e.recovery.fit_fast, e.recovery.fit_slow,
+                  e.recovery.suspect, e.relocalizing, e.relocalized, e.searches, e.particle_count,
+                  static_cast<int>(e.status), e.cluster_mass);
+    }
+  }
 }

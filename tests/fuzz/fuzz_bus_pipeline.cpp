@@ -25,8 +25,8 @@ LocalizerConfig fuzz_config() {
   c.intrinsics = Intrinsics{40, 30, 525.0 / 16, 525.0 / 16, 19.5, 14.5};
   c.filter.initial_particles = 32;
   c.filter.global_particles = 64;
-  c.filter.kld.n_min = 16;
-  c.filter.kld.n_max = 64;
+  c.filter.resampling.kld.n_min = 16;
+  c.filter.resampling.kld.n_max = 64;
   c.init.mode = InitMode::kGlobal;
   c.decode.max_width = 256;
   c.decode.max_height = 256;
@@ -73,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!frame) continue;
     if (++frames > 4) continue;  // Bound the work per input; the rest is only decoded.
     if (auto out = loc.process_frame(*frame)) {
-      raymcl::fuzz::require(out->estimate.pose.T_map_cam.matrix().allFinite(),
+      raymcl::fuzz::require(out->estimate.pose.T_map_body.matrix().allFinite(),
                             "estimate is not finite");
       raymcl::fuzz::require(out->estimate.pose.covariance.allFinite(), "covariance is not finite");
       publisher.publish_frame(*out, loc.filter(), 1.0, out->utime);

@@ -2,6 +2,8 @@
 // Debian's lcm-logplayer and lcm-logger as the other clients; a file:// input URL.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "bot_core/pose_t.hpp"
 #include "pipeline_test_support.hpp"
 #include "raymcl/estimate_t.hpp"
@@ -71,19 +73,33 @@ TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
   EXPECT_GE(status.back().frames_received, kFrames * 0.9);
   EXPECT_EQ(status.back().frames_received,
             status.back().frames_processed + status.back().frames_dropped + status.back().frames_rejected);
-  std::vector<service::StampedPose> estimated;
+  std::vector<service::StampedPose> cameras;
   for (const auto& e : estimates) {
-    EXPECT_GE(e.latency_ms, 0.0);
-    EXPECT_LT(e.latency_ms, 100.0) << "latency from frame to estimate beyond one frame period";
-    estimated.push_back({e.utime, make_pose({e.pos[0], e.pos[1], e.pos[2]},
-                                            Eigen::Quaterniond(e.orientation[0], e.orientation[1],
-                                                               e.orientation[2], e.orientation[3]))});
+    // A latency is measured (how long it is depends on the machine: raymcl-bench's business).
+    EXPECT_GT(e.latency_ms, 0.0);
+    EXPECT_TRUE(std::isfinite(e.latency_ms));
+    cameras.push_back({e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
+                                          Eigen::Quaterniond(e.camera_orientation[0],
+                                                             e.camera_orientation[1],
+                                                             e.camera_orientation[2],
+                                                             e.camera_orientation[3]))});
   }
-  const auto errors = position_errors(estimated, service::read_tum(dir + "/gt.txt"));
+  const auto errors = position_errors(cameras, service::read_tum(dir + "/gt.txt"));
   EXPECT_LT(median_of(errors), 0.2);
-  // RAYMCL_POSE is the body pose: camera pose composed with the default T_body_cam.
-  for (std::size_t i = 0; i < std::min(poses.size(), estimated.size()); ++i)
-    EXPECT_NEAR(poses[i].pos[0], estimated[i].T_map_cam.translation().x(), 1e-9);
+  // RAYMCL_POSE is the body pose of the estimate, the whole pose: and the estimate's camera is
+  // that body carrying the default mount (docs/frames.md).
+  ASSERT_EQ(poses.size(), estimates.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto& e = estimates[i];
+    EXPECT_EQ(poses[i].utime, e.utime);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(poses[i].pos[k], e.pos[k]) << i;
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(poses[i].orientation[k], e.orientation[k]) << i;
+    const Pose3d T_map_body = make_pose({e.pos[0], e.pos[1], e.pos[2]},
+                                        Eigen::Quaterniond(e.orientation[0], e.orientation[1],
+                                                           e.orientation[2], e.orientation[3]));
+    const Pose3d expected_camera = T_map_body * default_T_body_cam();
+    EXPECT_NEAR((expected_camera.matrix() - cameras[i].T_map_cam.matrix()).norm(), 0.0, 1e-9) << i;
+  }
 }
 
 TEST(Daemon, ReadsAFileUrlAndExitsAtItsEnd) {

@@ -55,10 +55,10 @@ TEST(LcmTypesHash, WireCarriesTheSameFingerprint) {
 // raymcl's own types: distinct, and pinned so that an accidental edit is noticed (change these
 // deliberately, together with every consumer, when a raymcl type is redesigned).
 TEST(LcmTypesHash, RaymclFingerprints) {
-  EXPECT_EQ(hash_of<raymcl::init_t>(), 0x98b439aee994b9a6ULL);
-  EXPECT_EQ(hash_of<raymcl::estimate_t>(), 0x0f3a0190e4016a67ULL);
+  EXPECT_EQ(hash_of<raymcl::init_t>(), 0x6975eef000be1dadULL);
+  EXPECT_EQ(hash_of<raymcl::estimate_t>(), 0x767415374dbad8daULL);
   EXPECT_EQ(hash_of<raymcl::particles_t>(), 0x1bfd6d04d0d1643dULL);
-  EXPECT_EQ(hash_of<raymcl::status_t>(), 0x08822a70d68f33dbULL);
+  EXPECT_EQ(hash_of<raymcl::status_t>(), 0x7effafdc77711076ULL);
 }
 
 TEST(LcmTypesHash, Constants) {
@@ -71,6 +71,8 @@ TEST(LcmTypesHash, Constants) {
   EXPECT_EQ(bot_core::image_t::PIXEL_FORMAT_INVALID, -2);
   EXPECT_EQ(fovis::update_t::ESTIMATE_VALID, 1);
   EXPECT_EQ(raymcl::init_t::GLOBAL, 1);
+  EXPECT_EQ(raymcl::init_t::FRAME_CAMERA, 0);
+  EXPECT_EQ(raymcl::init_t::FRAME_BODY, 1);
   EXPECT_EQ(raymcl::estimate_t::LOST, 3);
 }
 

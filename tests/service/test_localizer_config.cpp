@@ -40,7 +40,7 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     const LocalizerConfig d;
     EXPECT_EQ(c.filter.likelihood.sigma2, d.filter.likelihood.sigma2);
     EXPECT_EQ(c.filter.likelihood.beta, d.filter.likelihood.beta);
-    EXPECT_EQ(c.filter.kld.n_max, d.filter.kld.n_max);
+    EXPECT_EQ(c.filter.resampling.kld.n_max, d.filter.resampling.kld.n_max);
     EXPECT_EQ(c.filter.global_search.rounds, d.filter.global_search.rounds);
     EXPECT_EQ(c.filter.global_search.ess_fraction, d.filter.global_search.ess_fraction);
     EXPECT_EQ(c.filter.global_search.sigma_xy, d.filter.global_search.sigma_xy);

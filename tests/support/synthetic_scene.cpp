@@ -58,15 +58,28 @@ Pose3d level_camera(double x, double y, double z, double yaw) {
   return T;
 }
 
-std::vector<Pose3d> corridor_walk(int n) {
+Pose3d level_body(double x, double y, double z, double yaw) {
+  Pose3d T = Pose3d::Identity();
+  T.linear() = rpy_to_rotation(0.0, 0.0, yaw);
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+std::vector<Pose3d> corridor_body_walk(int n, double rate_hz) {
   std::vector<Pose3d> poses;
   for (int k = 0; k < n; ++k) {
-    const double t = 0.1 * k;
+    const double t = k / rate_hz;
     const double x = 2.0 + 1.0 * t;
     const double y = 6.0 + 0.3 * std::sin(0.4 * t);
     const double yaw = 0.25 * std::sin(0.5 * t);
-    poses.push_back(level_camera(x, y, 1.4 + 0.03 * std::sin(1.3 * t), yaw));
+    poses.push_back(level_body(x, y, 1.4 + 0.03 * std::sin(1.3 * t), yaw));
   }
+  return poses;
+}
+
+std::vector<Pose3d> corridor_walk(int n) {
+  std::vector<Pose3d> poses = corridor_body_walk(n);
+  for (Pose3d& T : poses) T = T * default_T_body_cam();
   return poses;
 }
 

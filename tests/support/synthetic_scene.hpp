@@ -21,9 +21,15 @@ TriangleMesh corridor_and_rooms();
 /// Level camera pose (optical frame) at (x, y, z) looking along yaw (rad, about map Z).
 Pose3d level_camera(double x, double y, double z, double yaw);
 
-/// A straight-ish walk along the corridor of corridor_and_rooms(): n poses at 10 Hz, 1 m/s,
-/// with a gentle yaw sway.
+/// Level body pose (X forward, Z up) at (x, y, z) heading along yaw (rad, about map Z).
+Pose3d level_body(double x, double y, double z, double yaw);
+
+/// A straight-ish walk along the corridor of corridor_and_rooms(): n camera (optical frame)
+/// poses at 10 Hz, 1 m/s, with a gentle yaw sway.
 std::vector<Pose3d> corridor_walk(int n);
+
+/// The same walk as body poses for the default mount (default_T_body_cam), at `rate_hz`.
+std::vector<Pose3d> corridor_body_walk(int n, double rate_hz = 10.0);
 
 /// Renders what a depth camera of `intrinsics` sees from T_map_cam: uint16 mm with Gaussian
 /// noise in inverse depth (σ = inverse_depth_sigma, 1/m) and a fraction of random holes.

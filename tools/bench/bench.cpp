@@ -137,13 +137,16 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   r.load1 = load_average_1min();
 
   const ThreadLimit limit(threads);
-  const DecimatedCamera camera(scene.full, DecimationOptions{size.width, size.height, options.window});
+  const CameraSensorParams camera_params{
+      scene.full, DecimationOptions{size.width, size.height, options.window}, default_T_body_cam()};
+  const DecimatedCamera camera(camera_params.intrinsics, camera_params.decimation);
   FilterConfig config;
   config.seed = options.seed;
   config.initial_particles = particles;
   config.global_particles = particles;
-  config.adaptive = false;           // N stays fixed, so every repeat costs the same.
-  config.resample_ess_ratio = 1.0;   // ESS < N always: the resample stage runs every step.
+  config.resampling.adaptive = false;  // N stays fixed, so every repeat costs the same.
+  config.resampling.ess_ratio = 1.0;   // ESS < N always: the resample stage runs every step.
+  config.relocalization.enabled = false;  // Timings of the step itself, never of a search.
   // The step on a global cloud, not the one-time first-frame search after init_global (which
   // costs up to `rounds` more ray-cast stages; README "Tuning").
   config.global_search.rounds = 0;
@@ -152,21 +155,21 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   for (float d : measured)
     if (d >= config.likelihood.d_min && d <= config.likelihood.d_max) ++r.valid_pixels;  // NaN fails.
 
-  ParticleFilter filter(*scene.map, scene.free_space.get(), camera, config);
+  ParticleFilter filter(*scene.map, scene.free_space.get(), {camera_params}, config);
   const double deg = M_PI / 180.0;
   Vector6d sigma;
   sigma << 0.5, 0.5, 0.05, 0.0, 0.0, 10.0 * deg;
   Odometry odometry;
-  odometry.T_prev_curr.translation() = Eigen::Vector3d(0.0, 0.0, 0.1);  // 0.1 m along optical +Z.
+  odometry.T_prev_curr.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);  // 0.1 m along body +X.
   const double dt = 0.1;                                                 // 10 Hz frames.
 
   // Re-initialised before every step so that a global cloud stays global (one update would
   // otherwise collapse it onto the few particles that fit).
   const auto initialise = [&] {
     if (spread == Spread::kTracking)
-      filter.init_gaussian(scene.true_pose, sigma, particles);
+      filter.init_gaussian(scene.true_pose * default_T_body_cam().inverse(), sigma, particles);
     else
-      filter.init_global(config.global_height_min, config.global_height_max, particles);
+      filter.init_global(particles);
   };
   const auto step = [&] {
     filter.predict(odometry, dt);

@@ -15,7 +15,7 @@ service::LocalizerConfig run_config(const service::LocalizerConfig& base, const 
   config.filter.seed = spec.seed;
   config.filter.initial_particles = spec.particles;
   if (!adaptive) {
-    config.filter.adaptive = false;
+    config.filter.resampling.adaptive = false;
     config.filter.global_particles = spec.particles;
   }
   return config;
@@ -32,7 +32,7 @@ RunResult run_once(const service::LocalizerConfig& config, const RunSpec& spec,
   std::vector<service::StampedEstimate> estimates;
   service::FrameScheduler scheduler(
       localizer, [&](const service::LocalizerOutput& out, std::int64_t /*event_utime*/) {
-        estimates.push_back({out.utime, out.estimate.pose.T_map_cam, out.estimate.pose.covariance,
+        estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance,
                              out.timings.total_ms()});
         if (on_frame) on_frame(static_cast<std::int64_t>(estimates.size()));
       });

@@ -96,9 +96,8 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<StampedEstimate> estimates;
     FrameScheduler scheduler(localizer, [&](const LocalizerOutput& out, std::int64_t event_utime) {
-      estimates.push_back({out.utime, out.estimate.pose.T_map_cam, out.estimate.pose.covariance,
-                           out.timings.total_ms()});
-      if (tum) tum << format_tum_line(out.utime, out.estimate.pose.T_map_cam) << '\n';
+      estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance, out.timings.total_ms()});
+      if (tum) tum << format_tum_line(out.utime, out.T_map_cam) << '\n';
       publisher.publish_frame(out, localizer.filter(), out.timings.total_ms(), event_utime);
       if (publisher.status_due(event_utime))
         publisher.publish_status(localizer.stats(), localizer.filter(), event_utime,

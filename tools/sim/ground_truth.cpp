@@ -4,12 +4,6 @@
 
 namespace raymcl::sim {
 
-Pose3d default_T_body_cam() {
-  Pose3d T = Pose3d::Identity();
-  T.linear() = R_body_optical();
-  return T;
-}
-
 std::vector<bot_core::pose_t> ground_truth_messages(const std::vector<std::int64_t>& utimes,
                                                     const std::vector<Pose3d>& T_map_cam) {
   if (utimes.size() != T_map_cam.size()) throw std::invalid_argument("ground_truth_messages: size mismatch");

@@ -11,9 +11,6 @@
 
 namespace raymcl::sim {
 
-/// T_body_cam of SPEC §1's default configuration.
-Pose3d default_T_body_cam();
-
 /// Ground-truth messages for a whole trajectory: one per frame, utime = the frame's time, pos and
 /// orientation (w, x, y, z) of T_map_body, vel (map frame, m/s) and rotation_rate (body frame,
 /// rad/s) by finite differences (backward; forward for the first frame), accel zero.

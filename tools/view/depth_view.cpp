@@ -38,7 +38,7 @@ cv::Mat render_depth_view(const service::Localizer& localizer, const ReplayedFra
                           const DepthViewOptions& options) {
   const ParticleFilter& filter = localizer.filter();
   const Intrinsics& full = localizer.config().intrinsics;
-  const DecimatedCamera& decimated = filter.camera();
+  const DecimatedCamera& decimated = filter.sensor(0).camera();
   const LikelihoodParams& lp = localizer.config().filter.likelihood;
   const DepthColors colors{lp.d_min, lp.d_max};
 
@@ -52,14 +52,15 @@ cv::Mat render_depth_view(const service::Localizer& localizer, const ReplayedFra
 
   // The pose to simulate from, and how well the estimate and the best particle explain the frame.
   std::vector<Pose3d> poses;
-  for (const Particle& p : filter.particles()) poses.push_back(p.T_map_cam);
+  for (const Particle& p : filter.particles()) poses.push_back(p.T_map_body);
   std::vector<double> scores;
   filter.score_poses(poses, measured_small, scores);
   const std::size_t best = static_cast<std::size_t>(std::max_element(scores.begin(), scores.end()) - scores.begin());
-  const Pose3d estimate = frame.output.estimate.pose.T_map_cam;
+  const Pose3d estimate = frame.output.estimate.pose.T_map_body;
   std::vector<double> estimate_score;
   filter.score_poses({estimate}, measured_small, estimate_score);
-  const Pose3d pose = options.pose == SimulatedPose::kBestParticle && !poses.empty() ? poses[best] : estimate;
+  const Pose3d body = options.pose == SimulatedPose::kBestParticle && !poses.empty() ? poses[best] : estimate;
+  const Pose3d pose = filter.sensor(0).T_map_cam(body);  // The camera optical frame.
 
   // Simulated: the same rays at full resolution (window 1 = one ray per pixel) and at W×H.
   const DecimatedCamera full_rays(full, DecimationOptions{full.width, full.height, 1});

@@ -14,12 +14,18 @@ Eigen::Quaterniond average_quaternions(const std::vector<Eigen::Quaterniond>& qu
                                        const std::vector<double>& weights);
 
 struct PoseEstimate {
-  Pose3d T_map_cam = Pose3d::Identity();  ///< Mean camera pose.
+  Pose3d T_map_body = Pose3d::Identity();  ///< Mean body pose.
   Matrix6d covariance = Matrix6d::Zero();  ///< Over (x, y, z, roll, pitch, yaw) of the tangent
                                            ///< space at the mean: position in the map frame,
                                            ///< rotation as map-frame rotation vector (rad²).
   double weight = 0.0;                      ///< Total weight of the particles it summarises.
 };
+
+/// The estimate of a frame rigidly attached to the estimated one: mean T_map_body · T_body_x and
+/// the covariance carried over to first order. With δ = (δp, δr) in the map frame (as
+/// PoseEstimate's), the attached frame's position moves by δp − [R̄ t]× δr (t its offset), its
+/// rotation by δr, so Σ_x = J Σ Jᵀ with J = [I, −[R̄ t]×; 0, I] (docs/frames.md).
+PoseEstimate attached_estimate(const PoseEstimate& body, const Pose3d& T_body_x);
 
 /// Weighted mean (positions arithmetic, rotations by quaternion averaging) and covariance
 /// Σ w (δ)(δ)ᵀ / Σ w with δ = (p − p̄, log(R R̄ᵀ)). Precondition: non-empty, Σ w > 0.
@@ -32,7 +38,7 @@ struct ClusterParams {
 
 /// Clusters particles by connected occupied cells of an (x, y, yaw) grid (yaw wraps); returns
 /// the cluster index of each particle and the number of clusters. Cells are floor(x/cell_xy),
-/// floor(y/cell_xy), floor(camera_yaw in [0, 360°) / cell_yaw_deg); two occupied cells are
+/// floor(y/cell_xy), floor(body_heading in [0, 360°) / cell_yaw_deg); two occupied cells are
 /// connected when they touch (26-neighbourhood, yaw modulo the number of yaw cells). Clusters
 /// are numbered 0, 1, … in the order of their first particle, so the numbering is deterministic.
 /// Preconditions (std::invalid_argument): cell_xy > 0, 360/1024 ≤ cell_yaw_deg ≤ 360, finite

@@ -22,7 +22,7 @@ struct KldParams {
 /// ε > 0, z_quantile finite, 1 ≤ n_min ≤ n_max.
 int kld_sample_size(int k, const KldParams& params);
 
-/// Counts occupied bins of camera poses (x, y, z, camera yaw wrapped into [0, 360°)).
+/// Counts occupied bins of body poses (x, y, z, body heading wrapped into [0, 360°)).
 /// Bin indices are floor(x / bin_xyz) etc. and floor(yaw_deg / bin_yaw_deg) with yaw in
 /// [0, 360); they are packed into one 64-bit key: x, y, z in 18-bit two's-complement fields
 /// (bits 63–46, 45–28, 27–10) and yaw in bits 9–0. Keys are collision-free while every
@@ -32,12 +32,12 @@ class KldHistogram {
   /// Preconditions (std::invalid_argument): bin_xyz > 0, 360/1024 ≤ bin_yaw_deg ≤ 360.
   explicit KldHistogram(const KldParams& params);
   /// Adds a pose; returns true when it opened a new bin.
-  bool add(const Pose3d& T_map_cam);
+  bool add(const Pose3d& T_map_body);
   int occupied() const { return static_cast<int>(bins_.size()); }
   void clear() { bins_.clear(); }
   /// The bin key of a pose (exposed for tests of yaw wrapping). Precondition: finite position
   /// (std::invalid_argument otherwise).
-  std::uint64_t key(const Pose3d& T_map_cam) const;
+  std::uint64_t key(const Pose3d& T_map_body) const;
 
  private:
   KldParams params_;

@@ -78,6 +78,14 @@ class InverseDepthLikelihood {
   /// the scored ones are read. Thread-safe; no allocation.
   double log_likelihood(const Prepared& measured, const float* simulated_depth_m) const;
 
+  /// How much of the image the normal term explains: the mean over the scored pixels of its
+  /// posterior responsibility r = β·c_r·N / (β·c_r·N + (1 − β)·U), each divided by the r of a
+  /// perfect match (z = ẑ), so that a perfect image gives 1 whatever β and σ are
+  /// (docs/measurement_model.md eq. 2.3); in [0, 1], 0 when no pixel is scored. How well one
+  /// simulated image fits, independent of how many pixels had a return: what the recovery
+  /// monitor watches.
+  double explained_fraction(const Prepared& measured, const float* simulated_depth_m) const;
+
  private:
   struct Accumulator;
   /// Scores m ≤ 256 pixels (inverse depth z[j] measured, depth s[j] simulated) into `acc`.

@@ -1,68 +1,90 @@
 #pragma once
 /// \file motion_model.hpp
-/// Prediction by visual odometry with motion-proportional noise (the Probabilistic Robotics
-/// α-model, extended to 3D) and the constant-velocity fallback (SPEC §3).
+/// Prediction (docs/filter.md §3): the odometry delta composed on each particle with noise
+/// whose variance grows with the distance travelled, the angle turned and the time elapsed, so
+/// that a 30 Hz and a 10 Hz camera get the same spread for the same motion; without odometry,
+/// each particle moves with its own velocity, which itself random-walks.
+#include <cstdint>
 #include <optional>
 
+#include "raymcl/particle_cloud.hpp"
 #include "raymcl/pose.hpp"
 #include "raymcl/random.hpp"
 
 namespace raymcl {
 
+/// Rate-independent noise (docs/filter.md eq. 3.1): per axis,
+///   σ_t² = trans_per_metre²·|Δp| + trans_per_radian²·|Δθ| + trans_per_second²·Δt
+///   σ_r² = rot_per_radian²·|Δθ| + rot_per_metre²·|Δp| + rot_per_second²·Δt
+/// Variances add along a path, so splitting a motion into more steps changes nothing.
 struct MotionNoiseParams {
-  double alpha_trans_from_trans = 0.05;  ///< α3: σ_trans per metre travelled.
-  double alpha_trans_from_rot = 0.02;    ///< α4: σ_trans (m) per radian turned.
-  double alpha_rot_from_rot = 0.05;      ///< α1: σ_rot per radian turned.
-  double alpha_rot_from_trans = 0.02;    ///< α2: σ_rot (rad) per metre travelled.
-  double floor_trans = 0.005;            ///< σ_trans floor per step (m).
-  double floor_rot = 0.002;              ///< σ_rot floor per step (rad).
-  double constant_velocity_inflation = 3.0;  ///< Noise multiplier when predicting without VO.
-  double max_speed = 3.0;                ///< VO deltas implying more than this (m/s) are rejected.
-  double max_turn_rate = 3.0;            ///< VO deltas implying more than this (rad/s) are rejected.
-  double velocity_decay = 1.0;           ///< Per-step decay of the remembered velocity without VO
-                                         ///< (1 = constant velocity; measured best over 2 s dropouts).
-  bool use_message_covariance = true;    ///< Add the VO message covariance when it is valid.
+  double trans_per_metre = 0.03;    ///< σ (m) a position accumulates over 1 m travelled.
+  double trans_per_radian = 0.01;   ///< σ (m) a position accumulates over 1 rad turned.
+  double rot_per_radian = 0.03;     ///< σ (rad) a rotation accumulates over 1 rad turned.
+  double rot_per_metre = 0.01;      ///< σ (rad) a rotation accumulates over 1 m travelled.
+  double trans_per_second = 0.01;   ///< σ (m) of the random walk over 1 s, moving or not.
+  double rot_per_second = 0.005;    ///< σ (rad) of the random walk over 1 s.
+  double accel_trans = 0.2;         ///< Without odometry: σ ((m/s)/√s) of a particle's velocity
+                                    ///< change over 1 s (a hand-held camera's acceleration).
+  double accel_rot = 0.5;           ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change.
+  double no_odometry_inflation = 2.0;  ///< Multiplies the pose noise when predicting without
+                                       ///< odometry.
+  double initial_speed_sigma = 0.5;  ///< σ (m/s, per axis) of the velocity a new particle starts
+                                     ///< with: unknown until odometry or the frames tell.
+  double initial_turn_sigma = 0.5;   ///< σ (rad/s, per axis) of its initial turn rate.
+  double max_speed = 3.0;           ///< Odometry implying more than this (m/s) is rejected.
+  double max_turn_rate = 3.0;       ///< Odometry implying more than this (rad/s) is rejected.
+  bool use_message_covariance = true;  ///< Add the odometry message's covariance when valid.
 };
 
-/// One VO increment between two depth frames, T_prev_curr in the optical frame.
+/// One odometry increment between two depth frames: T_prev_curr of the BODY (maps points of the
+/// current body frame into the previous one).
 struct Odometry {
   Pose3d T_prev_curr = Pose3d::Identity();
-  std::optional<Matrix6d> covariance;  ///< (x, y, z, roll, pitch, yaw) of the delta, if valid.
+  std::optional<Matrix6d> covariance;  ///< Of the right perturbation ξ (v, w) in the current
+                                       ///< body frame, T_true = T_prev_curr · exp(ξ), if valid.
 };
 
-/// Per-step noise σ (trans, rot) of the α-model for a delta of translation t (m) and rotation r (rad):
-/// σ_trans = α3·|t| + α4·|r| + floor_trans, σ_rot = α1·|r| + α2·|t| + floor_rot
-/// (Probabilistic Robotics §5.4, as standard deviations). Preconditions (std::invalid_argument):
-/// α's and floors finite and ≥ 0, t and r finite.
-Eigen::Vector2d motion_noise_sigma(double translation_m, double rotation_rad,
+/// The body's odometry from a camera's (whose delta is in its optical frame):
+/// T_body_prev_curr = T_body_cam · T_cam_prev_curr · T_body_cam⁻¹, and the right-perturbation
+/// covariance carried over with the adjoint, Ad Σ Adᵀ (docs/frames.md).
+Odometry camera_to_body_odometry(const Odometry& camera_odometry, const Pose3d& T_body_cam);
+
+/// Per-axis σ (trans m, rot rad) of eq. 3.1 for a step of translation (m), rotation (rad) and
+/// duration dt (s, negative read as 0). Preconditions (std::invalid_argument): parameters finite
+/// and ≥ 0, motion finite.
+Eigen::Vector2d motion_noise_sigma(double translation_m, double rotation_rad, double dt,
                                    const MotionNoiseParams& params);
 
 /// A factor S with S·Sᵀ = covariance, from a pivoted LDLᵀ with negative pivots clamped to 0, so
 /// a positive semi-definite (even singular) covariance works. Precondition: finite, symmetric
-/// within 1e-9 relative (std::invalid_argument). Compute once per VO message, not per particle.
+/// within 1e-9 relative (std::invalid_argument). Compute once per message, not per particle.
 Matrix6d covariance_factor(const Matrix6d& covariance);
 
-/// True when a VO message covariance can be used: finite, symmetric, no negative pivot beyond
+/// True when an odometry covariance can be used: finite, symmetric, no negative pivot beyond
 /// rounding (positive semi-definite), non-negative diagonal.
 bool valid_motion_covariance(const Matrix6d& covariance);
 
-/// Samples a noisy delta: T_prev_curr · exp(noise) with noise in the current camera frame,
-/// σ from motion_noise_sigma × inflation, plus the message covariance when given and enabled.
-/// The noise twist is (vx, vy, vz, wx, wy, wz); the covariance order (x, y, z, roll, pitch, yaw)
-/// of the delta maps onto it one to one (small angles). Draws 6 normals for the α-noise, then 6
-/// more when the covariance is used. Precondition: inflation finite and ≥ 0.
-Pose3d sample_noisy_delta(const Pose3d& T_prev_curr, const std::optional<Matrix6d>& covariance,
+/// Samples a noisy delta T_prev_curr · exp(ξ), ξ in the current frame with per-axis σ from
+/// motion_noise_sigma × inflation, plus S·u (u standard normal) when a covariance factor is
+/// given and use_message_covariance is set. Draws 6 normals, then 6 more for the covariance.
+/// Precondition: inflation finite and ≥ 0.
+Pose3d sample_noisy_delta(const Pose3d& T_prev_curr, const Matrix6d* covariance_factor, double dt,
                           double inflation, const MotionNoiseParams& params, RandomStream& rng);
 
-/// As sample_noisy_delta, with the covariance already factored (covariance_factor), or null for
-/// none; identical draws for the same inputs. use_message_covariance is honoured here too.
-Pose3d sample_noisy_delta_factored(const Pose3d& T_prev_curr, const Matrix6d* covariance_factor,
-                                   double inflation, const MotionNoiseParams& params,
-                                   RandomStream& rng);
-
 /// True when a delta over dt seconds is plausible (speed and turn rate within bounds). With
-/// dt ≤ 0 or NaN (no elapsed time) only a near-identity delta passes: translation within
-/// floor_trans and rotation within floor_rot. A non-finite delta is never plausible.
+/// dt ≤ 0 or NaN only a delta within 1 mm and 1 mrad passes. Never for a non-finite delta.
 bool plausible_delta(const Pose3d& T_prev_curr, double dt, const MotionNoiseParams& params);
+
+/// A velocity for a new particle: N(0, initial_speed_sigma²) per translation axis and
+/// N(0, initial_turn_sigma²) per rotation axis (6 draws).
+Vector6d sample_initial_velocity(const MotionNoiseParams& params, RandomStream& rng);
+
+/// Moves every particle of `cloud` over dt seconds: by the odometry delta with noise (and sets
+/// its velocity to the sampled delta / dt), or, with no odometry, by its own velocity after a
+/// random-walk step of that velocity (accel_*), with the pose noise inflated. Particle i draws
+/// from the stream (seed, frame, i, kMotion): the result does not depend on the thread count.
+void predict_particles(ParticleCloud& cloud, const std::optional<Odometry>& odometry, double dt,
+                       const MotionNoiseParams& params, std::uint64_t seed, std::uint64_t frame);
 
 }  // namespace raymcl

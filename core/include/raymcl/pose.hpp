@@ -27,9 +27,22 @@ Eigen::Matrix3d rpy_to_rotation(double roll, double pitch, double yaw);
 /// frame (X forward, Y left, Z up): R_body_optical.
 Eigen::Matrix3d R_body_optical();
 
+/// The default camera mount (docs/frames.md): the optical frame at the body origin, looking along
+/// body +X (rotation R_body_optical, no translation).
+Pose3d default_T_body_cam();
+
 /// Heading of a camera optical frame in the map: the yaw of its viewing direction (optical +Z)
 /// projected on the map's XY plane, radians in (-pi, pi].
 double camera_yaw(const Pose3d& T_map_cam);
+
+/// Heading of a body frame (X forward, Y left, Z up) in the map: the yaw of its X axis
+/// projected on the map's XY plane, radians in (-pi, pi].
+double body_heading(const Pose3d& T_map_body);
+
+/// The adjoint of T for twists ordered (v, w): Ad_T = [R, [t]×R; 0, R]. A perturbation ξ on the
+/// right of a pose expressed in frame b, T_a_b · exp(ξ), is Ad_{T_a_b} ξ in frame a; so a
+/// covariance Σ_b of such a perturbation becomes Ad Σ_b Adᵀ (docs/frames.md).
+Matrix6d adjoint(const Pose3d& T);
 
 /// Exponential map of se(3) with the twist ordered (vx, vy, vz, wx, wy, wz); first-order coupling
 /// is ignored (translation and rotation applied independently), which is what the noise model needs.

@@ -13,6 +13,7 @@
 #include "raymcl/service/odometry_accumulator.hpp"
 #include "raymcl/service/reason_counter.hpp"
 #include "raymcl/service/rejection.hpp"
+#include "raymcl/service/step_statistics.hpp"
 
 namespace fovis {
 class update_t;
@@ -36,6 +37,8 @@ struct ServiceStats {
   std::int64_t messages_undecodable = 0;
   ReasonCounter reasons;   ///< Every rejection and drop, by reason.
   std::string last_error;  ///< Most recent rejection message.
+  RecentSamples step_ms;          ///< Latest filter step times (ms).
+  RecentSamples frame_period_ms;  ///< Latest intervals between processed frames (ms).
 
   /// Counts a rejection under its reason and remembers its message.
   void reject(const Rejection& why);
@@ -45,9 +48,12 @@ struct ServiceStats {
 struct LocalizerOutput {
   std::int64_t utime = 0;        ///< The depth frame's time.
   std::int64_t frame_index = 0;  ///< Frames processed before this one.
-  FilterEstimate estimate;       ///< Filter estimate (camera optical frame).
+  FilterEstimate estimate;       ///< Filter estimate (body pose and its covariance).
   StepTimings timings;           ///< Per-stage milliseconds.
-  Pose3d T_map_body = Pose3d::Identity();  ///< Body pose: T_map_cam · T_body_cam⁻¹.
+  Pose3d T_map_body = Pose3d::Identity();  ///< The estimated body pose.
+  Pose3d T_map_cam = Pose3d::Identity();   ///< The camera's optical frame: T_map_body · T_body_cam.
+  Matrix6d camera_covariance = Matrix6d::Zero();  ///< Of T_map_cam (attached_estimate).
+  int particle_ceiling = 0;                ///< Most particles KLD may use now.
 };
 
 class Localizer {
@@ -90,7 +96,6 @@ class Localizer {
   LocalizerConfig config_;
   std::unique_ptr<Map> map_;
   std::unique_ptr<FreeSpace> free_space_;
-  std::unique_ptr<DecimatedCamera> camera_;
   std::unique_ptr<ParticleFilter> filter_;
   OdometryAccumulator odometry_;
   ServiceStats stats_;

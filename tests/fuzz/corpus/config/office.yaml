@@ -7,32 +7,46 @@ map:
   up_axis: z              # the file's up axis (x, y or z); rotated onto +Z
 camera:
   intrinsics: [640, 480, 525.0, 525.0, 319.5, 239.5]  # W, H, fx, fy, cx, cy (Kinect-class)
-  T_body_cam:             # camera optical frame in the body frame (SPEC §1)
+  T_body_cam:             # camera optical frame in the body frame (docs/frames.md)
     xyz: [0.0, 0.0, 0.0]
     rpy_deg: [-90.0, 0.0, -90.0]   # optical Z along body +X (the default)
-likelihood:               # SPEC §2
+likelihood:               # docs/measurement_model.md
   width: 20               # W of the likelihood image
   height: 15              # H
   window: 5               # odd median window (full-resolution pixels) per decimated pixel
-  sigma2: 0.01            # inverse-depth variance (1/m)^2; seed 0.1 (see README "Tuning")
-  beta: 0.2               # weight of the normal vs the uniform floor; seed 0.01
+  sigma2: 0.01            # inverse-depth variance (1/m)^2 (see README "Tuning")
+  beta: 0.2               # weight of the normal vs the uniform floor
   d_min: 0.5              # nearest valid depth (m)
   d_max: 8.0              # farthest valid depth (m); a simulated miss reads 1/d_max
   tempering: 1.0          # exponent on the per-particle log-likelihood
-filter:                   # SPEC §3
+filter:                   # docs/filter.md
   particles: 1000         # after a pose initialisation
-  global_particles: 20000 # after a global initialisation
+  global_particles: 20000 # most particles of a global cloud (initialisation, relocalization)...
+  global_particles_per_m2: 20.0  # ... which has this many per m^2 of free space...
+  global_particles_min: 5000     # ... and at least this many
   seed: 1
   adaptive: true          # KLD-adaptive particle count
   resample_ess_ratio: 0.5 # resample when ESS < ratio * N
-  recovery: true          # augmented-MCL injection
-  alpha_slow: 0.001
-  alpha_fast: 0.1
-  max_injection_fraction: 0.25
+  recovery: true          # kidnap detection and relocalization (docs/filter.md section 7)
+recovery:                 # the monitor: when the fit of the best particle collapses...
+  fast_time_s: 0.3        # time constant of its short-term average (s)
+  slow_time_s: 10.0       # time constant of its long-term average (s)
+  drop_ratio: 0.75        # suspect when short-term < drop_ratio * long-term ...
+  min_fit: 0.35           # ... or short-term < min_fit ...
+  hold_s: 0.3             # ... for this long (s)
+  min_valid_pixels: 20    # frames with fewer scored pixels are not judged
+  switch_log_ratio: 20.0  # a searched candidate replaces the cloud after gaining this many nats...
+  min_lead_s: 1.0         # ... while leading for this long (s)
+  max_search_s: 3.0       # a candidate that has not won by then is dropped (s)
+  cooldown_s: 0.3         # pause before the next search (s)
+  confirm_distance_m: 0.5 # a candidate this close to the cloud's estimate ...
+  confirm_heading_deg: 20.0 # ... and this near its heading confirms it
+status:                   # docs/filter.md section 8
   tracking_sigma_xy: 0.5  # position sigma (m) below which one cluster is TRACKING
   tracking_cluster_mass: 0.8
   lost_sigma_xy: 3.0      # position sigma (m) above which the status is LOST
-global_search:            # first frame after a global init: annealed search (README "Tuning")
+  lost_fit: 0.15          # short-term fit below which the status is LOST
+global_search:            # first frame of a global cloud: annealed search (README "Tuning")
   rounds: 6               # annealing rounds, each one more weighing of the global cloud (0: off)
   ess_fraction: 0.1       # ESS share each round keeps (sets its likelihood power step)
   sigma_xy: 0.3           # first-round jitter (m), shrinking by `shrink` each round
@@ -47,17 +61,21 @@ kld:                      # Fox 2003
   bin_yaw_deg: 10.0
   n_min: 100
   n_max: 10000
-motion:                   # alpha-model (Probabilistic Robotics), per VO step
-  alpha_trans_from_trans: 0.05
-  alpha_trans_from_rot: 0.02
-  alpha_rot_from_rot: 0.05
-  alpha_rot_from_trans: 0.02
-  floor_trans: 0.005      # m
-  floor_rot: 0.002        # rad
-  constant_velocity_inflation: 3.0
-  max_speed: 3.0          # m/s; faster VO deltas are rejected
+motion:                   # docs/filter.md eq. 3.1: noise per metre, per radian and per second
+  trans_per_metre: 0.03   # sigma (m) a position accumulates over 1 m travelled
+  trans_per_radian: 0.01  # sigma (m) over 1 rad turned
+  rot_per_radian: 0.03    # sigma (rad) over 1 rad turned
+  rot_per_metre: 0.01     # sigma (rad) over 1 m travelled
+  trans_per_second: 0.01  # sigma (m) of the random walk over 1 s
+  rot_per_second: 0.005   # sigma (rad) of the random walk over 1 s
+  accel_trans: 0.2        # without odometry: sigma of the velocity change over 1 s ((m/s)/sqrt(s))
+  accel_rot: 0.5          # ... of the turn rate ((rad/s)/sqrt(s))
+  no_odometry_inflation: 2.0  # pose noise multiplier without odometry
+  initial_speed_sigma: 0.5  # sigma (m/s) of a new particle's unknown velocity
+  initial_turn_sigma: 0.5   # sigma (rad/s) of its unknown turn rate
+  max_speed: 3.0          # m/s; faster odometry deltas are rejected
   max_turn_rate: 3.0      # rad/s
-  velocity_decay: 1.0
+  use_message_covariance: true
 free_space:
   cell_size: 0.25
   min_height: 1.0

@@ -1,0 +1,38 @@
+#pragma once
+/// \file global_prior.hpp
+/// The global distribution of body poses (docs/filter.md §2): level bodies uniform over the
+/// map's free space, the camera at a height range above the floor, heading uniform. What global
+/// initialisation, the global search and relocalization draw from.
+#include "raymcl/free_space.hpp"
+#include "raymcl/particle_cloud.hpp"
+#include "raymcl/random.hpp"
+
+namespace raymcl {
+
+struct GlobalPriorParams {
+  double camera_height_min = 1.0;  ///< Lowest camera (optical centre) height above the floor (m).
+  double camera_height_max = 1.8;  ///< Highest camera height above the floor (m).
+};
+
+class GlobalPrior {
+ public:
+  /// A level body puts the camera `T_body_cam.translation().z()` above the body origin, so the
+  /// body heights are the camera heights minus that. Preconditions (std::invalid_argument):
+  /// finite heights with min ≤ max; the free space must outlive the prior and not be empty
+  /// (std::logic_error).
+  GlobalPrior(const FreeSpace& free_space, const GlobalPriorParams& params,
+              const Pose3d& T_body_cam);
+
+  /// A level body (roll = pitch = 0) at a random free cell, camera height uniform in the range,
+  /// heading uniform; velocity zero. Draws 5 numbers: cell and jitter (3), height, heading.
+  Particle sample(RandomStream& rng) const;
+
+  const GlobalPriorParams& params() const { return params_; }
+
+ private:
+  const FreeSpace& free_space_;
+  GlobalPriorParams params_;
+  double camera_above_body_ = 0.0;
+};
+
+}  // namespace raymcl

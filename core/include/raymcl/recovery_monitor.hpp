@@ -1,0 +1,52 @@
+#pragma once
+/// \file recovery_monitor.hpp
+/// Watches how well the filter's best particle explains each frame and raises a suspicion when
+/// the fit collapses (docs/filter.md §7): the camera was carried away, or the filter latched
+/// onto the wrong place. A suspicion only starts a relocalization search (relocalizer.hpp),
+/// which must find a better place before anything changes: frames that see little, people in
+/// front of the camera or map errors cost a search at worst, never a corrupted cloud.
+#include <cstdint>
+
+namespace raymcl {
+
+struct RecoveryMonitorParams {
+  double fast_time_s = 0.3;    ///< Time constant of the short-term average of the fit (s).
+  double slow_time_s = 10.0;   ///< Time constant of the long-term average of the fit (s).
+  double drop_ratio = 0.75;    ///< Suspect when the short-term fit falls below this times the
+                               ///< long-term one (a sudden collapse)...
+  double min_fit = 0.35;       ///< ... or below this explained fraction (a fit that never was).
+  double hold_s = 0.3;         ///< ... for at least this long (s), so one odd frame is no alarm.
+  int min_valid_pixels = 20;   ///< Frames with fewer scored pixels are not judged.
+};
+
+/// What the monitor concluded from the frames so far.
+struct RecoveryState {
+  double fit = 0.0;        ///< This frame's explained fraction (0 before the first).
+  double fit_fast = 0.0;   ///< Short-term average.
+  double fit_slow = 0.0;   ///< Long-term average.
+  bool suspect = false;    ///< The fit has been low for hold_s: search for a better place.
+};
+
+class RecoveryMonitor {
+ public:
+  explicit RecoveryMonitor(const RecoveryMonitorParams& params = {});
+
+  /// One frame: the explained fraction of the filter's best particle (in [0, 1]), the number of
+  /// scored pixels, and the time since the previous observation (s; ≤ 0 or NaN: same instant).
+  const RecoveryState& observe(double fit, int valid_pixels, double dt);
+  /// Forgets everything (a (re)initialisation or a relocalization that replaced the cloud).
+  void reset();
+  /// Clears the suspicion but keeps the averages (a search confirmed the current place).
+  void clear_suspicion();
+
+  const RecoveryState& state() const { return state_; }
+  const RecoveryMonitorParams& params() const { return params_; }
+
+ private:
+  RecoveryMonitorParams params_;
+  RecoveryState state_;
+  bool started_ = false;
+  double low_for_s_ = 0.0;  ///< How long the fit has been low.
+};
+
+}  // namespace raymcl

@@ -1,0 +1,102 @@
+#pragma once
+/// \file relocalizer.hpp
+/// Relocalization (docs/filter.md §7): when the recovery monitor suspects that the camera is no
+/// longer where the filter thinks, a candidate cloud is drawn from the global prior and searched
+/// on the current frame (global_search.hpp), then predicted and weighed alongside the filter's
+/// own cloud. The two compete in a sequential test of their evidence (the log marginal
+/// likelihood of each later frame, log Σ w_i p(z | x_i)): the candidate replaces the cloud only
+/// once it has explained the frames after its search better by switch_log_ratio nats. A false
+/// alarm therefore costs a search, never the track; and a real kidnapping is answered by a
+/// search over the whole map instead of a trickle of uniform particles.
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "raymcl/estimate.hpp"
+#include "raymcl/global_prior.hpp"
+#include "raymcl/global_search.hpp"
+#include "raymcl/kld_resampler.hpp"
+#include "raymcl/motion_model.hpp"
+#include "raymcl/particle_cloud.hpp"
+
+namespace raymcl {
+
+struct RelocalizerParams {
+  bool enabled = true;              ///< Search when the monitor suspects a kidnapping.
+  double switch_log_ratio = 20.0;   ///< Evidence (nats) the candidate must gain over the cloud,
+                                    ///< summed over the frames after its search, to replace it...
+  double min_lead_s = 1.0;          ///< ... while leading without a break for this long (s): a
+                                    ///< person or a door in front of the camera for a moment can
+                                    ///< make a wrong place look better, a real kidnapping lasts.
+  double max_search_s = 3.0;        ///< A candidate that has not won by then is dropped (s).
+  double cooldown_s = 0.3;          ///< Pause between a dropped candidate and the next search (s).
+  double confirm_distance_m = 0.5;  ///< A candidate whose estimate lies within this distance...
+  double confirm_heading_deg = 20.0;  ///< ... and heading of the cloud's confirms it: dropped.
+};
+
+/// What a relocalization step did.
+enum class RelocalizationEvent {
+  kNone,       ///< Nothing (idle, or still competing).
+  kStarted,    ///< A candidate was drawn and searched on this frame.
+  kSwitched,   ///< The candidate won: take() it as the filter's cloud.
+  kConfirmed,  ///< The candidate found the cloud's own place: dropped, suspicion cleared.
+  kAbandoned,  ///< The candidate lost or timed out: dropped.
+};
+
+class Relocalizer {
+ public:
+  using Weigh = std::function<void(ParticleCloud&)>;
+
+  /// `seed` keys the candidate's own random streams (never shared with the filter's cloud).
+  Relocalizer(const RelocalizerParams& params, std::uint64_t seed);
+
+  bool active() const { return active_; }
+  const ParticleCloud& candidate() const { return candidate_; }
+  /// Evidence gained by the candidate so far (nats).
+  double log_ratio() const { return log_ratio_; }
+  /// Searches started since construction.
+  int searches() const { return searches_; }
+
+  /// Draws `particles` bodies from `prior`, with initial velocities from `motion` (streams
+  /// (seed, frame, i, kRecovery)), and runs the
+  /// global search on the current frame; frames first_frame, first_frame + 1, ... key its rounds.
+  /// Returns the number of rounds run. Ignored (returns 0) while in cooldown or active.
+  int start(int particles, const GlobalPrior& prior, const MotionNoiseParams& motion,
+            const Weigh& weigh, const GlobalSearchParams& search, std::uint64_t first_frame);
+
+  /// Moves the candidate like the filter's cloud (its own streams).
+  void predict(const std::optional<Odometry>& odometry, double dt, const MotionNoiseParams& motion,
+               std::uint64_t frame);
+
+  /// One frame after the search: weighs the candidate, adds log E_candidate − log E_cloud to the
+  /// evidence, and decides (switch, confirm, abandon or go on). `cloud_log_evidence` is the
+  /// filter cloud's log Σ w_i p(z | x_i) for the same frame and `cloud_estimate` its estimate.
+  /// Resamples the candidate (KLD) when it goes on. dt: seconds since the last frame.
+  RelocalizationEvent step(const Weigh& weigh, double cloud_log_evidence,
+                           const PoseEstimate& cloud_estimate, const ClusterParams& cluster,
+                           const ResamplingParams& resampling, double dt, std::uint64_t frame);
+
+  /// Advances the cooldown clock while idle (dt seconds).
+  void tick(double dt);
+
+  /// The winning candidate (after kSwitched), leaving the relocalizer idle.
+  ParticleCloud take();
+  /// Drops any candidate and the cooldown (a (re)initialisation).
+  void reset();
+
+ private:
+  void drop(bool cooldown);
+
+  RelocalizerParams params_;
+  std::uint64_t seed_;
+  ParticleCloud candidate_;
+  bool active_ = false;
+  bool fresh_ = false;     ///< The candidate's weights still carry its search frame.
+  double log_ratio_ = 0.0;
+  double age_s_ = 0.0;
+  double lead_s_ = 0.0;  ///< How long the candidate has led without a break.
+  double cooldown_left_s_ = 0.0;
+  int searches_ = 0;
+};
+
+}  // namespace raymcl

@@ -1,0 +1,61 @@
+#include "raymcl/recovery_monitor.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace raymcl {
+namespace {
+
+/// The weight of a new sample in an exponential average of time constant tau after dt seconds:
+/// 1 − exp(−dt/τ), so that the average does not depend on the frame rate.
+double blend(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
+
+}  // namespace
+
+RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(params) {
+  if (!(params.fast_time_s >= 0.0) || !(params.slow_time_s >= params.fast_time_s) ||
+      !(params.drop_ratio >= 0.0 && params.drop_ratio <= 1.0) ||
+      !(params.min_fit >= 0.0 && params.min_fit <= 1.0) || !(params.hold_s >= 0.0) ||
+      !std::isfinite(params.slow_time_s) || !std::isfinite(params.hold_s))
+    throw std::invalid_argument(
+        "recovery monitor: need 0 <= fast_time_s <= slow_time_s, ratios and fits in [0, 1], "
+        "hold_s >= 0, all finite");
+}
+
+void RecoveryMonitor::reset() {
+  state_ = RecoveryState{};
+  started_ = false;
+  low_for_s_ = 0.0;
+}
+
+void RecoveryMonitor::clear_suspicion() {
+  state_.suspect = false;
+  low_for_s_ = 0.0;
+  // The place was confirmed: its fit, however modest, is what this place gives.
+  state_.fit_slow = state_.fit_fast;
+}
+
+const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, double dt) {
+  if (valid_pixels < params_.min_valid_pixels || !std::isfinite(fit)) return state_;
+  const double seconds = std::isfinite(dt) ? std::max(dt, 0.0) : 0.0;
+  state_.fit = fit;
+  if (!started_) {
+    started_ = true;
+    state_.fit_fast = state_.fit_slow = fit;
+  } else {
+    state_.fit_fast += blend(seconds, params_.fast_time_s) * (fit - state_.fit_fast);
+    // The long-term average follows the short-term one up at once and falls slowly: a good
+    // fit is what the place can give; a collapse must not pull the reference down with it.
+    if (state_.fit_fast > state_.fit_slow)
+      state_.fit_slow = state_.fit_fast;
+    else
+      state_.fit_slow += blend(seconds, params_.slow_time_s) * (fit - state_.fit_slow);
+  }
+  const bool low = state_.fit_fast < params_.drop_ratio * state_.fit_slow ||
+                   state_.fit_fast < params_.min_fit;
+  low_for_s_ = low ? low_for_s_ + seconds : 0.0;
+  state_.suspect = low && low_for_s_ >= params_.hold_s;
+  return state_;
+}
+
+}  // namespace raymcl
