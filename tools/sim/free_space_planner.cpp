@@ -49,7 +49,9 @@ FreeSpacePlanner::FreeSpacePlanner(const FreeSpace& free_space, const SegmentCle
     if (c < 0 || r < 0 || c >= cols_ || r >= rows_) return -1;
     const int n = index(c, r);
     if (n < 0 || std::abs(cells[n].floor_z - cells[cell].floor_z) > kMaxFloorStep) return -1;
-    if (k >= 4 && (index(col_[cell] + kDx[k], row_[cell]) < 0 || index(col_[cell], row_[cell] + kDy[k]) < 0)) return -1;
+    if (k >= 4 &&
+        (index(col_[cell] + kDx[k], row_[cell]) < 0 || index(col_[cell], row_[cell] + kDy[k]) < 0))
+      return -1;
     return n;
   };
 
@@ -139,8 +141,12 @@ std::vector<Eigen::Vector2d> FreeSpacePlanner::plan(int from, int to) const {
       const int c = col_[cell] + kDx[k], r = row_[cell] + kDy[k];
       if (c < 0 || r < 0 || c >= cols_ || r >= rows_) continue;
       const int next = index(c, r);
-      if (next < 0 || closed[next] || std::abs(cells[next].floor_z - cells[cell].floor_z) > kMaxFloorStep) continue;
-      if (k >= 4 && (index(col_[cell] + kDx[k], row_[cell]) < 0 || index(col_[cell], row_[cell] + kDy[k]) < 0)) continue;
+      if (next < 0 || closed[next] ||
+          std::abs(cells[next].floor_z - cells[cell].floor_z) > kMaxFloorStep)
+        continue;
+      if (k >= 4 && (index(col_[cell] + kDx[k], row_[cell]) < 0 ||
+                     index(col_[cell], row_[cell] + kDy[k]) < 0))
+        continue;
       const double step = (k < 4 ? 1.0 : M_SQRT2) * cell_size_;
       const double closeness = std::max(0.0, 1.0 - wall_distance_[next] / kWallComfort);
       const double g = cost[cell] + step * (1.0 + kWallPenalty * closeness);
@@ -162,7 +168,9 @@ std::vector<Eigen::Vector2d> FreeSpacePlanner::plan(int from, int to) const {
   while (anchor + 1 < chain.size()) {
     if (!clearance_.clear(centre(chain[anchor]), centre(chain[anchor + 1]))) return {};
     std::size_t reach = anchor + 1;
-    while (reach + 1 < chain.size() && clearance_.clear(centre(chain[anchor]), centre(chain[reach + 1]))) ++reach;
+    while (reach + 1 < chain.size() &&
+           clearance_.clear(centre(chain[anchor]), centre(chain[reach + 1])))
+      ++reach;
     waypoints.push_back(centre(chain[reach]));
     anchor = reach;
   }

@@ -19,7 +19,9 @@ class FreeSpacePlanner {
   /// Connected component of a cell (cells of one component reach each other).
   int component(int cell) const { return component_[static_cast<std::size_t>(cell)]; }
   /// Number of cells in a cell's component.
-  std::size_t component_size(int cell) const { return component_sizes_[static_cast<std::size_t>(component(cell))]; }
+  std::size_t component_size(int cell) const {
+    return component_sizes_[static_cast<std::size_t>(component(cell))];
+  }
   /// Distance (m) from a cell centre to the nearest non-free cell (grid estimate).
   double wall_distance(int cell) const { return wall_distance_[static_cast<std::size_t>(cell)]; }
   Eigen::Vector2d centre(int cell) const;
@@ -36,8 +38,8 @@ class FreeSpacePlanner {
   double cell_size_ = 0.25;
   double min_x_ = 0.0, min_y_ = 0.0;
   int cols_ = 0, rows_ = 0;
-  std::vector<int> grid_;                 ///< Cell index or -1, cols_ × rows_.
-  std::vector<int> col_, row_;            ///< Grid position of each cell.
+  std::vector<int> grid_;       ///< Cell index or -1, cols_ × rows_.
+  std::vector<int> col_, row_;  ///< Grid position of each cell.
   std::vector<int> component_;
   std::vector<std::size_t> component_sizes_;
   std::vector<double> wall_distance_;

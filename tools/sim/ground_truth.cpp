@@ -12,7 +12,8 @@ Pose3d default_T_body_cam() {
 
 std::vector<bot_core::pose_t> ground_truth_messages(const std::vector<std::int64_t>& utimes,
                                                     const std::vector<Pose3d>& T_map_cam) {
-  if (utimes.size() != T_map_cam.size()) throw std::invalid_argument("ground_truth_messages: size mismatch");
+  if (utimes.size() != T_map_cam.size())
+    throw std::invalid_argument("ground_truth_messages: size mismatch");
   const Pose3d T_cam_body = default_T_body_cam().inverse();
   std::vector<Pose3d> T_map_body;
   for (const Pose3d& T : T_map_cam) T_map_body.push_back(T * T_cam_body);

@@ -35,12 +35,15 @@ Wobble HandheldWobble::at(double t) const {
   w.height_m = std::clamp(w.height_m, options_.height_min_m, options_.height_max_m);
   // Roll rocks once per stride (two steps: left, right); pitch and yaw sway slowly, plus a little
   // jitter at the step and stride frequencies.
-  w.roll = s * kDeg * (0.7 * options_.roll_deg * std::sin(2.0 * M_PI * t / kRollPeriod + phase_[2]) +
-                       0.3 * options_.roll_deg * std::sin(0.5 * step + phase_[3]));
-  w.pitch = s * kDeg * (0.85 * options_.pitch_deg * std::sin(2.0 * M_PI * t / kPitchPeriod + phase_[4]) +
-                        0.15 * options_.pitch_deg * std::sin(step + phase_[5]));
-  w.yaw = s * kDeg * (0.85 * options_.yaw_deg * std::sin(2.0 * M_PI * t / kYawPeriod + phase_[6]) +
-                      0.15 * options_.yaw_deg * std::sin(0.5 * step + phase_[7]));
+  w.roll = s * kDeg *
+           (0.7 * options_.roll_deg * std::sin(2.0 * M_PI * t / kRollPeriod + phase_[2]) +
+            0.3 * options_.roll_deg * std::sin(0.5 * step + phase_[3]));
+  w.pitch = s * kDeg *
+            (0.85 * options_.pitch_deg * std::sin(2.0 * M_PI * t / kPitchPeriod + phase_[4]) +
+             0.15 * options_.pitch_deg * std::sin(step + phase_[5]));
+  w.yaw = s * kDeg *
+          (0.85 * options_.yaw_deg * std::sin(2.0 * M_PI * t / kYawPeriod + phase_[6]) +
+           0.15 * options_.yaw_deg * std::sin(0.5 * step + phase_[7]));
   return w;
 }
 

@@ -8,15 +8,15 @@
 namespace raymcl::sim {
 
 struct WobbleOptions {
-  double scale = 1.0;           ///< Multiplies every amplitude (0 = a perfectly steady camera).
-  double height_min_m = 1.0;    ///< Lowest camera height above the floor (m).
-  double height_max_m = 1.8;    ///< Highest camera height above the floor (m).
-  double step_bob_m = 0.015;    ///< Vertical bob of the steps (m), within the height range.
-  double step_hz = 1.8;         ///< Step frequency (Hz), typical walking cadence.
-  double roll_deg = 2.0;        ///< Roll sway amplitude (deg).
-  double pitch_deg = 4.0;       ///< Pitch sway amplitude (deg).
-  double yaw_deg = 3.0;         ///< Yaw sway about the walking direction (deg).
-  std::uint64_t seed = 0;       ///< Chooses the phases.
+  double scale = 1.0;         ///< Multiplies every amplitude (0 = a perfectly steady camera).
+  double height_min_m = 1.0;  ///< Lowest camera height above the floor (m).
+  double height_max_m = 1.8;  ///< Highest camera height above the floor (m).
+  double step_bob_m = 0.015;  ///< Vertical bob of the steps (m), within the height range.
+  double step_hz = 1.8;       ///< Step frequency (Hz), typical walking cadence.
+  double roll_deg = 2.0;      ///< Roll sway amplitude (deg).
+  double pitch_deg = 4.0;     ///< Pitch sway amplitude (deg).
+  double yaw_deg = 3.0;       ///< Yaw sway about the walking direction (deg).
+  std::uint64_t seed = 0;     ///< Chooses the phases.
 };
 
 /// Offsets of the camera from a steady walk at time t: height above the floor and body-style

@@ -18,7 +18,8 @@ class LcmOutput {
  public:
   virtual ~LcmOutput() = default;
   /// Writes one encoded message; throws std::runtime_error naming the destination on failure.
-  virtual void write(const std::string& channel, std::int64_t utime, const std::vector<std::uint8_t>& bytes) = 0;
+  virtual void write(const std::string& channel, std::int64_t utime,
+                     const std::vector<std::uint8_t>& bytes) = 0;
 };
 
 /// An LCM log file opened for writing (truncated). Throws std::runtime_error("<path>: ...").
@@ -26,7 +27,8 @@ class LcmLogOutput : public LcmOutput {
  public:
   explicit LcmLogOutput(const std::string& path);
   ~LcmLogOutput() override;
-  void write(const std::string& channel, std::int64_t utime, const std::vector<std::uint8_t>& bytes) override;
+  void write(const std::string& channel, std::int64_t utime,
+             const std::vector<std::uint8_t>& bytes) override;
 
  private:
   std::string path_;
@@ -38,7 +40,8 @@ class LcmBusOutput : public LcmOutput {
  public:
   explicit LcmBusOutput(const std::string& url);
   ~LcmBusOutput() override;
-  void write(const std::string& channel, std::int64_t utime, const std::vector<std::uint8_t>& bytes) override;
+  void write(const std::string& channel, std::int64_t utime,
+             const std::vector<std::uint8_t>& bytes) override;
 
  private:
   std::string url_;

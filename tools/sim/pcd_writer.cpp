@@ -20,7 +20,8 @@ void write_pcd(const std::string& path, const Intrinsics& intrinsics, const std:
          << "VERSION 0.7\n"
          << (rgb ? "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
                  : "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
-         << "WIDTH " << w << "\nHEIGHT " << h << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+         << "WIDTH " << w << "\nHEIGHT " << h << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n
+         << "\nDATA binary\n";
 
   std::vector<float> data(n * fields);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -37,8 +38,9 @@ void write_pcd(const std::string& path, const Intrinsics& intrinsics, const std:
         p[2] = static_cast<float>(z);
       }
       if (rgb) {
-        const std::uint32_t packed = (0xffu << 24) | (static_cast<std::uint32_t>(rgb[3 * i]) << 16) |
-                                     (static_cast<std::uint32_t>(rgb[3 * i + 1]) << 8) | rgb[3 * i + 2];
+        const std::uint32_t packed =
+            (0xffu << 24) | (static_cast<std::uint32_t>(rgb[3 * i]) << 16) |
+            (static_cast<std::uint32_t>(rgb[3 * i + 1]) << 8) | rgb[3 * i + 2];
         std::memcpy(&p[3], &packed, sizeof packed);
       }
     }
@@ -47,7 +49,8 @@ void write_pcd(const std::string& path, const Intrinsics& intrinsics, const std:
   if (!out) throw std::runtime_error(path + ": cannot write");
   const std::string text = header.str();
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(float)));
+  out.write(reinterpret_cast<const char*>(data.data()),
+            static_cast<std::streamsize>(data.size() * sizeof(float)));
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

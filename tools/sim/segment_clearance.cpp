@@ -11,7 +11,8 @@ namespace {
 constexpr int kStationRays = 32;
 }  // namespace
 
-SegmentClearance::SegmentClearance(const Map& map, const FreeSpace& free_space, const ClearanceOptions& options)
+SegmentClearance::SegmentClearance(const Map& map, const FreeSpace& free_space,
+                                   const ClearanceOptions& options)
     : map_(map), free_space_(free_space), options_(options) {}
 
 bool SegmentClearance::clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
@@ -34,7 +35,8 @@ bool SegmentClearance::clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 
   // Ray casting: a ribbon of rays swept along the segment, as wide as twice the margin.
   const Eigen::Vector2d side = Eigen::Vector2d(-ab.y(), ab.x()) / length;
-  const double heights[3] = {options_.height_min_m, 0.5 * (options_.height_min_m + options_.height_max_m),
+  const double heights[3] = {options_.height_min_m,
+                             0.5 * (options_.height_min_m + options_.height_max_m),
                              options_.height_max_m};
   const double offsets[5] = {0.0, -0.5, 0.5, -1.0, 1.0};
   for (const double h : heights) {
@@ -56,19 +58,23 @@ bool SegmentClearance::clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
     const Eigen::Vector2d p = a + ab * s;
     for (const double h : heights) {
       const Eigen::Vector3d camera(p.x(), p.y(), floor_a + s * (floor_b - floor_a) + h);
-      if (horizontal_clearance(camera, kStationRays, options_.margin_m) < options_.margin_m) return false;
+      if (horizontal_clearance(camera, kStationRays, options_.margin_m) < options_.margin_m)
+        return false;
     }
   }
   return true;
 }
 
-double SegmentClearance::horizontal_clearance(const Eigen::Vector3d& p, int rays, double range) const {
+double SegmentClearance::horizontal_clearance(const Eigen::Vector3d& p, int rays,
+                                              double range) const {
   double nearest = std::numeric_limits<double>::infinity();
   const Eigen::Vector3f origin = p.cast<float>();
   for (int j = 0; j < rays; ++j) {
     const double angle = 2.0 * M_PI * (j + 0.5) / rays;
-    const Eigen::Vector3f d(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)), 0.f);
-    nearest = std::min(nearest, static_cast<double>(map_.cast_ray(origin, d, static_cast<float>(range))));
+    const Eigen::Vector3f d(static_cast<float>(std::cos(angle)),
+                            static_cast<float>(std::sin(angle)), 0.f);
+    nearest =
+        std::min(nearest, static_cast<double>(map_.cast_ray(origin, d, static_cast<float>(range))));
   }
   return nearest;
 }

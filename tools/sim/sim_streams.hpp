@@ -9,8 +9,10 @@
 namespace raymcl::sim {
 
 // [0, kKinectNoiseRowStreams): depth noise, one stream per image row (KinectNoise::apply).
-inline constexpr std::uint64_t kVoStream = kKinectNoiseRowStreams + 1;      ///< Per frame: VO noise, dropout.
-inline constexpr std::uint64_t kPathStream = kKinectNoiseRowStreams + 2;    ///< Frame 0: path goals.
-inline constexpr std::uint64_t kWobbleStream = kKinectNoiseRowStreams + 3;  ///< Frame 0: wobble phases.
+inline constexpr std::uint64_t kVoStream =
+    kKinectNoiseRowStreams + 1;  ///< Per frame: VO noise, dropout.
+inline constexpr std::uint64_t kPathStream = kKinectNoiseRowStreams + 2;  ///< Frame 0: path goals.
+inline constexpr std::uint64_t kWobbleStream =
+    kKinectNoiseRowStreams + 3;  ///< Frame 0: wobble phases.
 
 }  // namespace raymcl::sim

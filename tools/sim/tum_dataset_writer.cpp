@@ -1,10 +1,9 @@
 #include "tum_dataset_writer.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "raymcl/service/tum_trajectory.hpp"
@@ -24,7 +23,8 @@ std::ofstream open_list(const std::string& path, const char* what) {
 
 }  // namespace
 
-TumDatasetWriter::TumDatasetWriter(const std::string& dir, const Intrinsics& intrinsics, bool with_rgb)
+TumDatasetWriter::TumDatasetWriter(const std::string& dir, const Intrinsics& intrinsics,
+                                   bool with_rgb)
     : dir_(dir), intrinsics_(intrinsics), with_rgb_(with_rgb) {
   std::error_code error;
   fs::create_directories(fs::path(dir) / "depth", error);
@@ -40,8 +40,8 @@ TumDatasetWriter::TumDatasetWriter(const std::string& dir, const Intrinsics& int
   groundtruth_ << "# timestamp tx ty tz qx qy qz qw\n";
   std::ofstream camera(dir + "/camera.txt");
   camera << "# pinhole intrinsics of rgb/ and depth/ (registered): width height fx fy cx cy\n"
-         << intrinsics.width << " " << intrinsics.height << " " << intrinsics.fx << " " << intrinsics.fy << " "
-         << intrinsics.cx << " " << intrinsics.cy << "\n";
+         << intrinsics.width << " " << intrinsics.height << " " << intrinsics.fx << " "
+         << intrinsics.fy << " " << intrinsics.cx << " " << intrinsics.cy << "\n";
   if (!camera) throw std::runtime_error(dir + "/camera.txt: cannot write");
 }
 
@@ -52,8 +52,8 @@ std::string TumDatasetWriter::stamp(std::int64_t utime) {
   return buf;
 }
 
-void TumDatasetWriter::write(std::int64_t utime, const std::uint16_t* depth_mm, const std::uint8_t* rgb,
-                             const Pose3d& T_map_cam) {
+void TumDatasetWriter::write(std::int64_t utime, const std::uint16_t* depth_mm,
+                             const std::uint8_t* rgb, const Pose3d& T_map_cam) {
   const int w = intrinsics_.width, h = intrinsics_.height;
   const std::string t = stamp(utime);
   cv::Mat depth(h, w, CV_16UC1);
@@ -65,7 +65,8 @@ void TumDatasetWriter::write(std::int64_t utime, const std::uint16_t* depth_mm, 
     }
   }
   const std::string depth_name = "depth/" + t + ".png";
-  if (!cv::imwrite(dir_ + "/" + depth_name, depth)) throw std::runtime_error(dir_ + "/" + depth_name + ": cannot write");
+  if (!cv::imwrite(dir_ + "/" + depth_name, depth))
+    throw std::runtime_error(dir_ + "/" + depth_name + ": cannot write");
   depth_list_ << t << " " << depth_name << "\n";
   if (with_rgb_ && rgb) {
     cv::Mat bgr(h, w, CV_8UC3);
@@ -79,7 +80,8 @@ void TumDatasetWriter::write(std::int64_t utime, const std::uint16_t* depth_mm, 
       }
     }
     const std::string rgb_name = "rgb/" + t + ".png";
-    if (!cv::imwrite(dir_ + "/" + rgb_name, bgr)) throw std::runtime_error(dir_ + "/" + rgb_name + ": cannot write");
+    if (!cv::imwrite(dir_ + "/" + rgb_name, bgr))
+      throw std::runtime_error(dir_ + "/" + rgb_name + ": cannot write");
     rgb_list_ << t << " " << rgb_name << "\n";
   }
   groundtruth_ << service::format_tum_line(utime, T_map_cam) << "\n";

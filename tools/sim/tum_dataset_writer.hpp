@@ -21,7 +21,8 @@ class TumDatasetWriter {
   TumDatasetWriter(const std::string& dir, const Intrinsics& intrinsics, bool with_rgb);
 
   /// One frame: depth in mm (scaled to 5000/m; beyond 13.1 m becomes 0), rgb 3·w·h bytes or null.
-  void write(std::int64_t utime, const std::uint16_t* depth_mm, const std::uint8_t* rgb, const Pose3d& T_map_cam);
+  void write(std::int64_t utime, const std::uint16_t* depth_mm, const std::uint8_t* rgb,
+             const Pose3d& T_map_cam);
 
   /// TUM file-name stamp of a time: seconds with six decimals.
   static std::string stamp(std::int64_t utime);

@@ -29,8 +29,9 @@ Pose3d VoSimulator::noisy_delta(std::uint64_t frame, const Pose3d& T_prev_curr) 
   return T_prev_curr * exp_twist(xi);
 }
 
-std::optional<fovis::update_t> VoSimulator::update(std::uint64_t frame, std::int64_t prev_utime, std::int64_t utime,
-                                                   const Pose3d& T_map_prev, const Pose3d& T_map_curr) const {
+std::optional<fovis::update_t> VoSimulator::update(std::uint64_t frame, std::int64_t prev_utime,
+                                                   std::int64_t utime, const Pose3d& T_map_prev,
+                                                   const Pose3d& T_map_curr) const {
   RandomStream rng(options_.seed, frame, kVoStream, StreamPurpose::kSimulator);
   const bool dropped = rng.uniform() < options_.dropout;
   if (dropped && options_.dropout_style == DropoutStyle::kMissing) return std::nullopt;

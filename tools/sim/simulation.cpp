@@ -1,0 +1,162 @@
+#include "simulation.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ground_truth.hpp"
+#include "lcm_output.hpp"
+#include "pcd_writer.hpp"
+#include "progress_bar.hpp"
+#include "raymcl/depth_renderer.hpp"
+#include "raymcl/kinect_noise.hpp"
+#include "raymcl/map.hpp"
+#include "raymcl/mesh_io.hpp"
+#include "raymcl/parallel.hpp"
+#include "raymcl/service/kinect_frame_encoder.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
+#include "sim_trajectory.hpp"
+#include "tum_dataset_writer.hpp"
+#include "vo_simulator.hpp"
+
+namespace raymcl::sim {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Rendering reaches past any sensor range so the colour camera sees the far walls too; 65 m is
+// the largest depth uint16 millimetres can carry.
+constexpr float kRenderRange = 65.0f;
+
+/// Fails early (before a long run) when an output file cannot be written.
+void check_writable(const std::string& path) {
+  std::ofstream probe(path, std::ios::app);
+  if (!probe) throw std::runtime_error(path + ": cannot write");
+}
+
+std::unique_ptr<Map> load_map(const MapSource& source) {
+  try {
+    return std::make_unique<Map>(load_mesh(source.path, source.mesh));
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(what.rfind(source.path, 0) == 0 ? what : source.path + ": " + what);
+  }
+}
+
+/// The outputs that take encoded LCM messages, opened before the work so a bad path fails at once.
+std::vector<std::unique_ptr<LcmOutput>> open_lcm_outputs(const OutputOptions& out) {
+  std::vector<std::unique_ptr<LcmOutput>> outputs;
+  if (!out.out_log.empty()) outputs.push_back(std::make_unique<LcmLogOutput>(out.out_log));
+  if (out.publish) {
+    try {
+      outputs.push_back(std::make_unique<LcmBusOutput>(out.lcm_url));
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--lcm-url: ") + e.what());
+    }
+  }
+  return outputs;
+}
+
+}  // namespace
+
+void run_simulation(const SimOptions& o) {
+  const ThreadLimit thread_limit(o.threads);
+  const std::unique_ptr<Map> map = load_map(o.map);
+  const Trajectory trajectory =
+      o.trajectory_path.empty() ? generated_trajectory(o, *map) : trajectory_from_tum(o);
+  const int frames = static_cast<int>(trajectory.T_map_cam.size());
+  if (frames == 0) throw std::runtime_error(o.trajectory_path + ": no poses to render");
+
+  const OutputOptions& out = o.output;
+  std::vector<std::unique_ptr<LcmOutput>> lcm_outputs = open_lcm_outputs(out);
+  std::unique_ptr<TumDatasetWriter> tum;
+  if (!out.tum_dir.empty())
+    tum = std::make_unique<TumDatasetWriter>(out.tum_dir, o.camera.intrinsics, o.camera.rgb);
+  if (!out.cloud_dir.empty()) {
+    std::error_code error;
+    fs::create_directories(out.cloud_dir, error);
+    if (error) throw std::runtime_error(out.cloud_dir + ": cannot create: " + error.message());
+  }
+  if (!out.gt_tum.empty()) check_writable(out.gt_tum);
+
+  DepthRendererOptions render_options;
+  render_options.max_range = kRenderRange;
+  render_options.normals = false;
+  render_options.colors = o.camera.rgb;
+  render_options.texture = o.camera.texture;
+  const DepthRenderer renderer(*map, o.camera.intrinsics, render_options);
+  const KinectNoise noise(o.camera.noise);
+  const VoSimulator vo(o.vo);
+  const std::vector<bot_core::pose_t> ground_truth =
+      ground_truth_messages(trajectory.utimes, trajectory.T_map_cam);
+
+  RenderedImage image;
+  std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
+                                      o.camera.intrinsics.height);
+  tools::ProgressBar progress("raymcl-sim", static_cast<std::uint64_t>(frames), !o.quiet);
+  double simulate_seconds = 0.0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  for (int k = 0; k < frames; ++k) {
+    const std::int64_t utime = trajectory.utimes[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer.render(trajectory.T_map_cam[k], image);
+    noise.apply(image.depth_m.data(), image.incidence_cos.data(), image.width, image.height,
+                static_cast<std::uint64_t>(k), depth_mm.data());
+    simulate_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::uint8_t* rgb = o.camera.rgb ? image.rgb.data() : nullptr;
+
+    if (out.publish) {
+      // Live: frame k goes out at its own time after the first (the sensor rate).
+      std::this_thread::sleep_until(wall_start +
+                                    std::chrono::microseconds(utime - trajectory.utimes.front()));
+    }
+    if (!lcm_outputs.empty()) {
+      const auto frame_bytes = encode_message(
+          service::encode_kinect_frame(utime, image.width, image.height, depth_mm.data(), rgb));
+      std::vector<std::uint8_t> vo_bytes;
+      if (k > 0) {
+        const auto update = vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1],
+                                      utime, trajectory.T_map_cam[k - 1], trajectory.T_map_cam[k]);
+        if (update) vo_bytes = encode_message(*update);
+      }
+      const auto gt_bytes = encode_message(ground_truth[k]);
+      for (auto& output : lcm_outputs) {
+        output->write(out.channel_frame, utime, frame_bytes);
+        // After its frame, as a live VO publishes it.
+        if (!vo_bytes.empty()) output->write(out.channel_vo, utime, vo_bytes);
+        output->write(out.channel_gt, utime, gt_bytes);
+      }
+    }
+    if (tum) tum->write(utime, depth_mm.data(), rgb, trajectory.T_map_cam[k]);
+    if (!out.cloud_dir.empty())
+      write_pcd(out.cloud_dir + "/" + TumDatasetWriter::stamp(utime) + ".pcd", o.camera.intrinsics,
+                depth_mm.data(), rgb);
+    progress.update(static_cast<std::uint64_t>(k + 1));
+  }
+  progress.finish();
+
+  if (!out.gt_tum.empty()) {
+    std::vector<service::StampedPose> poses;
+    for (int k = 0; k < frames; ++k)
+      poses.push_back({trajectory.utimes[k], trajectory.T_map_cam[k]});
+    service::write_tum(out.gt_tum, poses);
+  }
+  if (!o.quiet) {
+    const double ms = 1e3 * simulate_seconds / frames;
+    std::printf(
+        "raymcl-sim: %d frames %dx%d, %.1f m of trajectory; render + noise %.2f ms/frame (%.1f "
+        "frames/s, %d threads)\n",
+        frames, o.camera.intrinsics.width, o.camera.intrinsics.height, trajectory.length_m, ms,
+        1e3 / ms, o.threads > 0 ? o.threads : hardware_threads());
+  }
+}
+
+}  // namespace raymcl::sim
