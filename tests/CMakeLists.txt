@@ -40,6 +40,10 @@ if(TARGET raymcl::service)
 endif()
 if(RAYMCL_BUILD_TOOLS)
   raymcl_add_test_dir(tools raymcl::core raymcl::mesh_io raymcl::simulation)
+  # Unit tests of raymcl-sim's parts (tools/sim is the raymcl_sim_tool library).
+  if(TARGET raymcl::sim_tool)
+    raymcl_add_test_dir(tools/sim raymcl::sim_tool raymcl::mesh_io)
+  endif()
 endif()
 
 # Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and

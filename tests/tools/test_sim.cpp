@@ -326,27 +326,34 @@ TEST_F(Sim, GroundTruthIsTheBodyOfTheGtTumCameraAndTheTumFolderAgrees) {
 }
 
 TEST_F(Sim, VoNoiseMatchesItsSigmaAndCovariance) {
-  // Tiny images: only the VO matters here.
-  run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 400 --vo-noise-trans 0.01 --vo-noise-rot 0.5 --seed 3 --out-log " +
-         path("sim.lcm"));
-  const Log log = read_log(path("sim.lcm"));
-  ASSERT_EQ(log.vo.size(), 399u);
-  std::vector<Vector6d> errors;
-  for (std::size_t k = 0; k < log.vo.size(); ++k) {
-    const Pose3d T_true = camera_from_body(log.truth[k]).inverse() * camera_from_body(log.truth[k + 1]);
-    errors.push_back(log_twist(T_true.inverse() * vo_delta(log.vo[k])));  // noise in the current frame
-    EXPECT_DOUBLE_EQ(log.vo[k].covariance[0][0], 0.01 * 0.01);
-    EXPECT_NEAR(log.vo[k].covariance[5][5], std::pow(0.5 * M_PI / 180.0, 2), 1e-15);
-    EXPECT_EQ(log.vo[k].covariance[0][1], 0.0);
-  }
-  const double sigmas[6] = {0.01, 0.01, 0.01, 0.5 * M_PI / 180, 0.5 * M_PI / 180, 0.5 * M_PI / 180};
-  const double n = static_cast<double>(errors.size());
-  for (int a = 0; a < 6; ++a) {
-    double sum = 0, sum2 = 0;
-    for (const auto& e : errors) sum += e[a], sum2 += e[a] * e[a];
-    const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
-    EXPECT_NEAR(mean, 0.0, 4.0 * sigmas[a] / std::sqrt(n)) << "axis " << a;
-    EXPECT_NEAR(sigma, sigmas[a], 0.15 * sigmas[a]) << "axis " << a;
+  // Tiny images: only the VO matters here. σ is per second (a random walk): at 10 Hz a step
+  // gets σ·√0.1, at 30 Hz σ·√(1/30).
+  for (const int rate : {10, 30}) {
+    const std::string log = path("sim" + std::to_string(rate) + ".lcm");
+    run_ok("--intrinsics 8,6,6.5,6.5,3.5,2.5 --frames 400 --vo-noise-trans 0.03 --vo-noise-rot 1.5 --seed 3 --rate " +
+           std::to_string(rate) + " --out-log " + log);
+    const Log sim = read_log(log);
+    ASSERT_EQ(sim.vo.size(), 399u);
+    const double dt = 1.0 / rate;
+    const double st = 0.03 * std::sqrt(dt), sr = 1.5 * M_PI / 180.0 * std::sqrt(dt);
+    std::vector<Vector6d> errors;
+    for (std::size_t k = 0; k < sim.vo.size(); ++k) {
+      const Pose3d T_true = camera_from_body(sim.truth[k]).inverse() * camera_from_body(sim.truth[k + 1]);
+      errors.push_back(log_twist(T_true.inverse() * vo_delta(sim.vo[k])));  // noise in the current frame
+      const double vo_dt = 1e-6 * static_cast<double>(sim.vo[k].timestamp - sim.vo[k].prev_timestamp);
+      EXPECT_NEAR(sim.vo[k].covariance[0][0], 0.03 * 0.03 * vo_dt, 1e-15);
+      EXPECT_NEAR(sim.vo[k].covariance[5][5], std::pow(1.5 * M_PI / 180.0, 2) * vo_dt, 1e-15);
+      EXPECT_EQ(sim.vo[k].covariance[0][1], 0.0);
+    }
+    const double sigmas[6] = {st, st, st, sr, sr, sr};
+    const double n = static_cast<double>(errors.size());
+    for (int a = 0; a < 6; ++a) {
+      double sum = 0, sum2 = 0;
+      for (const auto& e : errors) sum += e[a], sum2 += e[a] * e[a];
+      const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
+      EXPECT_NEAR(mean, 0.0, 4.0 * sigmas[a] / std::sqrt(n)) << rate << " Hz, axis " << a;
+      EXPECT_NEAR(sigma, sigmas[a], 0.15 * sigmas[a]) << rate << " Hz, axis " << a;
+    }
   }
 }
 

@@ -4,19 +4,10 @@
 
 namespace raymcl::sim {
 
-Pose3d default_T_body_cam() {
-  Pose3d T = Pose3d::Identity();
-  T.linear() = R_body_optical();
-  return T;
-}
-
 std::vector<bot_core::pose_t> ground_truth_messages(const std::vector<std::int64_t>& utimes,
-                                                    const std::vector<Pose3d>& T_map_cam) {
-  if (utimes.size() != T_map_cam.size())
+                                                    const std::vector<Pose3d>& T_map_body) {
+  if (utimes.size() != T_map_body.size())
     throw std::invalid_argument("ground_truth_messages: size mismatch");
-  const Pose3d T_cam_body = default_T_body_cam().inverse();
-  std::vector<Pose3d> T_map_body;
-  for (const Pose3d& T : T_map_cam) T_map_body.push_back(T * T_cam_body);
 
   std::vector<bot_core::pose_t> messages;
   for (std::size_t k = 0; k < T_map_body.size(); ++k) {

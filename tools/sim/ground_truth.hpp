@@ -1,8 +1,7 @@
 #pragma once
 /// \file ground_truth.hpp
-/// The true body pose on GROUND_TRUTH (bot_core.pose_t, SPEC §4): T_map_body = T_map_cam ·
-/// T_body_cam⁻¹ with SPEC §1's default T_body_cam (camera at the body origin looking along body
-/// +X: rotation R_body_optical, no translation).
+/// The true body pose on GROUND_TRUTH (bot_core.pose_t, SPEC §4): T_map_body, whose camera is
+/// T_map_body · T_body_cam (platform.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -11,14 +10,11 @@
 
 namespace raymcl::sim {
 
-/// T_body_cam of SPEC §1's default configuration.
-Pose3d default_T_body_cam();
-
 /// Ground-truth messages for a whole trajectory: one per frame, utime = the frame's time, pos and
-/// orientation (w, x, y, z) of T_map_body, vel (map frame, m/s) and rotation_rate (body frame,
+/// orientation (w, x, y, z) of the body, vel (map frame, m/s) and rotation_rate (body frame,
 /// rad/s) by finite differences (backward; forward for the first frame), accel zero.
 /// Preconditions: same sizes, strictly increasing times.
 std::vector<bot_core::pose_t> ground_truth_messages(const std::vector<std::int64_t>& utimes,
-                                                    const std::vector<Pose3d>& T_map_cam);
+                                                    const std::vector<Pose3d>& T_map_body);
 
 }  // namespace raymcl::sim

@@ -12,6 +12,8 @@ struct OutputOptions {
   std::string tum_dir;    ///< --tum-dir: TUM RGB-D dataset folder ("" = none).
   std::string gt_tum;     ///< --gt-tum: ground-truth camera optical poses, TUM ("" = none).
   std::string cloud_dir;  ///< --cloud-dir: one PCD per frame ("" = none).
+  std::string world_out;  ///< --world-out: the world mesh rendered, binary PLY ("" = none).
+  std::string info_json;  ///< --info-json: what was simulated, JSON (run_info.hpp; "" = none).
   std::string channel_frame = "KINECT_FRAME";      ///< --channel-frame.
   std::string channel_vo = "KINECT_REL_ODOMETRY";  ///< --channel-vo.
   std::string channel_gt = "GROUND_TRUTH";         ///< --channel-gt.

@@ -5,8 +5,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "planar_walk.hpp"
 #include "raymcl/random.hpp"
 #include "sim_streams.hpp"
+#include "text_format.hpp"
+#include "usage_error.hpp"
+#include "walk_space.hpp"
 
 namespace raymcl::sim {
 
@@ -17,130 +21,6 @@ constexpr int kGoalAttempts = 40;
 constexpr double kTourAreaPerWaypoint = 8.0;
 constexpr int kTourMin = 3;
 constexpr int kTourMax = 30;
-
-/// One piece of the walk: a straight move at a fixed heading, or a turn in place.
-struct Leg {
-  double t0 = 0.0, t1 = 0.0;
-  Eigen::Vector2d p0 = Eigen::Vector2d::Zero(), p1 = Eigen::Vector2d::Zero();
-  double floor0 = 0.0, floor1 = 0.0;
-  double yaw0 = 0.0, yaw1 = 0.0;
-};
-
-/// Builds the legs as waypoints arrive, until the walk is long enough.
-class Walk {
- public:
-  Walk(const FreeSpace& free_space, const PathOptions& options, const FrameTiming& timing,
-       const Eigen::Vector2d& start)
-      : free_space_(free_space), options_(options), timing_(timing), position_(start) {
-    waypoints_.push_back(start);
-    needed_time_ = timing.frames > 0 ? (timing.frames - 1) / timing.rate_hz : 0.0;
-  }
-
-  bool done() const {
-    return timing_.frames > 0 ? time_ >= needed_time_ && !legs_.empty()
-                              : length_ >= options_.length_m;
-  }
-
-  /// Walks to `target` (a clear straight line from the current position).
-  void go_to(const Eigen::Vector2d& target) {
-    if (done()) return;
-    const Eigen::Vector2d delta = target - position_;
-    double distance = delta.norm();
-    if (distance < 1e-9) return;
-    const double heading = std::atan2(delta.y(), delta.x());
-    const double floor0 = free_space_.floor_at(position_.x(), position_.y());
-    const double floor1 = free_space_.floor_at(target.x(), target.y());
-    if (legs_.empty()) {
-      yaw_ = heading;
-    } else {
-      const double turn = wrap_angle(heading - yaw_);
-      if (std::abs(turn) > 1e-9) {
-        Leg leg{time_,     time_ + std::abs(turn) / options_.turn_rate_rad,
-                position_, position_,
-                floor0,    floor0,
-                yaw_,      yaw_ + turn};
-        legs_.push_back(leg);
-        time_ = leg.t1;
-        yaw_ = heading;
-      }
-    }
-    double fraction = 1.0;
-    if (timing_.frames == 0 && length_ + distance > options_.length_m) {
-      fraction = (options_.length_m - length_) / distance;
-      distance = options_.length_m - length_;
-    }
-    const Eigen::Vector2d end = position_ + fraction * delta;
-    Leg leg{time_,  time_ + distance / options_.speed_mps, position_, end,
-            floor0, floor0 + fraction * (floor1 - floor0), heading,   heading};
-    legs_.push_back(leg);
-    time_ = leg.t1;
-    length_ += distance;
-    position_ = end;
-    waypoints_.push_back(end);
-  }
-
-  void go_along(const std::vector<Eigen::Vector2d>& route) {
-    for (std::size_t i = 1; i < route.size() && !done(); ++i) go_to(route[i]);
-  }
-
-  /// The walk sampled at the frame rate, with the hand-held wobble.
-  GeneratedPath sample(const HandheldWobble& wobble) const {
-    GeneratedPath path;
-    path.waypoints = waypoints_;
-    path.length_m = length_;
-    const int frames = timing_.frames > 0
-                           ? timing_.frames
-                           : static_cast<int>(std::floor(time_ * timing_.rate_hz + 1e-9)) + 1;
-    std::size_t leg = 0;
-    for (int k = 0; k < frames; ++k) {
-      const double t = k / timing_.rate_hz;
-      while (leg + 1 < legs_.size() && t > legs_[leg].t1) ++leg;
-      Eigen::Vector2d p = position_;
-      double floor = free_space_.floor_at(position_.x(), position_.y()), yaw = yaw_;
-      if (!legs_.empty()) {
-        const Leg& l = legs_[leg];
-        const double s = l.t1 > l.t0 ? std::clamp((t - l.t0) / (l.t1 - l.t0), 0.0, 1.0) : 1.0;
-        p = l.p0 + s * (l.p1 - l.p0);
-        floor = l.floor0 + s * (l.floor1 - l.floor0);
-        yaw = l.yaw0 + s * (l.yaw1 - l.yaw0);
-      }
-      const Wobble w = wobble.at(t);
-      Pose3d T_map_cam = Pose3d::Identity();
-      T_map_cam.linear() =
-          rpy_to_rotation(w.roll, w.pitch, wrap_angle(yaw + w.yaw)) * R_body_optical();
-      T_map_cam.translation() = Eigen::Vector3d(p.x(), p.y(), floor + w.height_m);
-      path.T_map_cam.push_back(T_map_cam);
-    }
-    return path;
-  }
-
-  const Eigen::Vector2d& position() const { return position_; }
-
- private:
-  const FreeSpace& free_space_;
-  const PathOptions& options_;
-  const FrameTiming& timing_;
-  Eigen::Vector2d position_;
-  double yaw_ = 0.0;
-  double time_ = 0.0;
-  double length_ = 0.0;
-  double needed_time_ = 0.0;
-  std::vector<Leg> legs_;
-  std::vector<Eigen::Vector2d> waypoints_;
-};
-
-/// Cells of the largest connected component: a walk can reach every one of them.
-std::vector<int> largest_component(const FreeSpacePlanner& planner) {
-  int best = 0;
-  for (std::size_t i = 0; i < planner.cells().size(); ++i)
-    if (planner.component_size(static_cast<int>(i)) > planner.component_size(best))
-      best = static_cast<int>(i);
-  std::vector<int> cells;
-  for (std::size_t i = 0; i < planner.cells().size(); ++i)
-    if (planner.component(static_cast<int>(i)) == planner.component(best))
-      cells.push_back(static_cast<int>(i));
-  return cells;
-}
 
 int pick(const std::vector<int>& cells, RandomStream& rng) {
   return cells[std::min(cells.size() - 1, static_cast<std::size_t>(
@@ -189,22 +69,107 @@ std::vector<int> tour_waypoints(const FreeSpacePlanner& planner, const std::vect
   return order;
 }
 
-}  // namespace
+WalkLimits walk_limits(const PathOptions& options, const PlatformOptions& platform) {
+  WalkLimits limits;
+  limits.speed_mps = options.speed_mps;
+  limits.turn_rate_rad = options.turn_rate_rad;
+  if (platform.kind == PlatformKind::kRobot) {
+    limits.accel_mps2 = platform.accel_mps2;
+    limits.angular_accel_rad = platform.angular_accel_rad;
+  }
+  return limits;
+}
 
-GeneratedPath generate_path(const FreeSpacePlanner& planner, const FreeSpace& free_space,
-                            const PathOptions& options, const FrameTiming& timing) {
-  RandomStream rng(options.seed, 0, kPathStream, StreamPurpose::kSimulator);
-  const std::vector<int> component = largest_component(planner);
-  if (component.size() < 2) throw std::runtime_error("the free space is too small for a walk");
-  const int start = pick(component, rng);
-  Walk walk(free_space, options, timing, planner.centre(start));
+/// Heading of a body's X axis projected on the map plane (rad).
+double body_heading(const Pose3d& T_map_body) {
+  return std::atan2(T_map_body.linear()(1, 0), T_map_body.linear()(0, 0));
+}
+
+/// Poses of the sampled walk: the hand-held camera with its wobble and the body behind it, or the
+/// level robot body with the camera on its mount.
+void place_platform(const std::vector<WalkPoint>& points, const PathOptions& options,
+                    const PlatformOptions& platform, double rate_hz, GeneratedPath& path) {
   WobbleOptions wobble_options = options.wobble;
   wobble_options.seed = options.seed;
   const HandheldWobble wobble(wobble_options);
+  const Pose3d T_cam_body = platform.T_body_cam.inverse();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const WalkPoint& p = points[k];
+    Pose3d T_map_cam = Pose3d::Identity(), T_map_body = Pose3d::Identity();
+    if (platform.kind == PlatformKind::kHandheld) {
+      const Wobble w = wobble.at(static_cast<double>(k) / rate_hz);
+      T_map_cam.linear() =
+          rpy_to_rotation(w.roll, w.pitch, wrap_angle(p.heading + w.yaw)) * R_body_optical();
+      T_map_cam.translation() =
+          Eigen::Vector3d(p.position.x(), p.position.y(), p.floor_z + w.height_m);
+      T_map_body = T_map_cam * T_cam_body;
+    } else {
+      // A rotation about Z alone, written out so that roll and pitch are exactly zero.
+      const double c = std::cos(p.heading), s = std::sin(p.heading);
+      T_map_body.linear() << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+      // The floor to the millimetre: the scan's float round-off (~1e-7 m) would otherwise make a
+      // level floor look uneven, and the robot's height constant only nearly.
+      const double floor_z = std::round(p.floor_z * 1000.0) / 1000.0;
+      T_map_body.translation() =
+          Eigen::Vector3d(p.position.x(), p.position.y(), floor_z + platform.body_height_m);
+      T_map_cam = T_map_body * platform.T_body_cam;
+    }
+    path.T_map_cam.push_back(T_map_cam);
+    path.T_map_body.push_back(T_map_body);
+  }
+}
 
+}  // namespace
+
+std::vector<int> kidnap_frames(const KidnapOptions& kidnap, double rate_hz) {
+  std::vector<int> frames;
+  for (const double t : kidnap.times_s) {
+    const int k = static_cast<int>(std::ceil(t * rate_hz - 1e-9));
+    if (!(t > 0.0) || k < 1)
+      throw tools::UsageError(tools::format("--kidnap %g: must come after the first frame", t));
+    if (!frames.empty() && k <= frames.back())
+      throw tools::UsageError(
+          tools::format("--kidnap %g: kidnap times must increase by at least one frame", t));
+    frames.push_back(k);
+  }
+  return frames;
+}
+
+GeneratedPath generate_path(const WalkSpace& space, const PathOptions& options,
+                            const PlatformOptions& platform, const FrameTiming& timing) {
+  const FreeSpacePlanner& planner = space.planner();
+  RandomStream rng(options.seed, 0, kPathStream, StreamPurpose::kSimulator);
+  RandomStream kidnap_rng(options.seed, 0, kKidnapStream, StreamPurpose::kSimulator);
+  const std::vector<int>& component = space.reachable_cells();
+  if (component.size() < 2) throw std::runtime_error("the free space is too small for a walk");
+  const std::vector<int> jump_frames = kidnap_frames(options.kidnap, timing.rate_hz);
+  std::vector<double> jump_times;
+  for (const int k : jump_frames) jump_times.push_back((k - 0.5) / timing.rate_hz);
+
+  const int start = pick(component, rng);
+  PlanarWalk walk(space.free_space(), walk_limits(options, platform), timing, options.length_m,
+                  jump_times, planner.centre(start));
+  // Landings far enough that the frames on either side of the jump (each up to half a frame of
+  // walking away from it, and the body up to the mount's reach off the camera) are still at
+  // least min_distance_m apart.
+  const double landing_distance = options.kidnap.min_distance_m +
+                                  options.speed_mps / timing.rate_hz +
+                                  2.0 * platform.T_body_cam.translation().norm();
   int current = start;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> jumps;
+  const auto land_if_kidnapped = [&] {
+    if (!walk.interrupted()) return false;
+    const KidnapTarget target =
+        choose_kidnap_target(planner, component, walk.position(), landing_distance, kidnap_rng);
+    jumps.push_back({walk.position(), planner.centre(target.cell)});
+    walk.jump_to(planner.centre(target.cell), target.heading);
+    current = target.cell;
+    return true;
+  };
+
   if (options.kind == PathKind::kRandom) {
     while (!walk.done()) {
+      if (land_if_kidnapped()) continue;
       bool moved = false;
       for (int attempt = 0; attempt < kGoalAttempts && !moved; ++attempt) {
         const int goal = pick(component, rng);
@@ -222,11 +187,13 @@ GeneratedPath generate_path(const FreeSpacePlanner& planner, const FreeSpace& fr
         throw std::runtime_error("no clear walk through the free space (try a smaller --margin)");
     }
   } else {
-    const double cell_area = free_space.options().cell_size * free_space.options().cell_size;
+    const double cell_area =
+        space.free_space().options().cell_size * space.free_space().options().cell_size;
     const std::vector<int> stops = tour_waypoints(planner, component, start, cell_area);
     while (!walk.done()) {
       bool moved = false;
       for (std::size_t i = 1; i <= stops.size() && !walk.done(); ++i) {
+        moved = land_if_kidnapped() || moved;
         const int goal = stops[i % stops.size()];  // ... and back to the start: a loop.
         const std::vector<Eigen::Vector2d> route = planner.plan(current, goal);
         if (route.size() < 2) continue;
@@ -238,7 +205,31 @@ GeneratedPath generate_path(const FreeSpacePlanner& planner, const FreeSpace& fr
         throw std::runtime_error("no clear tour through the free space (try a smaller --margin)");
     }
   }
-  return walk.sample(wobble);
+  if (walk.jumps() < static_cast<int>(jump_frames.size()))
+    throw tools::UsageError(tools::format(
+        "--kidnap %g: the walk ends before it (%.1f s; use more --frames or a longer --length)",
+        options.kidnap.times_s[static_cast<std::size_t>(walk.jumps())],
+        walk.sample().size() / timing.rate_hz));
+
+  GeneratedPath path;
+  path.waypoints = walk.waypoints();
+  path.length_m = walk.length();
+  place_platform(walk.sample(), options, platform, timing.rate_hz, path);
+  for (std::size_t j = 0; j < jump_frames.size(); ++j) {
+    const int k = jump_frames[j];
+    if (k >= static_cast<int>(path.T_map_body.size())) break;  // Jumped after the last frame.
+    KidnapEvent event;
+    event.frame = k;
+    event.time_s = jump_times[j];
+    event.from = jumps[j].first;
+    event.to = jumps[j].second;
+    const Pose3d& before = path.T_map_body[static_cast<std::size_t>(k - 1)];
+    const Pose3d& after = path.T_map_body[static_cast<std::size_t>(k)];
+    event.distance_m = (after.translation() - before.translation()).head<2>().norm();
+    event.heading_change_rad = wrap_angle(body_heading(after) - body_heading(before));
+    path.kidnaps.push_back(event);
+  }
+  return path;
 }
 
 }  // namespace raymcl::sim

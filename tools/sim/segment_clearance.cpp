@@ -35,9 +35,7 @@ bool SegmentClearance::clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 
   // Ray casting: a ribbon of rays swept along the segment, as wide as twice the margin.
   const Eigen::Vector2d side = Eigen::Vector2d(-ab.y(), ab.x()) / length;
-  const double heights[3] = {options_.height_min_m,
-                             0.5 * (options_.height_min_m + options_.height_max_m),
-                             options_.height_max_m};
+  const std::vector<double>& heights = options_.heights_m;
   const double offsets[5] = {0.0, -0.5, 0.5, -1.0, 1.0};
   for (const double h : heights) {
     for (const double o : offsets) {

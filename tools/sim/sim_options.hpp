@@ -9,12 +9,14 @@
 #include "frame_timing.hpp"
 #include "output_options.hpp"
 #include "path_generator.hpp"
+#include "platform.hpp"
 #include "raymcl/camera_model.hpp"
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/mesh_io.hpp"
 #include "raymcl/surface_texture.hpp"
 #include "usage_error.hpp"
 #include "vo_simulator.hpp"
+#include "world_builder.hpp"
 
 namespace raymcl::sim {
 
@@ -41,12 +43,16 @@ struct SimOptions {
   std::string trajectory_path;  ///< --trajectory: TUM file of camera poses; empty = generate.
   FrameTiming timing;           ///< Frame count and rate.
   PathOptions path;             ///< A generated walk (--path, --length, --speed, --turn-rate,
-                                ///< --camera-height, --margin, --wobble).
+                                ///< --camera-height, --margin, --wobble, --kidnap*).
+  PlatformOptions platform;     ///< What carries the camera (--platform, --mount, --body-height,
+                                ///< --accel).
+  WorldOptions world;           ///< What the world has that the map has not (--clutter,
+                                ///< --furniture, --obstacle-clearance, --move-furniture ...).
   CameraOptions camera;         ///< The depth and colour camera.
   VoNoiseOptions vo;            ///< Simulated VO (--vo-*).
   OutputOptions output;         ///< Where frames, VO and ground truth go.
   std::uint64_t seed = 1;       ///< --seed: keys every random stream (the parser hands it to
-                                ///< path, camera.noise and vo).
+                                ///< path, world, camera.noise and vo).
   int threads = 0;              ///< --threads: worker threads (0 = all cores).
   bool quiet = false;           ///< --quiet: no progress bar, no summary.
 };

@@ -4,22 +4,32 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "free_space_planner.hpp"
 #include "path_generator.hpp"
-#include "raymcl/free_space.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
-#include "segment_clearance.hpp"
+#include "walk_space.hpp"
 
 namespace raymcl::sim {
 
 namespace {
 
+bool is_kidnap_frame(const Trajectory& t, std::size_t k) {
+  return std::any_of(t.kidnaps.begin(), t.kidnaps.end(),
+                     [&](const KidnapEvent& e) { return static_cast<std::size_t>(e.frame) == k; });
+}
+
 void add_length(Trajectory& t) {
   for (std::size_t k = 1; k < t.T_map_cam.size(); ++k)
-    t.length_m += (t.T_map_cam[k].translation() - t.T_map_cam[k - 1].translation()).norm();
+    if (!is_kidnap_frame(t, k))
+      t.length_m += (t.T_map_cam[k].translation() - t.T_map_cam[k - 1].translation()).norm();
 }
 
 }  // namespace
+
+Pose3d seen_camera_motion(const Trajectory& t, std::size_t k) {
+  if (!is_kidnap_frame(t, k)) return t.T_map_cam[k - 1].inverse() * t.T_map_cam[k];
+  if (k < 2) return Pose3d::Identity();
+  return t.T_map_cam[k - 2].inverse() * t.T_map_cam[k - 1];
+}
 
 Trajectory trajectory_from_tum(const SimOptions& o) {
   const std::vector<service::StampedPose> poses = service::read_tum(o.trajectory_path);
@@ -49,38 +59,26 @@ Trajectory trajectory_from_tum(const SimOptions& o) {
       t.T_map_cam.push_back(poses[k].T_map_cam);
     }
   }
+  const Pose3d T_cam_body = o.platform.T_body_cam.inverse();
+  for (const Pose3d& T : t.T_map_cam) t.T_map_body.push_back(T * T_cam_body);
   add_length(t);
   return t;
 }
 
 Trajectory generated_trajectory(const SimOptions& o, const Map& map) {
-  const WobbleOptions& heights = o.path.wobble;
-  FreeSpaceOptions fs_options;
-  fs_options.min_height = heights.height_min_m;
-  fs_options.max_height = heights.height_max_m;
-  fs_options.wall_margin = o.path.margin_m;
-  fs_options.max_floor_drop = std::max(fs_options.max_floor_drop, heights.height_min_m);
-  const FreeSpace free_space(map, fs_options);
-  if (free_space.empty())
-    throw std::runtime_error(
-        o.map.path + ": no free space for a camera " + std::to_string(heights.height_min_m) + ".." +
-        std::to_string(heights.height_max_m) + " m above a floor with " +
-        std::to_string(o.path.margin_m) + " m clearance (--camera-height, --margin)");
-  ClearanceOptions clearance_options;
-  clearance_options.margin_m = o.path.margin_m;
-  clearance_options.height_min_m = heights.height_min_m;
-  clearance_options.height_max_m = heights.height_max_m;
-  const SegmentClearance clearance(map, free_space, clearance_options);
-  const FreeSpacePlanner planner(free_space, clearance);
-
   GeneratedPath path;
   try {
-    path = generate_path(planner, free_space, o.path, o.timing);
+    const WalkSpace space(map, o.path, o.platform);
+    path = generate_path(space, o.path, o.platform, o.timing);
+  } catch (const UsageError&) {
+    throw;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(o.map.path + ": " + e.what());
   }
   Trajectory t;
   t.T_map_cam = std::move(path.T_map_cam);
+  t.T_map_body = std::move(path.T_map_body);
+  t.kidnaps = std::move(path.kidnaps);
   for (std::size_t k = 0; k < t.T_map_cam.size(); ++k)
     t.utimes.push_back(o.timing.start_utime +
                        static_cast<std::int64_t>(std::llround(k * 1e6 / o.timing.rate_hz)));

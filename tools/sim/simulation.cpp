@@ -21,9 +21,11 @@
 #include "raymcl/parallel.hpp"
 #include "raymcl/service/kinect_frame_encoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
+#include "run_info.hpp"
 #include "sim_trajectory.hpp"
 #include "tum_dataset_writer.hpp"
 #include "vo_simulator.hpp"
+#include "world_builder.hpp"
 
 namespace raymcl::sim {
 
@@ -50,6 +52,24 @@ std::unique_ptr<Map> load_map(const MapSource& source) {
   }
 }
 
+/// The walk as polylines of camera and of body positions, broken at each kidnap.
+std::vector<std::vector<Eigen::Vector2d>> path_pieces(const Trajectory& t) {
+  std::vector<std::vector<Eigen::Vector2d>> pieces;
+  std::size_t begin = 0;
+  const auto cut = [&](std::size_t end) {
+    std::vector<Eigen::Vector2d> camera, body;
+    for (std::size_t k = begin; k < end; ++k) {
+      camera.push_back(t.T_map_cam[k].translation().head<2>());
+      body.push_back(t.T_map_body[k].translation().head<2>());
+    }
+    if (!camera.empty()) pieces.push_back(std::move(camera)), pieces.push_back(std::move(body));
+    begin = end;
+  };
+  for (const KidnapEvent& e : t.kidnaps) cut(static_cast<std::size_t>(e.frame));
+  cut(t.T_map_cam.size());
+  return pieces;
+}
+
 /// The outputs that take encoded LCM messages, opened before the work so a bad path fails at once.
 std::vector<std::unique_ptr<LcmOutput>> open_lcm_outputs(const OutputOptions& out) {
   std::vector<std::unique_ptr<LcmOutput>> outputs;
@@ -74,6 +94,15 @@ void run_simulation(const SimOptions& o) {
   const int frames = static_cast<int>(trajectory.T_map_cam.size());
   if (frames == 0) throw std::runtime_error(o.trajectory_path + ": no poses to render");
 
+  // The world: the map itself, or the map with furniture moved and obstacles added.
+  const World world = build_world(*map, path_pieces(trajectory), o.world);
+  std::unique_ptr<Map> world_map;
+  if (changes_world(o.world)) world_map = std::make_unique<Map>(world.mesh);
+  const Map& rendered = world_map ? *world_map : *map;
+  if (!o.output.world_out.empty()) write_ply(world.mesh, o.output.world_out);
+  const std::vector<VoBurst> bursts = schedule_vo_bursts(o.vo.bursts, trajectory.utimes.front(),
+                                                         trajectory.utimes.back(), o.vo.seed);
+
   const OutputOptions& out = o.output;
   std::vector<std::unique_ptr<LcmOutput>> lcm_outputs = open_lcm_outputs(out);
   std::unique_ptr<TumDatasetWriter> tum;
@@ -85,17 +114,18 @@ void run_simulation(const SimOptions& o) {
     if (error) throw std::runtime_error(out.cloud_dir + ": cannot create: " + error.message());
   }
   if (!out.gt_tum.empty()) check_writable(out.gt_tum);
+  if (!out.info_json.empty()) check_writable(out.info_json);
 
   DepthRendererOptions render_options;
   render_options.max_range = kRenderRange;
   render_options.normals = false;
   render_options.colors = o.camera.rgb;
   render_options.texture = o.camera.texture;
-  const DepthRenderer renderer(*map, o.camera.intrinsics, render_options);
+  const DepthRenderer renderer(rendered, o.camera.intrinsics, render_options);
   const KinectNoise noise(o.camera.noise);
-  const VoSimulator vo(o.vo);
+  const VoSimulator vo(o.vo, bursts);
   const std::vector<bot_core::pose_t> ground_truth =
-      ground_truth_messages(trajectory.utimes, trajectory.T_map_cam);
+      ground_truth_messages(trajectory.utimes, trajectory.T_map_body);
 
   RenderedImage image;
   std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
@@ -123,8 +153,9 @@ void run_simulation(const SimOptions& o) {
           service::encode_kinect_frame(utime, image.width, image.height, depth_mm.data(), rgb));
       std::vector<std::uint8_t> vo_bytes;
       if (k > 0) {
-        const auto update = vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1],
-                                      utime, trajectory.T_map_cam[k - 1], trajectory.T_map_cam[k]);
+        const auto update =
+            vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1], utime,
+                      seen_camera_motion(trajectory, static_cast<std::size_t>(k)));
         if (update) vo_bytes = encode_message(*update);
       }
       const auto gt_bytes = encode_message(ground_truth[k]);
@@ -149,7 +180,20 @@ void run_simulation(const SimOptions& o) {
       poses.push_back({trajectory.utimes[k], trajectory.T_map_cam[k]});
     service::write_tum(out.gt_tum, poses);
   }
+  if (!out.info_json.empty()) {
+    std::ofstream info(out.info_json);
+    write_run_info(info, o, trajectory, bursts, world);
+    if (!info.flush()) throw std::runtime_error(out.info_json + ": cannot write");
+  }
   if (!o.quiet) {
+    for (const KidnapEvent& e : trajectory.kidnaps)
+      std::printf("raymcl-sim: %s\n", describe_kidnap(e).c_str());
+    if (changes_world(o.world))
+      std::printf(
+          "raymcl-sim: world = map + %zu objects (%d people, %d furniture asked), %zu boxes "
+          "removed, %zu left in place\n",
+          world.added.size(), world.clutter_requested, world.furniture_requested,
+          world.removed.size(), world.kept.size());
     const double ms = 1e3 * simulate_seconds / frames;
     std::printf(
         "raymcl-sim: %d frames %dx%d, %.1f m of trajectory; render + noise %.2f ms/frame (%.1f "
