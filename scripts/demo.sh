@@ -12,7 +12,7 @@ mkdir -p "$OUT"
 
 echo "== raymcl demo: 40 x 30 m office, 30 s hand-held walk at 10 Hz, 640x480 Kinect-noise depth"
 "$BIN/raymcl-sim" --map "$MAP" --path tour --frames 300 --rate 10 --seed 7 \
-  --vo-noise-trans 0.01 --vo-noise-rot 0.3 --vo-dropout 0.02 \
+  --vo-noise-trans 0.032 --vo-noise-rot 0.95 --vo-dropout 0.02 \
   --out-log "$OUT/office.lcm" --gt-tum "$OUT/ground_truth.txt"
 
 echo "== localizing with raymcl-replay (a 0.3 m / 5 deg cloud around the first true pose)"

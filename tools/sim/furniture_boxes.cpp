@@ -79,6 +79,17 @@ std::vector<FurnitureBox> find_furniture_boxes(const Map& map, const std::string
     b.movable = b.box.sizes().z() <= max_height_m && stands_free_on_floor(map, b.box);
     boxes.push_back(std::move(b));
   }
+  // Stacks (a sofa's back on its seat, a television on its cabinet) stay as they are: neither the
+  // box on top nor the one under it moves.
+  for (FurnitureBox& upper : boxes)
+    for (FurnitureBox& lower : boxes) {
+      const bool overlap =
+          upper.box.min().x() < lower.box.max().x() && lower.box.min().x() < upper.box.max().x() &&
+          upper.box.min().y() < lower.box.max().y() && lower.box.min().y() < upper.box.max().y();
+      if (&upper != &lower && overlap &&
+          std::abs(upper.box.min().z() - lower.box.max().z()) <= kOnFloor)
+        upper.movable = lower.movable = false;
+    }
   return boxes;
 }
 

@@ -19,9 +19,9 @@ struct FurnitureBox {
   Eigen::AlignedBox3f box;             ///< Its corners (map frame).
   std::vector<std::size_t> triangles;  ///< Its triangles in the mesh.
   Eigen::Matrix<std::uint8_t, 3, 1> colour{140, 100, 60};  ///< Its vertex colour in the mesh.
-  bool movable = false;  ///< Stands on the floor, is at most max_height tall and nothing rests on
-                         ///< it or hangs right above it (a desk, not a door lintel, a pillar or a
-                         ///< cabinet with a television on it).
+  bool movable = false;  ///< Stands on the floor, is at most max_height tall, and neither rests
+                         ///< on another box nor has one or the ceiling on it (a desk; not a door
+                         ///< lintel, a pillar, or a cabinet with a television on it).
 };
 
 /// Reads the box list at `list_path` and finds each box in `map`'s mesh (triangles whose three
