@@ -44,6 +44,10 @@ if(RAYMCL_BUILD_TOOLS)
   if(TARGET raymcl::sim_tool)
     raymcl_add_test_dir(tools/sim raymcl::sim_tool raymcl::mesh_io)
   endif()
+  if(TARGET raymcl::scenarios_tool)
+    raymcl_add_test_dir(tools/scenarios raymcl::scenarios_tool)
+    add_dependencies(test_recording_cache raymcl-sim)
+  endif()
 endif()
 
 # Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and
@@ -93,6 +97,11 @@ if(TARGET test_sim AND TARGET raymcl-sim)
   add_dependencies(test_sim raymcl-sim)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   target_link_libraries(test_sim PRIVATE raymcl::service opencv_core opencv_imgcodecs)
+endif()
+
+# tests/tools/test_scenarios runs the built raymcl-scenarios (which runs raymcl-sim and -replay).
+if(TARGET test_scenarios AND TARGET raymcl-scenarios)
+  add_dependencies(test_scenarios raymcl-scenarios)
 endif()
 
 # tests/tools/test_eval_view runs the built raymcl-eval, raymcl-view and raymcl-replay on a log
