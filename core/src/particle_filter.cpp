@@ -93,6 +93,7 @@ void ParticleFilter::restart_cloud(int n, Draw draw) {
   monitor_.reset();
   relocalizer_.reset();
   search_pending_ = false;
+  verifications_pending_ = 0;
   measured_once_ = false;
   dt_since_update_ = 0.0;
   last_odometry_used_ = last_odometry_rejected_ = false;
@@ -132,8 +133,10 @@ void ParticleFilter::init_global(double camera_height_min, double camera_height_
                                  int particles) {
   if (particles < 0) throw std::invalid_argument("filter: negative particle count");
   if (!prior_) throw std::logic_error("filter: global initialisation needs the map's free space");
-  GlobalPriorParams heights{camera_height_min, camera_height_max};
-  prior_.emplace(*free_space_, heights, sensors_.front().T_body_cam());
+  GlobalPriorParams prior = config_.global_prior;
+  prior.camera_height_min = camera_height_min;
+  prior.camera_height_max = camera_height_max;
+  prior_.emplace(*free_space_, prior, sensors_.front().T_body_cam());
   const int n = particles > 0 ? particles : global_particle_count();
   restart_cloud(n, [this](RandomStream& rng) { return prior_->sample(rng); });
   search_pending_ = config_.global_search.rounds > 0;
@@ -195,10 +198,32 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   const Relocalizer::Weigh weigh = [&](ParticleCloud& cloud) {
     scorer_.score(cloud.particles, sensor, measured_, cloud.log_likelihood);
   };
+  // The floor of this frame, found once and only when a global cloud is drawn on it.
+  std::optional<std::optional<FloorObservation>> floor;
+  const auto frame_floor = [&]() -> const std::optional<FloorObservation>& {
+    if (!floor) floor = observe_floor(measured_depth_m, sensor.camera(), sensor.T_body_cam(),
+                                      config_.floor);
+    return *floor;
+  };
   double log_evidence = std::numeric_limits<double>::quiet_NaN();
   if (std::exchange(search_pending_, false)) {
+    if (config_.global_prior.floor_share > 0.0 && frame_floor()) {
+      // The frame shows the floor: the global cloud takes the camera's height and tilt from it
+      // (docs/filter.md §2).
+      const std::size_t n = cloud_.size();
+      const std::uint64_t frame = ++frame_;
+      const std::optional<FloorObservation>& observed = frame_floor();
+      parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          RandomStream rng(config_.seed, frame, i, StreamPurpose::kInit);
+          cloud_.particles[i] = prior_->sample(rng, i, n, observed);
+          cloud_.particles[i].velocity = sample_initial_velocity(config_.motion, rng);
+        }
+      });
+    }
     // The search's weights carry the frame once: it is not weighed again (docs/filter.md §6).
     frame_ += global_search(cloud_, weigh, config_.global_search, config_.seed, frame_ + 1);
+    begin_verification();
   } else {
     weigh(cloud_);
     lap.into(timings_.raycast_ms);
@@ -210,7 +235,7 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   lap.into(timings_.score_ms);
   estimate_cloud();
   lap.into(timings_.estimate_ms);
-  if (relocalize(weigh, log_evidence, dt))
+  if (relocalize(weigh, frame_floor, log_evidence, dt))
     monitor_.observe(best_particle_fit(sensor), valid_pixels, 0.0);
   lap.into(timings_.relocalize_ms);
   measured_once_ = true;
@@ -225,9 +250,11 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   estimate_.mean_pixel_log_likelihood = log_evidence / valid_pixels;
   estimate_.camera = camera;
   estimate_.recovery = monitor_.state();
-  estimate_.status = classify_status({sigma_xy, estimate_.cluster_mass, monitor_.state().fit_fast,
-                                      monitor_.state().suspect, measured_once_},
-                                     config_.status);
+  estimate_.verifying = verifications_pending_ > 0;
+  estimate_.status =
+      classify_status({sigma_xy, estimate_.cluster_mass, monitor_.state().fit_fast,
+                       monitor_.state().suspect || estimate_.verifying, measured_once_},
+                      config_.status);
   RandomStream rng(config_.seed, frame_, 0, StreamPurpose::kResample);
   estimate_.resampled = kld_resample(cloud_, config_.resampling, particle_ceiling(), rng).resampled;
   lap.into(timings_.resample_ms);
@@ -268,14 +295,21 @@ void ParticleFilter::estimate_cloud() {
   estimate_ = est;
 }
 
-bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, double log_evidence, double dt) {
+void ParticleFilter::begin_verification() {
+  verifications_pending_ = config_.relocalization.verify_searches;
+  relocalizer_.defer(config_.relocalization.verify_delay_s);
+}
+
+bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, const FrameFloor& frame_floor,
+                                double log_evidence, double dt) {
   bool switched = false;
   if (!config_.relocalization.enabled || !prior_) return switched;
   if (!relocalizer_.active()) {
     relocalizer_.tick(dt);
-    if (!monitor_.state().suspect) return switched;
-    const int rounds = relocalizer_.start(global_particle_count(), *prior_, config_.motion, weigh,
-                                          config_.global_search, frame_ + 1);
+    if (!monitor_.state().suspect && verifications_pending_ == 0) return switched;
+    const int rounds =
+        relocalizer_.start(global_particle_count(), *prior_, frame_floor(), config_.motion, weigh,
+                           config_.global_search, frame_ + 1);
     frame_ += static_cast<std::uint64_t>(rounds);
     if (rounds > 0) ++estimate_.searches;
   } else if (std::isfinite(log_evidence)) {
@@ -286,9 +320,14 @@ bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, double log_evid
         monitor_.reset();
         estimate_cloud();
         estimate_.relocalized = switched = true;
+        begin_verification();
         break;
       case RelocalizationEvent::kConfirmed:
         monitor_.clear_suspicion();
+        verifications_pending_ = 0;
+        break;
+      case RelocalizationEvent::kAbandoned:
+        verifications_pending_ = std::max(0, verifications_pending_ - 1);
         break;
       default:
         break;

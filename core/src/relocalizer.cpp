@@ -14,22 +14,24 @@ Relocalizer::Relocalizer(const RelocalizerParams& params, std::uint64_t seed)
   if (!(params.switch_log_ratio > 0.0) || !(params.max_search_s > params.min_lead_s) ||
       !(params.min_lead_s >= 0.0) ||
       !(params.cooldown_s >= 0.0) || !(params.confirm_distance_m >= 0.0) ||
-      !(params.confirm_heading_deg >= 0.0) || !std::isfinite(params.switch_log_ratio) ||
+      !(params.confirm_heading_deg >= 0.0) || params.verify_searches < 0 ||
+      !(params.verify_delay_s >= 0.0) || !std::isfinite(params.switch_log_ratio) ||
       !std::isfinite(params.max_search_s) || !std::isfinite(params.cooldown_s))
     throw std::invalid_argument(
         "relocalizer: need switch_log_ratio > 0, 0 <= min_lead_s < max_search_s, cooldown and "
         "confirmation bounds >= 0, all finite");
 }
 
-int Relocalizer::start(int particles, const GlobalPrior& prior, const MotionNoiseParams& motion,
-                       const Weigh& weigh, const GlobalSearchParams& search,
-                       std::uint64_t first_frame) {
+int Relocalizer::start(int particles, const GlobalPrior& prior,
+                       const std::optional<FloorObservation>& floor,
+                       const MotionNoiseParams& motion, const Weigh& weigh,
+                       const GlobalSearchParams& search, std::uint64_t first_frame) {
   if (active_ || cooldown_left_s_ > 0.0 || particles < 1) return 0;
   candidate_.particles.assign(static_cast<std::size_t>(particles), Particle{});
   parallel_for(candidate_.size(), 256, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       RandomStream rng(seed_, first_frame, i, StreamPurpose::kRecovery);
-      candidate_.particles[i] = prior.sample(rng);
+      candidate_.particles[i] = prior.sample(rng, i, candidate_.size(), floor);
       candidate_.particles[i].velocity = sample_initial_velocity(motion, rng);
     }
   });

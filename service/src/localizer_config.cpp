@@ -254,6 +254,12 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("confirm_heading_deg", r.confirm_heading_deg);
     if (!(r.confirm_distance_m >= 0.0) || !(r.confirm_heading_deg >= 0.0))
       s.fail(s.join("confirm_distance_m"), "confirmation bounds must be non-negative");
+    s.get("verify_searches", r.verify_searches);
+    if (r.verify_searches < 0 || r.verify_searches > 100)
+      s.fail(s.join("verify_searches"), "must be in [0, 100]");
+    s.get("verify_delay_s", r.verify_delay_s);
+    if (!(r.verify_delay_s >= 0.0 && r.verify_delay_s <= 1e4))
+      s.fail(s.join("verify_delay_s"), "must be in [0, 10000]");
   }
   {
     Section s = top.child("status");
@@ -278,6 +284,13 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
                                      std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
       if (!(value >= 0 && value <= 100)) s.fail(s.join(key), "must be in [0, 100]");
     s.get_fraction("shrink", g.shrink);
+    GlobalPriorParams& prior = c.filter.global_prior;
+    s.get_fraction("floor_share", prior.floor_share);
+    s.get("floor_height_sigma", prior.floor_height_sigma);
+    s.get("floor_tilt_sigma_deg", prior.floor_tilt_sigma_deg);
+    if (!(prior.floor_height_sigma >= 0.0 && prior.floor_height_sigma <= 10.0) ||
+        !(prior.floor_tilt_sigma_deg >= 0.0 && prior.floor_tilt_sigma_deg <= 90.0))
+      s.fail(s.join("floor_height_sigma"), "floor sigmas must be in [0, 10] m and [0, 90] deg");
   }
   {
     Section s = top.child("kld");

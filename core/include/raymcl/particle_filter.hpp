@@ -6,12 +6,14 @@
 /// (motion_model, cloud_scorer, kld_resampler, recovery_monitor, relocalizer, global_search,
 /// status_classifier); this class holds the state and runs them in order.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
 #include "raymcl/camera_sensor.hpp"
 #include "raymcl/cloud_scorer.hpp"
 #include "raymcl/estimate.hpp"
+#include "raymcl/floor_observation.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/global_prior.hpp"
 #include "raymcl/global_search.hpp"
@@ -38,6 +40,7 @@ struct FilterConfig {
   ResamplingParams resampling;         ///< ESS trigger and KLD-adaptive count (§5).
   ClusterParams cluster;               ///< Clustering for the heaviest-cluster estimate.
   GlobalPriorParams global_prior;      ///< Camera height range of global samples (§2).
+  FloorObservationParams floor;        ///< Finding the floor in a frame for global samples (§2).
   GlobalSearchParams global_search;    ///< Annealed search of a global cloud's first frame (§6).
   RecoveryMonitorParams monitor;       ///< Kidnap detection (§7).
   RelocalizerParams relocalization;    ///< Search and verified switch after a detection (§7).
@@ -69,6 +72,7 @@ struct FilterEstimate {
   int camera = 0;                          ///< Index of the camera the frame came from.
   RecoveryState recovery;                  ///< Fit of the best particle and its averages.
   bool relocalizing = false;      ///< A relocalization candidate competes with the cloud.
+  bool verifying = false;         ///< A new place (global init, switch) awaits confirmation.
   bool relocalized = false;       ///< This step replaced the cloud by a relocalization.
   int searches = 0;               ///< Relocalization searches since the last initialisation.
   bool resampled = false;
@@ -131,8 +135,12 @@ class ParticleFilter {
   double accumulate_weights();
   double best_particle_fit(const CameraSensor& sensor) const;
   void estimate_cloud();
+  using FrameFloor = std::function<const std::optional<FloorObservation>&()>;
   /// Runs the relocalizer on this frame; true when it replaced the cloud.
-  bool relocalize(const Relocalizer::Weigh& weigh, double log_evidence, double dt);
+  bool relocalize(const Relocalizer::Weigh& weigh, const FrameFloor& frame_floor,
+                  double log_evidence, double dt);
+  /// A new place (global initialisation, switch): up to verify_searches searches check it.
+  void begin_verification();
 
   const Map& map_;
   const FreeSpace* free_space_;
@@ -149,6 +157,7 @@ class ParticleFilter {
   std::uint64_t frame_ = 0;
   int ceiling_ = 0;
   bool search_pending_ = false;  ///< init_global ran and no frame has been weighed since.
+  int verifications_pending_ = 0;  ///< Searches still to check a new place (verify_searches).
   bool measured_once_ = false;   ///< A frame has been weighed since the last initialisation.
   double dt_since_update_ = 0.0;  ///< Seconds predicted since the last update.
   bool last_odometry_used_ = false, last_odometry_rejected_ = false;

@@ -32,6 +32,10 @@ struct RelocalizerParams {
   double cooldown_s = 0.3;          ///< Pause between a dropped candidate and the next search (s).
   double confirm_distance_m = 0.5;  ///< A candidate whose estimate lies within this distance...
   double confirm_heading_deg = 20.0;  ///< ... and heading of the cloud's confirms it: dropped.
+  int verify_searches = 2;          ///< After a global initialisation or a switch, up to this many
+                                    ///< searches check the new place (a confirmation ends them):
+                                    ///< one frame can fit a look-alike place as well as the true.
+  double verify_delay_s = 0.5;      ///< The first of them starts this long after (s).
 };
 
 /// What a relocalization step did.
@@ -57,12 +61,13 @@ class Relocalizer {
   /// Searches started since construction.
   int searches() const { return searches_; }
 
-  /// Draws `particles` bodies from `prior`, with initial velocities from `motion` (streams
-  /// (seed, frame, i, kRecovery)), and runs the
+  /// Draws `particles` bodies from `prior` (with the frame's floor, when it shows one), with
+  /// initial velocities from `motion` (streams (seed, frame, i, kRecovery)), and runs the
   /// global search on the current frame; frames first_frame, first_frame + 1, ... key its rounds.
   /// Returns the number of rounds run. Ignored (returns 0) while in cooldown or active.
-  int start(int particles, const GlobalPrior& prior, const MotionNoiseParams& motion,
-            const Weigh& weigh, const GlobalSearchParams& search, std::uint64_t first_frame);
+  int start(int particles, const GlobalPrior& prior, const std::optional<FloorObservation>& floor,
+            const MotionNoiseParams& motion, const Weigh& weigh, const GlobalSearchParams& search,
+            std::uint64_t first_frame);
 
   /// Moves the candidate like the filter's cloud (its own streams).
   void predict(const std::optional<Odometry>& odometry, double dt, const MotionNoiseParams& motion,
@@ -78,6 +83,8 @@ class Relocalizer {
 
   /// Advances the cooldown clock while idle (dt seconds).
   void tick(double dt);
+  /// No search starts for the next `seconds` (at least the current cooldown).
+  void defer(double seconds) { cooldown_left_s_ = std::max(cooldown_left_s_, seconds); }
 
   /// The winning candidate (after kSwitched), leaving the relocalizer idle.
   ParticleCloud take();

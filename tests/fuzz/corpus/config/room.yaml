@@ -41,6 +41,8 @@ recovery:                 # the monitor: when the fit of the best particle colla
   cooldown_s: 0.3         # pause before the next search (s)
   confirm_distance_m: 0.5 # a candidate this close to the cloud's estimate ...
   confirm_heading_deg: 20.0 # ... and this near its heading confirms it
+  verify_searches: 2      # after a global init or a switch, up to this many searches check it
+  verify_delay_s: 0.5     # ... the first this long after (s)
 status:                   # docs/filter.md section 8
   tracking_sigma_xy: 0.5  # position sigma (m) below which one cluster is TRACKING
   tracking_cluster_mass: 0.8
@@ -54,6 +56,9 @@ global_search:            # first frame of a global cloud: annealed search (READ
   sigma_yaw: 0.15         # rad
   sigma_tilt: 0.02        # rad, roll and pitch
   shrink: 0.6
+  floor_share: 0.75       # where the frame shows the floor, this share of global samples takes
+  floor_height_sigma: 0.05  # ... the camera height from it (sigma m) ...
+  floor_tilt_sigma_deg: 1.0 # ... and its tilt (sigma deg)
 kld:                      # Fox 2003
   epsilon: 0.05
   z_quantile: 2.33
