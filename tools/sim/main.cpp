@@ -198,21 +198,12 @@ int run(int argc, char** argv) {
   render_options.texture = o.texture;
   const DepthRenderer renderer(*map, o.intrinsics, render_options);
   const KinectNoise noise(o.noise);
-  VoNoiseOptions vo_options;
-  vo_options.sigma_trans_m = o.vo_sigma_trans_m;
-  vo_options.sigma_rot_rad = o.vo_sigma_rot_deg * M_PI / 180.0;
-  vo_options.drift_scale = o.vo_drift_scale;
-  vo_options.drift_yaw_rad_per_m = o.vo_drift_yaw_deg_per_m * M_PI / 180.0;
-  vo_options.dropout = o.vo_dropout;
-  vo_options.dropout_style = o.vo_dropout_style;
-  vo_options.dropout_status = o.vo_dropout_status;
-  vo_options.seed = o.seed;
-  const VoSimulator vo(vo_options);
+  const VoSimulator vo(o.vo);
   const std::vector<bot_core::pose_t> ground_truth = ground_truth_messages(trajectory.utimes, trajectory.T_map_cam);
 
   RenderedImage image;
   std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.intrinsics.width) * o.intrinsics.height);
-  ProgressBar progress(frames, !o.quiet);
+  tools::ProgressBar progress("raymcl-sim", static_cast<std::uint64_t>(frames), !o.quiet);
   double simulate_seconds = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (int k = 0; k < frames; ++k) {
@@ -254,7 +245,7 @@ int run(int argc, char** argv) {
     } catch (const std::runtime_error& e) {
       throw FileError(e.what());
     }
-    progress.update(k + 1);
+    progress.update(static_cast<std::uint64_t>(k + 1));
   }
   progress.finish();
 

@@ -1,5 +1,7 @@
 #include "sim_options.hpp"
 
+#include "vo_noise_flags.hpp"
+
 #include <boost/program_options.hpp>
 
 #include <cmath>
@@ -82,16 +84,7 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv, s
       ("texture-contrast", po::value<double>()->default_value(0.6, "0.6"),  // SurfaceTextureOptions' default
        "texture brightness range: surfaces are 1 - C to 1 times their colour");
 
-  po::options_description vo("visual odometry (KINECT_REL_ODOMETRY)");
-  vo.add_options()
-      ("vo-noise-trans", po::value<double>()->default_value(o.vo_sigma_trans_m), "per-step σ per axis (m)")
-      ("vo-noise-rot", po::value<double>()->default_value(o.vo_sigma_rot_deg), "per-step σ per axis (deg)")
-      ("vo-drift", po::value<std::string>()->default_value("0"),
-       "slow bias S[,Y]: translation scale error S (0.01 = 1 % long), heading drift Y (deg per metre)")
-      ("vo-dropout", po::value<double>()->default_value(0.0), "probability that an update drops out")
-      ("vo-dropout-status", po::value<std::string>()->default_value("insufficient_features"),
-       "a dropped update: missing (not published), no_data, insufficient_features, degenerate or "
-       "reprojection_error");
+  const po::options_description vo = vo_noise_flags();
 
   po::options_description out("outputs");
   out.add_options()
@@ -203,25 +196,12 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv, s
   require(contrast >= 0.0 && contrast <= 1.0, "--texture-contrast must be in [0, 1]");
   o.texture.contrast = static_cast<float>(contrast);
 
-  o.vo_sigma_trans_m = vm["vo-noise-trans"].as<double>();
-  require(o.vo_sigma_trans_m >= 0.0 && o.vo_sigma_trans_m <= 1.0, "--vo-noise-trans must be in [0, 1] m");
-  o.vo_sigma_rot_deg = vm["vo-noise-rot"].as<double>();
-  require(o.vo_sigma_rot_deg >= 0.0 && o.vo_sigma_rot_deg <= 30.0, "--vo-noise-rot must be in [0, 30] deg");
-  const std::vector<double> drift = parse_numbers("vo-drift", vm["vo-drift"].as<std::string>(), 1, 2);
-  o.vo_drift_scale = drift[0];
-  o.vo_drift_yaw_deg_per_m = drift.size() > 1 ? drift[1] : 0.0;
-  require(std::abs(o.vo_drift_scale) <= 0.5, "--vo-drift: scale error must be within ±0.5");
-  require(std::abs(o.vo_drift_yaw_deg_per_m) <= 90.0, "--vo-drift: heading drift must be within ±90 deg/m");
-  o.vo_dropout = vm["vo-dropout"].as<double>();
-  require(o.vo_dropout >= 0.0 && o.vo_dropout <= 1.0, "--vo-dropout must be in [0, 1]");
-  const std::string status = vm["vo-dropout-status"].as<std::string>();
-  o.vo_dropout_style = DropoutStyle::kInvalid;
-  if (status == "missing") o.vo_dropout_style = DropoutStyle::kMissing;
-  else if (status == "no_data") o.vo_dropout_status = 0;
-  else if (status == "insufficient_features") o.vo_dropout_status = 2;
-  else if (status == "degenerate") o.vo_dropout_status = 3;
-  else if (status == "reprojection_error") o.vo_dropout_status = 4;
-  else throw UsageError("--vo-dropout-status: unknown status '" + status + "'");
+  try {
+    o.vo = parse_vo_noise_flags(vm);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  o.vo.seed = o.seed;
 
   if (vm.count("out-log")) o.out_log = vm["out-log"].as<std::string>();
   o.lcm_url = vm["lcm-url"].as<std::string>();

@@ -11,6 +11,7 @@
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/mesh.hpp"
 #include "raymcl/surface_texture.hpp"
+#include "vo_simulator.hpp"
 
 namespace raymcl::sim {
 
@@ -23,12 +24,6 @@ struct UsageError : std::runtime_error {
 enum class PathKind {
   kRandom,  ///< Random goals anywhere in the reachable free space.
   kTour,    ///< A loop through waypoints spread evenly over the reachable free space.
-};
-
-/// What a dropped-out VO update looks like on the bus.
-enum class DropoutStyle {
-  kMissing,  ///< Not published at all.
-  kInvalid,  ///< Published with an identity delta and a status other than ESTIMATE_VALID.
 };
 
 struct SimOptions {
@@ -61,13 +56,8 @@ struct SimOptions {
                                        ///< --texture-contrast: brightness pattern on every surface.
 
   // Visual odometry.
-  double vo_sigma_trans_m = 0.005;     ///< --vo-noise-trans: per-step σ of each translation axis (m).
-  double vo_sigma_rot_deg = 0.2;       ///< --vo-noise-rot: per-step σ of each rotation axis (deg).
-  double vo_drift_scale = 0.0;         ///< --vo-drift S[,Y]: translation scale bias (0.01 = 1 % long).
-  double vo_drift_yaw_deg_per_m = 0.0;  ///< --vo-drift S,Y: heading bias (deg per metre travelled).
-  double vo_dropout = 0.0;             ///< --vo-dropout: probability that an update drops out.
-  DropoutStyle vo_dropout_style = DropoutStyle::kInvalid;  ///< --vo-dropout-status missing|<status>.
-  std::int8_t vo_dropout_status = 2;   ///< Status of an invalid update (ESTIMATE_INSUFFICIENT_FEATURES).
+  VoNoiseOptions vo;                   ///< --vo-noise-trans, --vo-noise-rot, --vo-drift, --vo-dropout,
+                                       ///< --vo-dropout-status (vo_noise_flags.hpp); seed = --seed.
 
   // Outputs.
   std::string out_log;                 ///< --out-log: LCM log file.

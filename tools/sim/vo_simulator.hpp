@@ -8,9 +8,14 @@
 
 #include "fovis/update_t.hpp"
 #include "raymcl/pose.hpp"
-#include "sim_options.hpp"
 
 namespace raymcl::sim {
+
+/// What a dropped-out VO update looks like on the bus.
+enum class DropoutStyle {
+  kMissing,  ///< Not published at all.
+  kInvalid,  ///< Published with an identity delta and a status other than ESTIMATE_VALID.
+};
 
 struct VoNoiseOptions {
   double sigma_trans_m = 0.005;     ///< Per-step σ of each translation axis (m), current camera frame.
