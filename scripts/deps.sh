@@ -10,6 +10,7 @@ PKGS=(
   libboost-program-options-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libyaml-cpp-dev zlib1g-dev
+  libopen3d-dev              # raymcl-map fuse/simplify: TSDF fusion, marching cubes, decimation
   python3 python3-venv iproute2
   clang libclang-rt-14-dev   # make fuzz: libFuzzer (-fsanitize=fuzzer) with ASan/UBSan
   clang-format               # make format (.clang-format)

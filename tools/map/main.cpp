@@ -1,7 +1,9 @@
-// raymcl-map: map tools (SPEC §5): info, convert, extrude.
+// raymcl-map: map tools (SPEC §5): info, convert, extrude here; fuse, simplify and
+// transform-poses in their own files (map_commands.hpp).
 // Exit codes: 0 success, 1 a bad or unreadable file, 2 bad arguments.
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +13,8 @@
 #include <vector>
 
 #include "box_list_io.hpp"
+#include "map_command_line.hpp"
+#include "map_commands.hpp"
 #include "occupancy_map_io.hpp"
 #include "json_text.hpp"
 #include "raymcl/free_space.hpp"
@@ -22,12 +26,13 @@ namespace po = boost::program_options;
 
 namespace {
 
-constexpr const char* kProgram = "raymcl-map";
+using raymcl::map_tool::add_mesh_options;
+using raymcl::map_tool::fixed;
+using raymcl::map_tool::mesh_options;
+using raymcl::map_tool::parse_command;
+using raymcl::map_tool::UsageError;
 
-/// Bad command line: exit code 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+constexpr const char* kProgram = "raymcl-map";
 
 constexpr const char* kUsage =
     "usage: raymcl-map <command> [options]\n"
@@ -38,64 +43,16 @@ constexpr const char* kUsage =
     "                         rescaled and rotated to Z up\n"
     "  extrude MAP.yaml OUT.ply\n"
     "                         ROS map_server occupancy map (YAML + PGM) to a 3D wall mesh\n"
+    "  fuse (--frames DIR | --tum DIR | --log LOG --poses TUM) --out MAP.ply\n"
+    "                         posed depth frames to a mesh by TSDF fusion (--gravity FILE or\n"
+    "                         --up floor: Z up, floor at z = 0)\n"
+    "  simplify IN OUT.ply (--triangles N | --max-error M)\n"
+    "                         quadric decimation, with its depth error and ray-casting speed\n"
+    "  transform-poses IN.tum OUT.tum --transform MAP.transform.txt\n"
+    "                         a TUM trajectory into the frame of a map fused with --gravity/--up\n"
     "\n"
     "Run 'raymcl-map <command> --help' for the options of a command.\n"
     "Exit codes: 0 success, 1 bad or unreadable file, 2 bad arguments.\n";
-
-/// Parses a subcommand's arguments; returns false when --help was printed.
-bool parse(const std::string& command, const std::string& synopsis, po::options_description& options,
-           const std::vector<std::string>& positional_names, const std::vector<std::string>& args,
-           po::variables_map& vm) {
-  options.add_options()("help,h", "show this help");
-  po::options_description hidden;
-  po::positional_options_description positional;
-  for (const auto& name : positional_names) {
-    hidden.add_options()(name.c_str(), po::value<std::string>());
-    positional.add(name.c_str(), 1);
-  }
-  po::options_description all;
-  all.add(options).add(hidden);
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw UsageError(command + ": " + e.what());
-  }
-  if (vm.count("help")) {
-    std::cout << "usage: raymcl-map " << command << " " << synopsis << "\n\n" << options;
-    return false;
-  }
-  for (const auto& name : positional_names)
-    if (!vm.count(name)) throw UsageError(command + ": missing argument " + name + " (try --help)");
-  return true;
-}
-
-raymcl::MeshLoadOptions mesh_options(const po::variables_map& vm, const std::string& command) {
-  raymcl::MeshLoadOptions options;
-  options.scale = vm["scale"].as<double>();
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw UsageError(command + ": --scale must be a positive number");
-  try {
-    options.up_axis = raymcl::parse_up_axis(vm["up-axis"].as<std::string>());
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(command + ": --up-axis: " + e.what());
-  }
-  return options;
-}
-
-void add_mesh_options(po::options_description& options) {
-  options.add_options()("scale", po::value<double>()->default_value(1.0),
-                        "multiply coordinates (e.g. 0.0254 for inches)")(
-      "up-axis", po::value<std::string>()->default_value("z"), "the file's up axis: x, y or z");
-}
-
-std::string fixed(double v, int digits) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(digits);
-  ss << v;
-  return ss.str();
-}
 
 int run_info(const std::vector<std::string>& args) {
   po::options_description options("options");
@@ -106,7 +63,7 @@ int run_info(const std::vector<std::string>& args) {
       "margin", po::value<double>()->default_value(0.3), "free-space clearance from walls (m)")(
       "json", "print one JSON object instead of text");
   po::variables_map vm;
-  if (!parse("info", "MAP [options]", options, {"MAP"}, args, vm)) return 0;
+  if (!parse_command("info", "MAP [options]", options, {"MAP"}, args, vm)) return 0;
   const auto load = mesh_options(vm, "info");
   raymcl::FreeSpaceOptions fs;
   fs.min_height = fs.max_height = vm["height"].as<double>();
@@ -164,7 +121,7 @@ int run_convert(const std::vector<std::string>& args) {
   po::options_description options("options");
   add_mesh_options(options);
   po::variables_map vm;
-  if (!parse("convert", "IN OUT.ply [options]", options, {"IN", "OUT"}, args, vm)) return 0;
+  if (!parse_command("convert", "IN OUT.ply [options]", options, {"IN", "OUT"}, args, vm)) return 0;
   const auto load = mesh_options(vm, "convert");
   const raymcl::TriangleMesh mesh = raymcl::load_mesh(vm["IN"].as<std::string>(), load);
   const std::string out = vm["OUT"].as<std::string>();
@@ -185,7 +142,7 @@ int run_extrude(const std::vector<std::string>& args) {
       "YAML list of furniture boxes to add: boxes: [{min: [x,y,z], max: [x,y,z]} or "
       "{center: [x,y,z], size: [sx,sy,sz]}, ...]");
   po::variables_map vm;
-  if (!parse("extrude", "MAP.yaml OUT.ply [options]", options, {"MAP", "OUT"}, args, vm)) return 0;
+  if (!parse_command("extrude", "MAP.yaml OUT.ply [options]", options, {"MAP", "OUT"}, args, vm)) return 0;
   raymcl::ExtrudeOptions extrude;
   extrude.wall_height = vm["height"].as<double>();
   extrude.floor_z = vm["floor-z"].as<double>();
@@ -216,10 +173,17 @@ int run_extrude(const std::vector<std::string>& args) {
   return 0;
 }
 
+/// One line: a library's message may hold newlines.
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> all(argv + 1, argv + argc);
+  if (!all.empty() && all.front() == "fuse") raymcl::map_tool::reexec_with_passive_openmp(argv);
   try {
     if (all.empty()) throw UsageError("missing command (try --help)");
     const std::string& command = all.front();
@@ -231,12 +195,15 @@ int main(int argc, char** argv) {
     if (command == "info") return run_info(args);
     if (command == "convert") return run_convert(args);
     if (command == "extrude") return run_extrude(args);
+    if (command == "fuse") return raymcl::map_tool::run_fuse(args);
+    if (command == "simplify") return raymcl::map_tool::run_simplify(args);
+    if (command == "transform-poses") return raymcl::map_tool::run_transform_poses(args);
     throw UsageError("unknown command '" + command + "' (try --help)");
   } catch (const UsageError& e) {
-    std::cerr << kProgram << ": " << e.what() << "\n";
+    std::cerr << kProgram << ": " << one_line(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << kProgram << ": " << e.what() << "\n";
+    std::cerr << kProgram << ": " << one_line(e.what()) << "\n";
     return 1;
   }
 }

@@ -1,0 +1,36 @@
+# raymcl::open3d — Open3D (Debian 12: libopen3d-dev 0.16), for TSDF fusion, marching cubes and
+# mesh decimation in tools/map. Its CMake package first; else its pkg-config file, whose Cflags
+# carry -std=c++14 (dropped here: the project builds as C++20, which Open3D's headers accept).
+# No version in find_package: Debian's Open3DConfigVersion.cmake accepts only its exact version
+# (a request for "0.16" refuses 0.16.1), so the version is compared here.
+if(TARGET raymcl::open3d)
+  return()
+endif()
+find_package(Open3D CONFIG QUIET)
+if(Open3D_FOUND AND TARGET Open3D::Open3D AND Open3D_VERSION VERSION_GREATER_EQUAL 0.16)
+  add_library(raymcl::open3d INTERFACE IMPORTED)
+  target_link_libraries(raymcl::open3d INTERFACE Open3D::Open3D)
+  message(STATUS "Open3D ${Open3D_VERSION}: CMake package ${Open3D_CONFIG}")
+  return()
+endif()
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(RAYMCL_OPEN3D QUIET Open3D>=0.16)
+endif()
+if(NOT RAYMCL_OPEN3D_FOUND)
+  message(FATAL_ERROR "raymcl-map needs Open3D 0.16 or newer (Debian 12: apt-get install "
+                      "libopen3d-dev; `make deps` runs scripts/deps.sh, which installs it)")
+endif()
+find_library(RAYMCL_OPEN3D_LIBRARY NAMES Open3D HINTS ${RAYMCL_OPEN3D_LIBRARY_DIRS} REQUIRED)
+set(open3d_definitions "")
+foreach(flag ${RAYMCL_OPEN3D_CFLAGS_OTHER})
+  if(flag MATCHES "^-D(.*)")
+    list(APPEND open3d_definitions "${CMAKE_MATCH_1}")
+  endif()
+endforeach()
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(raymcl::open3d INTERFACE IMPORTED)
+target_include_directories(raymcl::open3d SYSTEM INTERFACE ${RAYMCL_OPEN3D_INCLUDE_DIRS})
+target_compile_definitions(raymcl::open3d INTERFACE ${open3d_definitions})
+target_link_libraries(raymcl::open3d INTERFACE ${RAYMCL_OPEN3D_LIBRARY} Eigen3::Eigen)
+message(STATUS "Open3D ${RAYMCL_OPEN3D_VERSION}: pkg-config, ${RAYMCL_OPEN3D_LIBRARY}")

@@ -1,0 +1,48 @@
+#pragma once
+/// \file view_comparison.hpp
+/// What simplifying a map changes for the localizer: the depth images ray-cast from sampled
+/// camera poses (median and 95th percentile of the per-pixel difference) and the ray-casting
+/// speed at the localizer's image size, on the original and the simplified mesh.
+#include <cstdint>
+#include <vector>
+
+#include "raymcl/camera_model.hpp"
+#include "raymcl/map.hpp"
+#include "raymcl/pose.hpp"
+
+namespace raymcl::map_tool {
+
+struct ViewSettings {
+  std::size_t views = 60;   ///< Camera poses sampled.
+  double distance_m = 2.0;  ///< A sampled camera looks at a surface point from this far.
+  Intrinsics camera{160, 120, 131.25, 131.25, 79.5, 59.5};  ///< Depth images compared (a
+                                                            ///< Kinect at a quarter size).
+  float max_range_m = 8.0f;         ///< Rays end here (the localizer's d_max).
+  int speed_width = 20;             ///< Likelihood image of the speed measurement (W×H rays per
+  int speed_height = 15;            ///< particle, the localizer's default).
+  std::size_t speed_casts = 20000;  ///< Particle images cast for the speed measurement.
+  std::uint64_t seed = 1;           ///< Keys the sampling.
+};
+
+/// Camera poses that see the map: each looks at a random surface point from distance_m along
+/// the point's normal (on whichever side the point is visible from), its image level (x axis
+/// horizontal in the map's Z-up frame).
+std::vector<Pose3d> sample_views(const Map& map, const ViewSettings& settings);
+
+struct DepthDifference {
+  double median_m = 0.0;   ///< Median |depth_a − depth_b| over pixels where both hit (m).
+  double p95_m = 0.0;      ///< 95th percentile of the same.
+  double one_sided = 0.0;  ///< Share of pixels hit in one mesh and missed in the other.
+  std::size_t pixels = 0;  ///< Pixels where both hit.
+};
+
+/// Depth images of both maps from every pose, compared pixel by pixel.
+DepthDifference compare_depth(const Map& a, const Map& b, const std::vector<Pose3d>& T_map_cams,
+                              const ViewSettings& settings);
+
+/// Ray casts per second (millions) of the localizer's W×H image from the poses (cycled), in
+/// parallel over images as the filter casts particles.
+double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_cams,
+                               const ViewSettings& settings);
+
+}  // namespace raymcl::map_tool
