@@ -61,6 +61,9 @@ add_subdirectory(core)
 add_subdirectory(lcmtypes)
 add_subdirectory(service)
 if(RAYMCL_BUILD_TOOLS)
+  # Here, not in tools/map: imported targets are seen only below the directory that finds them,
+  # and the tests link the map tool's library too.
+  include(raymcl_find_open3d)
   add_subdirectory(tools)
 endif()
 if(RAYMCL_BUILD_TESTS)

@@ -132,3 +132,23 @@ if(TARGET test_vo AND TARGET raymcl-vo)
   target_include_directories(test_vo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/service)
   target_link_libraries(test_vo PRIVATE raymcl::service)
 endif()
+
+# tests/tools/test_map_fusion runs raymcl-map fuse/simplify/transform-poses on recordings
+# raymcl-sim makes; it measures surfaces with the map tool's own surface distance (unit-tested
+# in test_surface_distance) and reads transforms with the recording library.
+foreach(test test_map_fusion test_surface_distance)
+  if(TARGET ${test} AND TARGET raymcl::map_building)
+    target_link_libraries(${test} PRIVATE raymcl::map_building raymcl::recording)
+  endif()
+endforeach()
+if(TARGET test_map_fusion AND TARGET raymcl-map AND TARGET raymcl-sim)
+  add_dependencies(test_map_fusion raymcl-map raymcl-sim)
+endif()
+
+# tests/tools/test_import runs raymcl-import (and raymcl-sim) and decodes the logs.
+if(TARGET test_import AND TARGET raymcl-import)
+  add_dependencies(test_import raymcl-import raymcl-sim)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_include_directories(test_import SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_import PRIVATE raymcl::service opencv_core opencv_imgcodecs)
+endif()

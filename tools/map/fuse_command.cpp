@@ -163,14 +163,13 @@ int run_fuse(const std::vector<std::string>& args) {
   const double integrate_s = seconds_since(start);
   const Intrinsics& K = reader->intrinsics();
   if (pixels_in_range == 0)
-    throw std::runtime_error(reader->source() + ": no depth within " +
-                             fixed(settings.min_depth_m, 2) + ".." +
-                             fixed(settings.max_depth_m, 2) + " m in any of the " +
-                             std::to_string(frames) + " frames (" +
-                             (depths.total == 0 ? std::string("every pixel is 0 = no return")
-                                                : "median depth " + fixed(depths.median_m(), 1) +
-                                                      " m: a wrong --depth-scale? or --max-depth") +
-                             ")");
+    throw std::runtime_error(
+        reader->source() + ": no depth within " + fixed(settings.min_depth_m, 2) + ".." +
+        fixed(settings.max_depth_m, 2) + " m in any of the " + std::to_string(frames) +
+        " frames (" +
+        (depths.total == 0 ? std::string("every pixel is 0 = no return, or beyond 65.5 m")
+                           : "median depth " + fixed(depths.median_m(), 1) + " m") +
+        "): a wrong --depth-scale? or --min-depth/--max-depth");
 
   const auto extract_start = Clock::now();
   TriangleMesh mesh = fusion.extract_mesh();

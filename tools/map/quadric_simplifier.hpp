@@ -12,16 +12,19 @@
 namespace raymcl::map_tool {
 
 struct SimplifySettings {
-  std::size_t max_triangles = 0;      ///< --triangles: at most this many; 0 = no budget (then
-                                      ///< max_error_m must be set).
-  double max_error_m = 0.0;           ///< --max-error: the surface error (below) stays within this
-                                      ///< (m); 0 = no bound. Only one of the two is used.
-  double boundary_weight = 1.0;       ///< Weight of the planes that hold open borders in place
-                                      ///< (fused meshes have many).
-  std::size_t error_samples = 20000;  ///< Points sampled on each surface to measure the error.
-  double search_precision = 0.1;      ///< With max_error_m: the triangle count found is within this
-                                      ///< fraction of the fewest that keep the bound.
-  std::uint64_t seed = 1;             ///< Keys the surface sampling.
+  std::size_t max_triangles = 0;  ///< --triangles: at most this many; 0 = no budget (then
+                                  ///< max_error_m must be set).
+  double max_error_m = 0.0;       ///< --max-error: the surface error (below) stays within this
+                                  ///< (m); 0 = no bound. Only one of the two is used.
+  double boundary_weight = 10.0;  ///< Weight of the planes that hold open borders in place:
+                                  ///< fused meshes have many, and at Open3D's 1 they erode (a
+                                  ///< fused kitchen at 15k triangles: p99 error 9.3 mm, 4.9 at 10).
+  std::size_t error_samples =
+      100000;                     ///< Points sampled on each surface to measure the error
+                                  ///< (the 99th percentile is steady to a few % with this many).
+  double search_precision = 0.1;  ///< With max_error_m: the triangle count found is within this
+                                  ///< fraction of the fewest that keep the bound.
+  std::uint64_t seed = 1;         ///< Keys the surface sampling.
 };
 
 /// The distance between two surfaces, both ways, at sampled points (capped at `cap`).
@@ -32,8 +35,23 @@ struct SurfaceError {
   /// surface is allowed to be further off: slivers along open borders, single collapsed spikes).
   double p99() const { return std::max(simplified_to_original.p99, original_to_simplified.p99); }
 };
-SurfaceError surface_error(const TriangleMesh& original, const TriangleMesh& simplified,
-                           std::size_t samples, std::uint64_t seed, double cap);
+
+/// Measures simplified versions of one original: its sample points and distance grid are made
+/// once.
+class SurfaceErrorMeter {
+ public:
+  /// `samples` points on each surface, from streams keyed by `seed`; distances capped at `cap`.
+  SurfaceErrorMeter(const TriangleMesh& original, std::size_t samples, std::uint64_t seed,
+                    double cap);
+  SurfaceError measure(const TriangleMesh& simplified) const;
+
+ private:
+  std::size_t samples_;
+  std::uint64_t seed_;
+  double cap_;
+  SurfaceDistance to_original_;
+  std::vector<Eigen::Vector3d> on_original_;
+};
 
 struct SimplifyResult {
   TriangleMesh mesh;    ///< The simplified mesh.

@@ -22,7 +22,8 @@ Eigen::Vector3d corner(const TriangleMesh& mesh, const Eigen::Vector3i& t, int k
 }  // namespace
 
 std::vector<Eigen::Vector3d> sample_surface(const TriangleMesh& mesh, std::size_t count,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed,
+                                            std::vector<std::size_t>* triangles) {
   std::vector<double> cumulative;
   cumulative.reserve(mesh.triangles.size());
   double total = 0.0;
@@ -42,6 +43,7 @@ std::vector<Eigen::Vector3d> sample_surface(const TriangleMesh& mesh, std::size_
                                  cumulative.begin()),
         cumulative.size() - 1);
     const auto& t = mesh.triangles[i];
+    if (triangles) triangles->push_back(i);
     // Uniform on the triangle: fold the unit square's upper half onto the lower.
     double u = rng.uniform(), v = rng.uniform();
     if (u + v > 1.0) {
@@ -93,8 +95,14 @@ SurfaceDistance::SurfaceDistance(const TriangleMesh& mesh, double max_distance)
     box.extend(b_.back());
     box.extend(c_.back());
   }
+  // Cells about a typical triangle across hold a few triangles each; a query searches
+  // shells of cells outwards until no nearer triangle can remain (or max_distance is reached).
+  double area = 0.0;
+  for (std::size_t n = 0; n < a_.size(); ++n)
+    area += 0.5 * (b_[n] - a_[n]).cross(c_[n] - a_[n]).norm();
+  const double typical = std::sqrt(2.0 * area / static_cast<double>(a_.size()));
   const Eigen::Vector3d extent = box.sizes().array() + 2.0 * max_distance;
-  cell_ = std::max(max_distance, std::cbrt(extent.prod() / kMaxCells));
+  cell_ = std::max({typical, 1e-4, std::cbrt(extent.prod() / kMaxCells)});
   origin_ = box.min().array() - max_distance;
   cells_ = (extent / cell_).array().ceil().cast<int>().max(1);
 
@@ -135,21 +143,32 @@ std::int64_t SurfaceDistance::key(std::int64_t i, std::int64_t j, std::int64_t k
 }
 
 double SurfaceDistance::distance(const Eigen::Vector3d& p) const {
-  const Eigen::Array3i lo =
-      ((p.array() - max_distance_ - origin_.array()) / cell_).floor().cast<int>().max(0);
-  const Eigen::Array3i hi =
-      ((p.array() + max_distance_ - origin_.array()) / cell_).floor().cast<int>().min(cells_ - 1);
+  const Eigen::Array3d in_cells = (p - origin_).array() / cell_;
+  const Eigen::Array3i centre = in_cells.floor().cast<int>();
+  const Eigen::Array3d offset = in_cells - in_cells.floor();
+  const double wall = cell_ * offset.min(1.0 - offset).minCoeff();
+  const int max_shell = static_cast<int>(std::ceil(max_distance_ / cell_)) + 1;
   double best = max_distance_ * max_distance_;
-  for (int i = lo.x(); i <= hi.x(); ++i)
-    for (int j = lo.y(); j <= hi.y(); ++j)
-      for (int k = lo.z(); k <= hi.z(); ++k) {
-        const auto cell = static_cast<std::size_t>(key(i, j, k));
-        for (std::int64_t n = cell_start_[cell]; n < cell_start_[cell + 1]; ++n) {
-          const std::uint32_t t = cell_triangles_[static_cast<std::size_t>(n)];
-          best =
-              std::min(best, (closest_point_on_triangle(p, a_[t], b_[t], c_[t]) - p).squaredNorm());
+  for (int shell = 0; shell <= max_shell; ++shell) {
+    // The cells at Chebyshev distance `shell` from p's cell, clipped to the grid.
+    const Eigen::Array3i lo = (centre - shell).max(0), hi = (centre + shell).min(cells_ - 1);
+    for (int i = lo.x(); i <= hi.x(); ++i)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int k = lo.z(); k <= hi.z(); ++k) {
+          const Eigen::Array3i at(i, j, k);
+          if ((at - centre).abs().maxCoeff() != shell) continue;
+          const auto cell = static_cast<std::size_t>(key(i, j, k));
+          for (std::int64_t n = cell_start_[cell]; n < cell_start_[cell + 1]; ++n) {
+            const std::uint32_t t = cell_triangles_[static_cast<std::size_t>(n)];
+            best = std::min(best,
+                            (closest_point_on_triangle(p, a_[t], b_[t], c_[t]) - p).squaredNorm());
+          }
         }
-      }
+    // Anything in a farther shell is at least this far from p: to its cell's nearest wall, plus
+    // `shell` cells.
+    const double reach = wall + shell * cell_;
+    if (best <= reach * reach) break;
+  }
   return std::sqrt(best);
 }
 

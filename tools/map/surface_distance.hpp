@@ -12,9 +12,11 @@
 namespace raymcl::map_tool {
 
 /// `count` points on the mesh, each triangle chosen with probability proportional to its area
-/// and the point uniform in it, from RandomStream(seed). Empty for a mesh without area.
+/// and the point uniform in it, from RandomStream(seed). Empty for a mesh without area. With
+/// `triangles`, the index of each point's triangle goes there.
 std::vector<Eigen::Vector3d> sample_surface(const TriangleMesh& mesh, std::size_t count,
-                                            std::uint64_t seed);
+                                            std::uint64_t seed,
+                                            std::vector<std::size_t>* triangles = nullptr);
 
 /// The closest point of a triangle to p (Ericson, Real-Time Collision Detection, §5.1.5).
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -24,8 +26,8 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
 /// "not there" for every use here, and the cap bounds the grid search).
 class SurfaceDistance {
  public:
-  /// Builds the grid (cells of max_distance). Precondition: max_distance > 0, a non-empty mesh
-  /// (else std::invalid_argument).
+  /// Builds the grid (cells of about a typical triangle's size). Precondition: max_distance > 0,
+  /// a non-empty mesh (else std::invalid_argument).
   SurfaceDistance(const TriangleMesh& mesh, double max_distance);
   /// min(distance from p to the surface, max_distance).
   double distance(const Eigen::Vector3d& p) const;

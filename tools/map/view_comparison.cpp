@@ -33,23 +33,28 @@ Pose3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
 
 std::vector<Pose3d> sample_views(const Map& map, const ViewSettings& s) {
   const TriangleMesh& mesh = map.mesh();
-  // Surface points by area; for each a random viewing direction (mostly horizontal, as cameras
-  // in buildings look), on whichever side the point is seen from.
-  std::vector<Pose3d> views;
-  const std::vector<Eigen::Vector3d> points = sample_surface(mesh, 20 * s.views, s.seed);
+  // Surface points by area, each seen from along its normal tilted by up to ~30° (cameras face
+  // what they look at), from whichever side sees it: the ray from the eye must reach the point
+  // first. A scan is open and cluttered, so many candidates are drawn for the views kept.
+  std::vector<std::size_t> triangles;
+  const std::vector<Eigen::Vector3d> points =
+      sample_surface(mesh, 50 * s.views, s.seed, &triangles);
   RandomStream rng(s.seed + 17);
-  for (const Eigen::Vector3d& p : points) {
-    if (views.size() == s.views) break;
-    // The eye must see p first (nothing in between) and not at a grazing angle.
-    Eigen::Vector3d d(rng.normal(), rng.normal(), 0.5 * rng.normal());
-    if (d.norm() < 1e-6) continue;
-    d.normalize();
+  std::vector<Pose3d> views;
+  for (std::size_t n = 0; n < points.size() && views.size() < s.views; ++n) {
+    const Eigen::Vector3i& t = mesh.triangles[triangles[n]];
+    const Eigen::Vector3d a = mesh.vertices[static_cast<std::size_t>(t[0])].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[static_cast<std::size_t>(t[1])].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[static_cast<std::size_t>(t[2])].cast<double>();
+    const Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d tilt(rng.normal(), rng.normal(), rng.normal());
     for (const double side : {1.0, -1.0}) {
-      const Eigen::Vector3d eye = p + side * s.distance_m * d;
-      const Eigen::Vector3f direction = (p - eye).cast<float>() / static_cast<float>(s.distance_m);
-      Eigen::Vector3f normal;
-      const float hit = map.cast_ray(eye.cast<float>(), direction, 1.01f, &normal);
-      if (std::abs(hit - 1.0f) < 0.01f && std::abs(normal.dot(direction)) > 0.3f) {
+      const Eigen::Vector3d d = (side * normal + 0.3 * tilt).normalized();
+      const Eigen::Vector3d& p = points[n];
+      const Eigen::Vector3d eye = p + s.distance_m * d;
+      // In units of the eye-to-point vector: the point is at 1.
+      const float hit = map.cast_ray(eye.cast<float>(), (p - eye).cast<float>(), 1.01f);
+      if (std::abs(hit - 1.0f) * s.distance_m < 0.01) {
         views.push_back(look_at(eye, p));
         break;
       }
@@ -103,18 +108,22 @@ double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_
   const RayCaster caster(map, camera.rays(), options);
   std::atomic<double> checksum{0.0};  // Keeps the work from being optimised away.
   const auto start = std::chrono::steady_clock::now();
-  parallel_for(s.speed_casts, 64, [&](std::size_t begin, std::size_t end) {
-    std::vector<float> depth(caster.ray_count());
-    double sum = 0.0;
-    for (std::size_t n = begin; n < end; ++n) {
-      caster.render(T_map_cams[n % T_map_cams.size()], depth.data());
-      sum += depth[n % depth.size()];
-    }
-    checksum.fetch_add(sum);
-  });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return 1e-6 * static_cast<double>(s.speed_casts * caster.ray_count()) / seconds;
+  std::size_t casts = 0;
+  double seconds = 0.0;
+  for (int round = 0; round < 100 && (round == 0 || seconds < s.speed_seconds); ++round) {
+    parallel_for(s.speed_casts, 64, [&](std::size_t begin, std::size_t end) {
+      std::vector<float> depth(caster.ray_count());
+      double sum = 0.0;
+      for (std::size_t n = begin; n < end; ++n) {
+        caster.render(T_map_cams[(casts + n) % T_map_cams.size()], depth.data());
+        sum += depth[n % depth.size()];
+      }
+      checksum.fetch_add(sum);
+    });
+    casts += s.speed_casts;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return 1e-6 * static_cast<double>(casts * caster.ray_count()) / seconds;
 }
 
 }  // namespace raymcl::map_tool

@@ -17,16 +17,18 @@ struct ViewSettings {
   double distance_m = 2.0;  ///< A sampled camera looks at a surface point from this far.
   Intrinsics camera{160, 120, 131.25, 131.25, 79.5, 59.5};  ///< Depth images compared (a
                                                             ///< Kinect at a quarter size).
-  float max_range_m = 8.0f;         ///< Rays end here (the localizer's d_max).
-  int speed_width = 20;             ///< Likelihood image of the speed measurement (W×H rays per
-  int speed_height = 15;            ///< particle, the localizer's default).
-  std::size_t speed_casts = 20000;  ///< Particle images cast for the speed measurement.
-  std::uint64_t seed = 1;           ///< Keys the sampling.
+  float max_range_m = 8.0f;        ///< Rays end here (the localizer's d_max).
+  int speed_width = 20;            ///< Likelihood image of the speed measurement (W×H rays per
+  int speed_height = 15;           ///< particle, the localizer's default).
+  std::size_t speed_casts = 2000;  ///< Particle images cast per round of the speed measurement
+  double speed_seconds = 1.0;      ///< ... repeated until this long has been measured (s).
+  std::uint64_t seed = 1;          ///< Keys the sampling.
 };
 
 /// Camera poses that see the map: each looks at a random surface point from distance_m along
-/// the point's normal (on whichever side the point is visible from), its image level (x axis
-/// horizontal in the map's Z-up frame).
+/// the point's normal tilted by up to about 30° (on whichever side the point is seen from,
+/// nothing in between), its image level (x axis horizontal in the map's Z-up frame). Fewer than
+/// settings.views when few such poses are found.
 std::vector<Pose3d> sample_views(const Map& map, const ViewSettings& settings);
 
 struct DepthDifference {
@@ -41,7 +43,8 @@ DepthDifference compare_depth(const Map& a, const Map& b, const std::vector<Pose
                               const ViewSettings& settings);
 
 /// Ray casts per second (millions) of the localizer's W×H image from the poses (cycled), in
-/// parallel over images as the filter casts particles.
+/// parallel over images as the filter casts particles: rounds of speed_casts images until
+/// speed_seconds have passed (at least one round, at most 100).
 double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_cams,
                                const ViewSettings& settings);
 
