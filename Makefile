@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 CTEST_FLAGS ?=
 
-.PHONY: all deps configure build test bench demo clean format test-sanitize fuzz
+.PHONY: all deps configure build test bench demo redkitchen clean format test-sanitize fuzz
 
 all: build
 
@@ -28,6 +28,11 @@ bench: build
 
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)
+
+# The README's "Getting a map" loop on real Kinect frames (../shared/data/redkitchen; skips
+# without it): fuse a map from one half, localize the other half in it.
+redkitchen: build
+	bash scripts/redkitchen.sh $(BUILD_DIR)
 
 # ASan + UBSan: the first report fails the test (halt_on_error), leaks too; the only suppressions
 # are third-party leaks, each documented in tests/lsan_suppressions.txt.

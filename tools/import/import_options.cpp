@@ -28,7 +28,7 @@ std::optional<ImportOptions> parse_import_options(int argc, const char* const* a
       "check-map", po::value<std::string>(),
       "mesh (in the frame of the poses written): print how much of each frame's depth it explains "
       "at the true pose")("check-tolerance",
-                          po::value<double>()->default_value(o.check_tolerance_m),
+                          po::value<double>()->default_value(o.check_tolerance_m, "0.05"),
                           "--check-map: a pixel agrees within this (m)")(
       "zlib-level", po::value<int>()->default_value(o.zlib_level), "depth compression 1..9")(
       "seed", po::value<std::uint64_t>()->default_value(1), "seed of the VO noise")(

@@ -21,7 +21,7 @@ void require(bool ok, const std::string& message) {
 po::options_description vo_noise_flags() {
   const VoNoiseOptions d;
   po::options_description vo("visual odometry (KINECT_REL_ODOMETRY)");
-  vo.add_options()("vo-noise-trans", po::value<double>()->default_value(d.sigma_trans_m),
+  vo.add_options()("vo-noise-trans", po::value<double>()->default_value(d.sigma_trans_m, "0.005"),
                    "per-step σ per axis (m)")(
       "vo-noise-rot", po::value<double>()->default_value(d.sigma_rot_rad / kDegree, "0.2"),
       "per-step σ per axis (deg)")(
