@@ -16,7 +16,7 @@
 #include "program_runner.hpp"
 #include "raymcl/camera_model.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/pose.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 #include "rigid_transform_file.hpp"

@@ -3,4 +3,5 @@
 add_executable(raymcl-import main.cpp import_options.cpp)
 target_include_directories(raymcl-import PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raymcl-import PRIVATE raymcl::recording raymcl::sim_messages raymcl::service
+                      raymcl::mesh_io raymcl::simulation
                       raymcl::tools_common)

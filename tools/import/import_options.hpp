@@ -6,14 +6,12 @@
 #include <string>
 
 #include "recording_source.hpp"
+#include "usage_error.hpp"
 #include "vo_simulator.hpp"
 
 namespace raymcl::import {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;  ///< A bad command line (exit code 2); the message names the flag.
 
 struct ImportOptions {
   recording::RecordingSource source;    ///< --frames DIR or --tum DIR.

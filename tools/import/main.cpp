@@ -19,6 +19,7 @@
 #include "progress_bar.hpp"
 #include "raymcl/depth_renderer.hpp"
 #include "raymcl/map.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/service/kinect_frame_encoder.hpp"
 #include "raymcl/service/trajectory_metrics.hpp"
 #include "raymcl/service/tum_trajectory.hpp"

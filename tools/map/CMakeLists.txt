@@ -18,7 +18,7 @@ add_library(raymcl_map_building STATIC
 add_library(raymcl::map_building ALIAS raymcl_map_building)
 target_include_directories(raymcl_map_building PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raymcl_map_building PUBLIC raymcl::core raymcl::recording raymcl::tools_common
-                      PRIVATE raymcl::open3d OpenMP::OpenMP_CXX)
+                      PRIVATE raymcl::simulation raymcl::open3d OpenMP::OpenMP_CXX)
 
 add_executable(raymcl-map
   main.cpp
@@ -30,5 +30,6 @@ add_executable(raymcl-map
   box_list_io.cpp
   yaml_fields.cpp)
 target_include_directories(raymcl-map PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-map PRIVATE raymcl::core raymcl::map_building raymcl::recording
-                      raymcl::tools_common yaml-cpp Boost::program_options)
+target_link_libraries(raymcl-map PRIVATE raymcl::core raymcl::mesh_io raymcl::simulation
+                      raymcl::map_building raymcl::recording raymcl::tools_common yaml-cpp
+                      Boost::program_options)

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 #include "raymcl/pose.hpp"
 
 namespace raymcl::map_tool {

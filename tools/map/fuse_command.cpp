@@ -16,6 +16,7 @@
 #include "map_commands.hpp"
 #include "mesh_pieces.hpp"
 #include "progress_bar.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "recording_source.hpp"
 #include "rigid_transform_file.hpp"

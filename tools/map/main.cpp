@@ -19,8 +19,9 @@
 #include "json_text.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/mesh_builder.hpp"
+#include "usage_error.hpp"
 
 namespace po = boost::program_options;
 

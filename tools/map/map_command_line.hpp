@@ -7,14 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/mesh_io.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::map_tool {
 
-/// Bad command line: exit code 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Bad command line: exit code 2 (the one error every tool throws for it).
+using tools::UsageError;
 
 /// Parses a subcommand's arguments into `vm`; returns false when --help was printed. Throws
 /// UsageError naming the command for unknown flags, bad values and missing positionals.

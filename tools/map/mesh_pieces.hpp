@@ -4,7 +4,7 @@
 /// single noisy frames leave specks that no building has and that the localizer would ray-cast.
 #include <cstddef>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::map_tool {
 

@@ -4,7 +4,7 @@
 /// (float ↔ double vertices, 8-bit ↔ [0, 1] colours), and Open3D's logging kept quiet.
 #include <open3d/geometry/TriangleMesh.h>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::map_tool {
 

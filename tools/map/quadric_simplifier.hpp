@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 #include "surface_distance.hpp"
 
 namespace raymcl::map_tool {

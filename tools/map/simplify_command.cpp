@@ -9,6 +9,7 @@
 #include "map_commands.hpp"
 #include "quadric_simplifier.hpp"
 #include "raymcl/map.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
 #include "view_comparison.hpp"

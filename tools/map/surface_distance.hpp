@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::map_tool {
 

@@ -8,7 +8,7 @@
 
 #include "posed_depth_frame.hpp"
 #include "raymcl/camera_model.hpp"
-#include "raymcl/mesh.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::map_tool {
 

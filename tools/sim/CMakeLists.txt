@@ -12,7 +12,7 @@ add_library(raymcl_sim_messages STATIC ground_truth.cpp vo_simulator.cpp vo_nois
 add_library(raymcl::sim_messages ALIAS raymcl_sim_messages)
 target_include_directories(raymcl_sim_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raymcl_sim_messages PUBLIC raymcl::core raymcl::lcmtypes Boost::program_options
-                      PRIVATE lcm::lcm)
+                      PRIVATE raymcl::simulation lcm::lcm)
 
 add_executable(raymcl-sim
   main.cpp
@@ -24,6 +24,6 @@ add_executable(raymcl-sim
   tum_dataset_writer.cpp
   pcd_writer.cpp)
 target_include_directories(raymcl-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-sim PRIVATE raymcl::core raymcl::service raymcl::lcmtypes
-                      raymcl::sim_messages raymcl::tools_common lcm::lcm opencv_core
+target_link_libraries(raymcl-sim PRIVATE raymcl::core raymcl::simulation raymcl::mesh_io raymcl::service
+                      raymcl::lcmtypes raymcl::sim_messages raymcl::tools_common lcm::lcm opencv_core
                       opencv_imgcodecs ZLIB::ZLIB Boost::program_options)
