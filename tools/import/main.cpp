@@ -106,7 +106,7 @@ int run(const ImportOptions& o) {
   for (const auto& p : truth) {
     if (!utimes.empty() && p.utime <= utimes.back())
       throw std::runtime_error(reader->source() + ": frame times do not increase (t = " +
-                               service::format_tum_line(p.utime, p.T_map_cam).substr(0, 17) + ")");
+                               recording::seconds_text(p.utime) + ")");
     utimes.push_back(p.utime);
     T_map_cam.push_back(p.T_map_cam);
   }

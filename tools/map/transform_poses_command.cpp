@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "atomic_output_file.hpp"
+#include "frame_reader.hpp"
 #include "map_command_line.hpp"
 #include "map_commands.hpp"
 #include "raymcl/service/trajectory_metrics.hpp"
@@ -60,9 +61,8 @@ int run_transform_poses(const std::vector<std::string>& args) {
     const auto anchor = sorted_by_time(service::read_tum(anchor_path));
     Pose3d T_anchor = Pose3d::Identity();
     if (!service::interpolate_pose(anchor, poses.front().utime, kMaxGapUs, T_anchor))
-      throw std::runtime_error(
-          anchor_path + ": no pose at the first time of " + in_path +
-          " (t = " + service::format_tum_line(poses.front().utime, T_anchor).substr(0, 17) + ")");
+      throw std::runtime_error(anchor_path + ": no pose at the first time of " + in_path +
+                               " (t = " + recording::seconds_text(poses.front().utime) + ")");
     T = T_anchor * poses.front().T_map_cam.inverse();
   }
   const auto moved = recording::transform_poses(poses, T);

@@ -6,6 +6,7 @@ find_package(ZLIB REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 add_library(raymcl_recording STATIC
   frame_selection.cpp
+  frame_reader.cpp
   depth_png.cpp
   colour_image_file.cpp
   rigid_transform_file.cpp

@@ -57,4 +57,12 @@ class FrameReader {
   std::vector<service::StampedPose> poses_;
 };
 
+/// A time for messages: seconds with six decimals ("5.033333").
+std::string seconds_text(std::int64_t utime);
+
+/// "<poses_path>: no pose for <frame> (t = ..., poses cover ...); see --first, --last": the error
+/// for a frame outside its pose file. Precondition: `poses` sorted by time, not empty.
+std::string no_pose_message(const std::string& poses_path, const std::string& frame,
+                            std::int64_t utime, const std::vector<service::StampedPose>& poses);
+
 }  // namespace raymcl::recording

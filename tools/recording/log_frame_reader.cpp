@@ -25,14 +25,6 @@ std::unique_ptr<lcm::LogFile> open_log(const std::string& path) {
   return log;
 }
 
-std::string seconds(std::int64_t utime) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(6);
-  s << 1e-6 * static_cast<double>(utime);
-  return s.str();
-}
-
 }  // namespace
 
 LogFrameReader::LogFrameReader(const std::string& log_path, const std::string& poses_path,
@@ -56,10 +48,8 @@ LogFrameReader::LogFrameReader(const std::string& log_path, const std::string& p
                                std::to_string(intrinsics_.height) + " (--intrinsics)");
     Pose3d T = Pose3d::Identity();
     if (!service::interpolate_pose(poses, depth.utime, options.max_pose_gap_us, T))
-      throw std::runtime_error(poses_path + ": no pose for frame " + std::to_string(index) +
-                               " of " + log_path + " (t = " + seconds(depth.utime) +
-                               ", poses cover " + seconds(poses.front().utime) + ".." +
-                               seconds(poses.back().utime) + "); see --first, --last");
+      throw std::runtime_error(no_pose_message(
+          poses_path, "frame " + std::to_string(index) + " of " + log_path, depth.utime, poses));
     poses_.push_back({depth.utime, T});
   }
   if (frames == 0)

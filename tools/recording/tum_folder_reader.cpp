@@ -18,14 +18,6 @@ namespace {
 /// Colour frames are matched to depth frames within this (TUM's associate.py uses 20 ms).
 constexpr std::int64_t kColourMatchUs = 20'000;
 
-std::string seconds(std::int64_t utime) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(6);
-  s << 1e-6 * static_cast<double>(utime);
-  return s.str();
-}
-
 }  // namespace
 
 std::vector<std::pair<std::int64_t, std::string>> read_tum_list(const std::string& path,
@@ -71,10 +63,8 @@ TumFolderReader::TumFolderReader(const std::string& dir, const RecordingOptions&
     if (!options.selection.selects(index)) continue;
     Entry e{index, depths[i].first, depths[i].second, "", Pose3d::Identity()};
     if (!service::interpolate_pose(truth, e.utime, options.max_pose_gap_us, e.T_world_cam))
-      throw std::runtime_error(truth_path + ": no pose for depth frame " + std::to_string(index) +
-                               " (t = " + seconds(e.utime) + ", poses cover " +
-                               seconds(truth.front().utime) + ".." + seconds(truth.back().utime) +
-                               "); see --first, --last");
+      throw std::runtime_error(
+          no_pose_message(truth_path, "depth frame " + std::to_string(index), e.utime, truth));
     if (!fs::is_regular_file(e.depth, error)) throw std::runtime_error(e.depth + ": missing");
     if (!colours.empty()) {
       const auto nearest = std::min_element(colours.begin(), colours.end(), [&](auto& a, auto& b) {

@@ -16,9 +16,8 @@ add_executable(raymcl-vo
   surface_normals.cpp
   velocity_filter.cpp
   odometry_method.cpp
-  jpeg_decoder.cpp
   vo_update_message.cpp)
 target_include_directories(raymcl-vo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(raymcl-vo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl-vo PRIVATE raymcl::service raymcl::tools_common raymcl::lcmtypes lcm::lcm
+target_link_libraries(raymcl-vo PRIVATE raymcl::service raymcl::recording raymcl::tools_common raymcl::lcmtypes lcm::lcm
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_rgbd Boost::program_options)

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "jpeg_decoder.hpp"
+#include "colour_image_file.hpp"
 #include "kinect/frame_msg_t.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/rgb_decoder.hpp"
@@ -23,7 +23,7 @@ const char* status_name(std::int8_t status) {
 }
 
 VoPipeline::VoPipeline(const VoOptions& options)
-    : options_(options), odometry_(options.intrinsics, options.odometry), jpeg_(opencv_jpeg_decoder()) {}
+    : options_(options), odometry_(options.intrinsics, options.odometry), jpeg_(recording::opencv_jpeg_decoder()) {}
 
 std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, std::size_t size) {
   ++stats_.frames;
