@@ -162,6 +162,29 @@ TEST_F(MapFusion, FusedRoomIsWithinOneCentimetreOfItsSource) {
   EXPECT_LT(log_to_folder.p95, 0.002);
 }
 
+TEST_F(MapFusion, ColourFromRegisteredImagesColoursTheVertices) {
+  const auto poses = look_around();
+  const std::string tum = simulate(poses, "room_tum");
+  for (const std::string& source :
+       {"--tum " + tum, "--log " + path("room_tum.lcm") + " --poses " + path("room_tum.tum") +
+                            " --intrinsics " + kCamera}) {
+    fuse(source + " --voxel 0.05 --colour --out " + path("coloured.ply"));
+    const TriangleMesh mesh = load_mesh(path("coloured.ply"));
+    ASSERT_EQ(mesh.colors.size(), mesh.vertices.size()) << source;
+    // The room's surfaces are coloured (light walls, a darker floor): not all one grey.
+    int dark = 0, light = 0;
+    for (const auto& c : mesh.colors) {
+      const int grey = (c[0] + c[1] + c[2]) / 3;
+      dark += grey < 120;
+      light += grey > 150;
+    }
+    std::printf("[ measured ] %s: %d dark, %d light of %zu vertices\n", source.substr(0, 5).c_str(),
+                dark, light, mesh.colors.size());
+    EXPECT_GT(dark, 100) << source;
+    EXPECT_GT(light, 100) << source;
+  }
+}
+
 /// Floor heights and the up direction of a fused mesh in its own frame: the transform that
 /// takes room coordinates into it must keep +Z and z = 0.
 void expect_floor_aligned(const Pose3d& T_out_room, const std::string& what) {
