@@ -304,25 +304,29 @@ TEST_F(MapFusion, SimplifyKeepsItsBudgetAndItsErrorBound) {
   EXPECT_NE(r.out.find("Mrays/s before"), std::string::npos) << r.out;
 
   // An error bound: measured here on other sample points, the surfaces stay within it.
-  for (const double bound : {0.001, 0.004}) {
-    const std::string out = path("bound" + std::to_string(static_cast<int>(1e4 * bound)) + ".ply");
-    r = run("simplify " + path("sheet.ply") + " " + out + " --max-error " + std::to_string(bound) +
-            " --views 5");
-    ASSERT_EQ(r.code, 0) << r.err;
-    const TriangleMesh simplified = load_mesh(out);
-    EXPECT_LT(simplified.triangles.size(), sheet.triangles.size() / 2) << bound;
-    const map_tool::SurfaceDistance to_sheet(sheet, 0.05), to_simplified(simplified, 0.05);
-    const auto there = map_tool::distance_stats(
-        to_sheet.distances(map_tool::sample_surface(simplified, 100000, 11)));
-    const auto back = map_tool::distance_stats(
-        to_simplified.distances(map_tool::sample_surface(sheet, 100000, 12)));
-    EXPECT_LE(there.p99, 1.15 * bound) << out;
-    EXPECT_LE(back.p99, 1.15 * bound) << out;
-    EXPECT_LE(there.max, 3.0 * bound) << out;
-  }
-  // A looser bound allows fewer triangles.
-  EXPECT_LT(load_mesh(path("bound40.ply")).triangles.size(),
-            load_mesh(path("bound10.ply")).triangles.size());
+  const double bound = 0.002;
+  r = run("simplify " + path("sheet.ply") + " " + path("bound.ply") +
+          " --max-error 0.002 --views 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const TriangleMesh simplified = load_mesh(path("bound.ply"));
+  EXPECT_LT(simplified.triangles.size(), sheet.triangles.size() / 4);
+  const map_tool::SurfaceDistance to_sheet(sheet, 0.05), to_simplified(simplified, 0.05);
+  const auto there = map_tool::distance_stats(
+      to_sheet.distances(map_tool::sample_surface(simplified, 100000, 11)));
+  const auto back = map_tool::distance_stats(
+      to_simplified.distances(map_tool::sample_surface(sheet, 100000, 12)));
+  EXPECT_LE(there.p99, 1.15 * bound);
+  EXPECT_LE(back.p99, 1.15 * bound);
+  EXPECT_LE(there.max, 3.0 * bound);
+  // ... and it is about the fewest that do: 15 % fewer triangles break the bound.
+  const auto fewer =
+      static_cast<std::size_t>(0.85 * static_cast<double>(simplified.triangles.size()));
+  r = run("simplify " + path("sheet.ply") + " " + path("fewer.ply") + " --triangles " +
+          std::to_string(fewer) + " --views 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("surface error: p99 ([0-9.]+) mm"))) << r.out;
+  EXPECT_GT(std::stod(m[1]), 1e3 * bound) << r.out;
 
   expect_error("simplify " + path("sheet.ply") + " " + path("x.ply"), 2, "--triangles N or");
   expect_error(

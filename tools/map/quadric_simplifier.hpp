@@ -16,9 +16,9 @@ struct SimplifySettings {
                                   ///< max_error_m must be set).
   double max_error_m = 0.0;       ///< --max-error: the surface error (below) stays within this
                                   ///< (m); 0 = no bound. Only one of the two is used.
-  double boundary_weight = 10.0;  ///< Weight of the planes that hold open borders in place:
-                                  ///< fused meshes have many, and at Open3D's 1 they erode (a
-                                  ///< fused kitchen at 15k triangles: p99 error 9.3 mm, 4.9 at 10).
+  double boundary_weight = 1000.0;  ///< Weight of the planes that hold open borders in place.
+                                    ///< Fused meshes have many borders; at Open3D's 1 they erode
+                                    ///< (tools/map/README.md "simplify" has the figures).
   std::size_t error_samples =
       100000;                     ///< Points sampled on each surface to measure the error
                                   ///< (the 99th percentile is steady to a few % with this many).

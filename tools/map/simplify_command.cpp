@@ -24,9 +24,10 @@ int run_simplify(const std::vector<std::string>& args) {
   options.add_options()("triangles", po::value<long long>(), "at most this many triangles")(
       "max-error", po::value<double>(),
       "... or the fewest triangles whose surface stays within this (m; 99th percentile of the "
-      "distances between the surfaces, both ways)")("boundary-weight",
-                                                    po::value<double>()->default_value(1.0),
-                                                    "how firmly open borders are held in place")(
+      "distances between the surfaces, both ways)")(
+      "boundary-weight",
+      po::value<double>()->default_value(SimplifySettings{}.boundary_weight, "1000"),
+      "how firmly open borders are held in place")(
       "poses", po::value<std::string>(),
       "TUM camera poses to compare depth images from (default: sampled views of the map)")(
       "views", po::value<int>()->default_value(60), "camera poses to compare from")(

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <stdexcept>
 
@@ -13,6 +12,22 @@
 namespace raymcl::recording {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// "NNNNNN" of "frame-NNNNNN.depth.png" (1 to 9 digits), or "" for any other name.
+std::string frame_number_of(const std::string& name) {
+  const std::string prefix = "frame-", suffix = ".depth.png";
+  if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return "";
+  const std::string digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return "";
+  return digits;
+}
+
+}  // namespace
 
 Intrinsics read_intrinsics_matrix(const std::string& path, int width, int height) {
   std::ifstream in(path);
@@ -39,16 +54,15 @@ SevenScenesReader::SevenScenesReader(const std::string& dir, const RecordingOpti
   format_.max_is_no_return = true;
   std::error_code error;
   if (!fs::is_directory(dir, error)) throw std::runtime_error(dir + ": no such folder");
-  const std::regex depth_name(R"(frame-([0-9]+)\.depth\.png)");
   std::set<int> all;
   for (const auto& entry : fs::directory_iterator(dir, error)) {
-    std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, m, depth_name)) continue;
-    const int index = std::stoi(m[1].str());
+    const std::string digits = frame_number_of(name);
+    if (digits.empty()) continue;
+    const int index = std::stoi(digits);
     all.insert(index);
     if (options.selection.selects(index))
-      stems_[index] = (fs::path(dir) / ("frame-" + m[1].str())).string();
+      stems_[index] = (fs::path(dir) / ("frame-" + digits)).string();
   }
   if (error) throw std::runtime_error(dir + ": cannot list: " + error.message());
   if (all.empty())
