@@ -301,7 +301,7 @@ TEST_F(MapFusion, SimplifyKeepsItsBudgetAndItsErrorBound) {
   EXPECT_GE(budget.triangles.size(), 950u);
   EXPECT_NE(r.out.find(" triangles (from 7200,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("depth error from 10 sampled poses"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("Mrays/s before"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Mrays per CPU second before"), std::string::npos) << r.out;
 
   // An error bound: measured here on other sample points, the surfaces stay within it.
   const double bound = 0.002;

@@ -99,13 +99,14 @@ int run_simplify(const std::vector<std::string>& args) {
             << " poses (" << view.camera.width << "x" << view.camera.height << "): median "
             << fixed(1e3 * d.median_m, 1) << " mm, p95 " << fixed(1e3 * d.p95_m, 1) << " mm; "
             << fixed(100.0 * d.one_sided, 2) << "% of pixels hit in only one\n";
-  const double speed_before = ray_casting_mrays_per_s(original, T_map_cams, view);
-  const double speed_after = ray_casting_mrays_per_s(simplified, T_map_cams, view);
-  std::cout << "  ray casting (" << view.speed_width << "x" << view.speed_height << " images, "
-            << (threads > 0 ? threads : hardware_threads())
-            << " threads): " << fixed(speed_before, 1) << " Mrays/s before, "
-            << fixed(speed_after, 1) << " Mrays/s after (x" << fixed(speed_after / speed_before, 2)
-            << ")\n";
+  const RayCastingSpeed speed_before = ray_casting_speed(original, T_map_cams, view);
+  const RayCastingSpeed speed_after = ray_casting_speed(simplified, T_map_cams, view);
+  std::cout << "  ray casting (" << view.speed_width << "x" << view.speed_height
+            << " images, one thread): " << fixed(speed_before.mrays_per_cpu_s, 1)
+            << " Mrays per CPU second before, " << fixed(speed_after.mrays_per_cpu_s, 1)
+            << " after (x" << fixed(speed_after.mrays_per_cpu_s / speed_before.mrays_per_cpu_s, 2)
+            << "); wall " << fixed(speed_before.mrays_per_s, 1) << " and "
+            << fixed(speed_after.mrays_per_s, 1) << " Mrays/s\n";
   return 0;
 }
 

@@ -1,12 +1,12 @@
 #include "view_comparison.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 
 #include "raymcl/depth_renderer.hpp"
-#include "raymcl/parallel.hpp"
 #include "raymcl/random.hpp"
 #include "raymcl/ray_caster.hpp"
 #include "surface_distance.hpp"
@@ -14,6 +14,12 @@
 namespace raymcl::map_tool {
 
 namespace {
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /// A camera at `eye` looking at `target`, optical x horizontal (y down as far as it can be).
 Pose3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
@@ -96,9 +102,9 @@ DepthDifference compare_depth(const Map& a, const Map& b, const std::vector<Pose
   return out;
 }
 
-double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_cams,
-                               const ViewSettings& s) {
-  if (T_map_cams.empty()) return 0.0;
+RayCastingSpeed ray_casting_speed(const Map& map, const std::vector<Pose3d>& T_map_cams,
+                                  const ViewSettings& s) {
+  if (T_map_cams.empty()) return {};
   DecimationOptions decimation;
   decimation.width = s.speed_width;
   decimation.height = s.speed_height;
@@ -106,24 +112,27 @@ double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_
   RayCasterOptions options;
   options.max_range = s.max_range_m;
   const RayCaster caster(map, camera.rays(), options);
-  std::atomic<double> checksum{0.0};  // Keeps the work from being optimised away.
+  // One thread, timed by its own CPU clock: the cost of the map's rays, which other processes
+  // on the machine do not change the way they change wall time (and no idle pool threads spin
+  // into the figure).
+  std::vector<float> depth(caster.ray_count());
+  double checksum = 0.0;  // Keeps the work from being optimised away.
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_seconds();
   std::size_t casts = 0;
-  double seconds = 0.0;
-  for (int round = 0; round < 100 && (round == 0 || seconds < s.speed_seconds); ++round) {
-    parallel_for(s.speed_casts, 64, [&](std::size_t begin, std::size_t end) {
-      std::vector<float> depth(caster.ray_count());
-      double sum = 0.0;
-      for (std::size_t n = begin; n < end; ++n) {
-        caster.render(T_map_cams[(casts + n) % T_map_cams.size()], depth.data());
-        sum += depth[n % depth.size()];
-      }
-      checksum.fetch_add(sum);
-    });
-    casts += s.speed_casts;
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double cpu = 0.0;
+  for (int round = 0; round < 100 && (round == 0 || cpu < s.speed_seconds); ++round) {
+    for (std::size_t n = 0; n < s.speed_casts; ++n, ++casts) {
+      caster.render(T_map_cams[casts % T_map_cams.size()], depth.data());
+      checksum += depth[casts % depth.size()];
+    }
+    cpu = thread_cpu_seconds() - cpu_start;
   }
-  return 1e-6 * static_cast<double>(casts * caster.ray_count()) / seconds;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double mrays = 1e-6 * static_cast<double>(casts * caster.ray_count());
+  if (checksum == 0.125) std::fputc(' ', stderr);  // Never true in practice; the sum is used.
+  return {mrays / std::max(1e-9, wall), mrays / std::max(1e-9, cpu)};
 }
 
 }  // namespace raymcl::map_tool

@@ -21,7 +21,7 @@ struct ViewSettings {
   int speed_width = 20;            ///< Likelihood image of the speed measurement (W×H rays per
   int speed_height = 15;           ///< particle, the localizer's default).
   std::size_t speed_casts = 2000;  ///< Particle images cast per round of the speed measurement
-  double speed_seconds = 1.0;      ///< ... repeated until this long has been measured (s).
+  double speed_seconds = 1.0;      ///< ... repeated until this much CPU time was spent (s).
   std::uint64_t seed = 1;          ///< Keys the sampling.
 };
 
@@ -42,10 +42,17 @@ struct DepthDifference {
 DepthDifference compare_depth(const Map& a, const Map& b, const std::vector<Pose3d>& T_map_cams,
                               const ViewSettings& settings);
 
-/// Ray casts per second (millions) of the localizer's W×H image from the poses (cycled), in
-/// parallel over images as the filter casts particles: rounds of speed_casts images until
-/// speed_seconds have passed (at least one round, at most 100).
-double ray_casting_mrays_per_s(const Map& map, const std::vector<Pose3d>& T_map_cams,
-                               const ViewSettings& settings);
+/// How fast a map ray-casts the localizer's image.
+struct RayCastingSpeed {
+  double mrays_per_s = 0.0;      ///< Millions of rays per second of wall time.
+  double mrays_per_cpu_s = 0.0;  ///< ... per second of this process's CPU time: what the map
+                                 ///< costs, steady on a machine other processes load too.
+};
+
+/// Casts the localizer's W×H image from the poses (cycled), in parallel over images as the
+/// filter casts particles: rounds of speed_casts images until speed_seconds have passed (at
+/// least one round, at most 100).
+RayCastingSpeed ray_casting_speed(const Map& map, const std::vector<Pose3d>& T_map_cams,
+                                  const ViewSettings& settings);
 
 }  // namespace raymcl::map_tool
