@@ -22,6 +22,8 @@ add_library(raymcl_sim_tool STATIC
   world_builder.cpp
   vo_dropout_bursts.cpp
   vo_simulator.cpp
+  vo_noise_flags.cpp
+  number_list.cpp
   run_info.cpp
   ground_truth.cpp
   lcm_output.cpp

@@ -1,5 +1,8 @@
 #include "sim_options.hpp"
 
+#include "number_list.hpp"
+#include "vo_noise_flags.hpp"
+
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -14,33 +17,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 // A robot's camera must be at least this high (m): nearer the floor it sees nothing but floor.
 constexpr double kMinRobotCameraHeight = 0.1;
-
-std::vector<double> parse_numbers(const std::string& flag, const std::string& text,
-                                  std::size_t min_count, std::size_t max_count) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
-      throw UsageError("--" + flag + ": '" + item + "' is not a number");
-    values.push_back(v);
-  }
-  if (values.size() < min_count || values.size() > max_count) {
-    const std::string expected =
-        min_count == max_count ? std::to_string(min_count)
-                               : std::to_string(min_count) + " to " + std::to_string(max_count);
-    throw UsageError("--" + flag + ": expected " + expected + " comma-separated numbers, got '" +
-                     text + "'");
-  }
-  return values;
-}
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw UsageError(message);
@@ -137,23 +113,6 @@ void add_camera_flags(po::options_description& d, const SimOptions& o) {
       "texture-contrast",
       po::value<double>()->default_value(0.6, "0.6"),  // SurfaceTextureOptions' default
       "texture brightness range: surfaces are 1 - C to 1 times their colour");
-}
-
-void add_vo_flags(po::options_description& d, const SimOptions& o) {
-  d.add_options()(
-      "vo-noise-trans", po::value<double>()->default_value(o.vo.sigma_trans_m),
-      "σ per axis over one second, a random walk (m/sqrt(s)): a step of dt s gets σ·sqrt(dt)")(
-      "vo-noise-rot", po::value<double>()->default_value(0.63, "0.63"),
-      "σ per axis over one second (deg/sqrt(s))")(
-      "vo-drift", po::value<std::string>()->default_value("0"),
-      "slow bias S[,Y]: translation scale error S (0.01 = 1 % long), heading drift Y (deg per "
-      "metre)")("vo-dropout", po::value<double>()->default_value(0.0),
-                "probability that an update drops out")(
-      "vo-dropout-burst", po::value<std::string>()->default_value("0"),
-      "S[,E]: one burst of S seconds without VO in every E seconds (default E 10)")(
-      "vo-dropout-status", po::value<std::string>()->default_value("insufficient_features"),
-      "a dropped update: missing (not published), no_data, insufficient_features, degenerate or "
-      "reprojection_error")("no-vo", "no visual odometry at all (a camera alone)");
 }
 
 void add_output_flags(po::options_description& d, const SimOptions& o) {
@@ -357,50 +316,6 @@ void read_camera(const po::variables_map& vm, SimOptions& o) {
   c.texture.contrast = static_cast<float>(contrast);
 }
 
-void read_vo(const po::variables_map& vm, SimOptions& o) {
-  VoNoiseOptions& v = o.vo;
-  v.enabled = vm.count("no-vo") == 0;
-  v.sigma_trans_m = vm["vo-noise-trans"].as<double>();
-  require(v.sigma_trans_m >= 0.0 && v.sigma_trans_m <= 1.0,
-          "--vo-noise-trans must be in [0, 1] m/sqrt(s)");
-  const double sigma_rot_deg = vm["vo-noise-rot"].as<double>();
-  require(sigma_rot_deg >= 0.0 && sigma_rot_deg <= 30.0,
-          "--vo-noise-rot must be in [0, 30] deg/sqrt(s)");
-  v.sigma_rot_rad = sigma_rot_deg * kDeg;
-  const std::vector<double> drift =
-      parse_numbers("vo-drift", vm["vo-drift"].as<std::string>(), 1, 2);
-  v.drift_scale = drift[0];
-  const double drift_yaw_deg_per_m = drift.size() > 1 ? drift[1] : 0.0;
-  require(std::abs(v.drift_scale) <= 0.5, "--vo-drift: scale error must be within ±0.5");
-  require(std::abs(drift_yaw_deg_per_m) <= 90.0,
-          "--vo-drift: heading drift must be within ±90 deg/m");
-  v.drift_yaw_rad_per_m = drift_yaw_deg_per_m * kDeg;
-  v.dropout = vm["vo-dropout"].as<double>();
-  require(v.dropout >= 0.0 && v.dropout <= 1.0, "--vo-dropout must be in [0, 1]");
-  const std::vector<double> burst =
-      parse_numbers("vo-dropout-burst", vm["vo-dropout-burst"].as<std::string>(), 1, 2);
-  v.bursts.duration_s = burst[0];
-  if (burst.size() > 1) v.bursts.every_s = burst[1];
-  require(v.bursts.duration_s >= 0.0 && v.bursts.every_s > 0.0 &&
-              v.bursts.duration_s <= v.bursts.every_s && v.bursts.every_s <= 1e6,
-          "--vo-dropout-burst: need 0 <= S <= E, E > 0");
-  const std::string status = vm["vo-dropout-status"].as<std::string>();
-  v.dropout_style = DropoutStyle::kInvalid;
-  if (status == "missing")
-    v.dropout_style = DropoutStyle::kMissing;
-  else if (status == "no_data")
-    v.dropout_status = 0;
-  else if (status == "insufficient_features")
-    v.dropout_status = 2;
-  else if (status == "degenerate")
-    v.dropout_status = 3;
-  else if (status == "reprojection_error")
-    v.dropout_status = 4;
-  else
-    throw UsageError("--vo-dropout-status: unknown status '" + status + "'");
-  v.seed = o.seed;
-}
-
 void read_outputs(const po::variables_map& vm, SimOptions& o) {
   OutputOptions& out = o.output;
   if (vm.count("out-log")) out.out_log = vm["out-log"].as<std::string>();
@@ -433,7 +348,8 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   add_platform_flags(platform, o);
   add_world_flags(world, o);
   add_camera_flags(sensor, o);
-  add_vo_flags(vo, o);
+  vo.add(vo_noise_flags(o.vo));
+  vo.add_options()("no-vo", "no visual odometry at all (a camera alone)");
   add_output_flags(outputs, o);
   po::options_description all;
   all.add(scene).add(platform).add(world).add(sensor).add(vo).add(outputs);
@@ -460,7 +376,9 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   read_platform(vm, o);
   read_world(vm, o);
   read_camera(vm, o);
-  read_vo(vm, o);
+  o.vo = parse_vo_noise_flags(vm);
+  o.vo.enabled = vm.count("no-vo") == 0;
+  o.vo.seed = o.seed;
   read_outputs(vm, o);
   return o;
 }
