@@ -26,10 +26,7 @@ Localizer::Localizer(const LocalizerConfig& config)
     : config_(config), odometry_(config.odometry) {
   if (config_.map_file.empty()) throw std::runtime_error("no map given (--map or map.file)");
   map_ = std::make_unique<Map>(load_mesh(config_.map_file, config_.mesh));
-  FreeSpaceOptions free_options = config_.free_space;
-  free_options.min_height = std::min(free_options.min_height, config_.init.height_min);
-  free_options.max_height = std::max(free_options.max_height, config_.init.height_max);
-  free_space_ = std::make_unique<FreeSpace>(*map_, free_options);
+  free_space_ = std::make_unique<FreeSpace>(*map_, localizer_free_space_options(config_));
   camera_ = std::make_unique<DecimatedCamera>(config_.intrinsics, config_.decimation);
   FilterConfig filter_config = config_.filter;
   filter_config.global_height_min = config_.init.height_min;

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +136,13 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
 LocalizerConfig::LocalizerConfig() {
   // SPEC §1: default camera at the body origin looking along body +X.
   T_body_cam.linear() = R_body_optical();
+}
+
+FreeSpaceOptions localizer_free_space_options(const LocalizerConfig& config) {
+  FreeSpaceOptions options = config.free_space;
+  options.min_height = std::min(options.min_height, config.init.height_min);
+  options.max_height = std::max(options.max_height, config.init.height_max);
+  return options;
 }
 
 Pose3d parse_pose7(const std::string& text, const std::string& what) {

@@ -7,8 +7,7 @@ add_executable(raymcl-view
   canvas.cpp
   depth_view.cpp
   frame_replay.cpp
-  map_slice.cpp
   map_view.cpp
   particles_log.cpp)
 target_include_directories(raymcl-view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(raymcl-view PRIVATE raymcl::service raymcl::tools_common lcm::lcm ${OpenCV_LIBS})
+target_link_libraries(raymcl-view PRIVATE raymcl::service raymcl::tools_common raymcl::map_slice lcm::lcm ${OpenCV_LIBS})

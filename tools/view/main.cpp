@@ -41,10 +41,7 @@ void run_map(const ViewOptions& o) {
   std::unique_ptr<FreeSpace> free_space;
   if (o.free_space) {
     // The same free space the localizer samples from (global init, recovery).
-    FreeSpaceOptions free_options = o.config.free_space;
-    free_options.min_height = std::min(free_options.min_height, o.config.init.height_min);
-    free_options.max_height = std::max(free_options.max_height, o.config.init.height_max);
-    free_space = std::make_unique<FreeSpace>(map, free_options);
+    free_space = std::make_unique<FreeSpace>(map, service::localizer_free_space_options(o.config));
     data.free_space = free_space.get();
   }
   if (!o.estimate_tum.empty()) {

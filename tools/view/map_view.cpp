@@ -194,7 +194,7 @@ cv::Mat render_map_view(const MapViewData& data, const MapViewOptions& options) 
     cv::addWeighted(area, 0.5, grid, 0.5, 0.0, area);
   }
   const int wall = std::max(2, static_cast<int>(std::lround(2.5 * scale)));
-  for (const Segment2& s : slice_mesh(*data.mesh, height))
+  for (const tools::Segment2& s : tools::slice_mesh(*data.mesh, height))
     cv::line(img, fixed(proj(s.a.x(), s.a.y())), fixed(proj(s.b.x(), s.b.y())), kWall, wall, cv::LINE_AA, kShift);
 
   // Trajectories, the cloud, and the marked frame.

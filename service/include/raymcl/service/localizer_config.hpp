@@ -85,6 +85,11 @@ LocalizerConfig load_localizer_config(const std::string& path);
 void apply_localizer_yaml(const std::string& yaml_text, const std::string& origin,
                           const std::string& base_dir, LocalizerConfig& config);
 
+/// The free space the localizer samples from (global initialisation, recovery): the config's
+/// free_space section with its camera heights widened to cover the global-init heights. Viewers
+/// shade the same cells.
+FreeSpaceOptions localizer_free_space_options(const LocalizerConfig& config);
+
 /// Parses "X,Y,Z,QW,QX,QY,QZ" into a pose; throws std::invalid_argument naming `what`.
 Pose3d parse_pose7(const std::string& text, const std::string& what);
 

@@ -1,13 +1,14 @@
 #pragma once
 /// \file map_slice.hpp
 /// A horizontal cut through the mesh: the segments where its triangles cross the plane z = h,
-/// i.e. the walls and furniture a camera at that height would see, as a floor plan.
+/// i.e. the walls and furniture a camera at that height would see, as a floor plan. Shared by
+/// raymcl-view (PNG pictures) and raymcl-web (the live view in a browser).
 #include <Eigen/Core>
 #include <vector>
 
 #include "raymcl/mesh.hpp"
 
-namespace raymcl::view {
+namespace raymcl::tools {
 
 struct Segment2 {
   Eigen::Vector2d a, b;  ///< Map x, y (m).
@@ -17,4 +18,4 @@ struct Segment2 {
 /// it at a single vertex, give none).
 std::vector<Segment2> slice_mesh(const TriangleMesh& mesh, double height);
 
-}  // namespace raymcl::view
+}  // namespace raymcl::tools

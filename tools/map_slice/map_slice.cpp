@@ -1,6 +1,6 @@
 #include "map_slice.hpp"
 
-namespace raymcl::view {
+namespace raymcl::tools {
 
 std::vector<Segment2> slice_mesh(const TriangleMesh& mesh, double height) {
   std::vector<Segment2> segments;
@@ -25,9 +25,10 @@ std::vector<Segment2> slice_mesh(const TriangleMesh& mesh, double height) {
         points[n++] = (v[k] + s * (v[j] - v[k])).head<2>();
       }
     }
-    if (n == 2 && (points[0] - points[1]).squaredNorm() > 0.0) segments.push_back({points[0], points[1]});
+    if (n == 2 && (points[0] - points[1]).squaredNorm() > 0.0)
+      segments.push_back({points[0], points[1]});
   }
   return segments;
 }
 
-}  // namespace raymcl::view
+}  // namespace raymcl::tools
