@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "raymcl/mesh_io.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::tools {
 

@@ -42,7 +42,7 @@ add_library(raymcl_web STATIC
   ${_embedded})
 add_library(raymcl::web ALIAS raymcl_web)
 target_include_directories(raymcl_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raymcl_web PUBLIC raymcl::service raymcl::tools_common raymcl::map_slice
+target_link_libraries(raymcl_web PUBLIC raymcl::service raymcl::mesh_io raymcl::tools_common raymcl::map_slice
                       raymcl::lcmtypes lcm::lcm Boost::headers Threads::Threads)
 
 add_executable(raymcl-web main.cpp)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "map_slice.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "view_messages.hpp"
 
 namespace raymcl::web {

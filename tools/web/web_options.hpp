@@ -4,17 +4,14 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "raymcl/service/localizer_config.hpp"
+#include "usage_error.hpp"
 
 namespace raymcl::web {
 
-/// A bad command line (exit code 2); the message names the flag.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tools::UsageError;
 
 /// What each browser gets at most, per second: the slow-link caps. A client may ask for less.
 struct ClientRates {
