@@ -20,6 +20,7 @@ let socket = null;
 let retryMs = 500;
 const view = new MapView($('map'), (x, y, yaw) => send({ type: 'init_pose', x, y, yaw, token: token() }));
 view.state = state;
+view.topInset = () => $('toolbar').getBoundingClientRect().height;
 const plot = new TimePlot($('plot'));
 const depthView = new DepthView($('depth-measured'), $('depth-simulated'), $('depth-bar'));
 

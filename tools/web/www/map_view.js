@@ -84,15 +84,17 @@ export class MapView {
 
   cssSize() { return [this.canvas.clientWidth, this.canvas.clientHeight]; }
 
+  /** Shows the whole map below the toolbar (`topInset` CSS pixels hidden at the top). */
   fit() {
     const [w, h] = this.cssSize();
-    if (!this.bounds || w < 2 || h < 2) return;
+    const top = this.topInset ? this.topInset() : 0;
+    if (!this.bounds || w < 2 || h - top < 2) return;
     const b = this.bounds;
     const pad = 0.03 * Math.max(b.x_max - b.x_min, b.y_max - b.y_min, 1);
     const ww = b.x_max - b.x_min + 2 * pad, wh = b.y_max - b.y_min + 2 * pad;
-    this.scale = Math.min(w / ww, h / wh);
+    this.scale = Math.min(w / ww, (h - top) / wh);
     this.ox = w / 2 - this.scale * (b.x_min + b.x_max) / 2;
-    this.oy = h / 2 + this.scale * (b.y_min + b.y_max) / 2;
+    this.oy = top + (h - top) / 2 + this.scale * (b.y_min + b.y_max) / 2;
     this.fitted = true;
     this.requestDraw();
   }
@@ -212,7 +214,10 @@ export class MapView {
       g.stroke();
     }
     if (st) {
+      // Under the cloud: the estimate's uncertainty; over it: its arrow and dot, so that a
+      // tight cloud shows around the marker (zoom in to see it).
       this.drawTrajectory(g, st.trajectory);
+      if (st.estimate) this.drawUncertainty(g, st.estimate);
       this.drawCloud(g, st.particles);
       if (st.estimate) this.drawEstimate(g, st.estimate);
     }
@@ -257,7 +262,7 @@ export class MapView {
     g.fill();
   }
 
-  drawEstimate(g, e) {
+  drawUncertainty(g, e) {
     if (e.x === null || e.y === null) return;
     const [x, y] = this.mapToCanvas(e.x, e.y);
     const yaw = e.yaw || 0;
@@ -282,6 +287,12 @@ export class MapView {
     g.ellipse(x, y, Math.max(1, 2 * Math.sqrt(l1) * this.scale),
               Math.max(1, 2 * Math.sqrt(l2) * this.scale), -theta, 0, 2 * Math.PI);
     g.stroke();
+  }
+
+  drawEstimate(g, e) {
+    if (e.x === null || e.y === null) return;
+    const [x, y] = this.mapToCanvas(e.x, e.y);
+    const yaw = e.yaw || 0;
     this.drawArrow(g, x, y, yaw, 30, COLORS.estimate, 3);
     g.fillStyle = COLORS.estimate;
     g.beginPath();
