@@ -134,3 +134,25 @@ if(TARGET test_vo AND TARGET raymcl-vo)
   target_include_directories(test_vo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/service)
   target_link_libraries(test_vo PRIVATE raymcl::service)
 endif()
+
+# tests/tools/test_web_* run the built raymcl-web: its parts (test_web_parts), hostile input and
+# the protocol over real sockets (test_web_server), and a real headless Chromium driven over the
+# DevTools protocol (test_web_browser; tests/tools/web/ holds the helpers). All in a private
+# network namespace, so that LCM multicast and the ports stay inside the test.
+if(TARGET test_web_parts AND TARGET raymcl::web)
+  target_link_libraries(test_web_parts PRIVATE raymcl::web)
+endif()
+if(TARGET test_json_reader)
+  target_link_libraries(test_json_reader PRIVATE raymcl::tools_common)
+endif()
+foreach(web_test test_web_server test_web_browser)
+  if(TARGET ${web_test} AND TARGET raymcl-web)
+    find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+    target_sources(${web_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools/web/web_test_support.cpp
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/tools/web/devtools.cpp)
+    target_include_directories(${web_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools/web)
+    target_include_directories(${web_test} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(${web_test} PRIVATE raymcl::web opencv_core opencv_imgcodecs)
+    add_dependencies(${web_test} raymcl-web raymcl-sim raymcl-replay raymcl-daemon)
+  endif()
+endforeach()
