@@ -8,11 +8,13 @@ PKGS=(
   libopencv-dev libopencv-contrib-dev libopenni2-dev
   liblcm-dev liblcm-bin
   libboost-program-options-dev
+  libboost-dev               # Boost.Beast and Asio (raymcl-web)
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libyaml-cpp-dev zlib1g-dev
   python3 python3-venv iproute2
   clang libclang-rt-14-dev   # make fuzz: libFuzzer (-fsanitize=fuzzer) with ASan/UBSan
   clang-format               # make format (.clang-format)
+  chromium                   # headless browser for raymcl-web's tests (tests/tools/test_web_browser)
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -75,10 +75,11 @@ const lcm::LogEvent* RecordedRun::read_event(long offset) const {
   return file_->readNextEvent();
 }
 
-std::optional<raymcl::particles_t> RecordedRun::read_particles(std::size_t i) const {
-  const lcm::LogEvent* e = i < particles_.size() ? read_event(particles_[i].offset) : nullptr;
+template <class T>
+std::optional<T> RecordedRun::read_message(const std::vector<EventRef>& events, std::size_t i) const {
+  const lcm::LogEvent* e = i < events.size() ? read_event(events[i].offset) : nullptr;
   if (e == nullptr) return std::nullopt;
-  raymcl::particles_t msg;
+  T msg;
   service::Rejection why;
   if (service::safe_decode(e->data, static_cast<std::size_t>(std::max(0, e->datalen)), msg, why,
                            wire_))
@@ -87,16 +88,12 @@ std::optional<raymcl::particles_t> RecordedRun::read_particles(std::size_t i) co
   return std::nullopt;
 }
 
+std::optional<raymcl::particles_t> RecordedRun::read_particles(std::size_t i) const {
+  return read_message<raymcl::particles_t>(particles_, i);
+}
+
 std::optional<raymcl::status_t> RecordedRun::read_status(std::size_t i) const {
-  const lcm::LogEvent* e = i < statuses_.size() ? read_event(statuses_[i].offset) : nullptr;
-  if (e == nullptr) return std::nullopt;
-  raymcl::status_t msg;
-  service::Rejection why;
-  if (service::safe_decode(e->data, static_cast<std::size_t>(std::max(0, e->datalen)), msg, why,
-                           wire_))
-    return msg;
-  counters_.rejected.add(why.reason);
-  return std::nullopt;
+  return read_message<raymcl::status_t>(statuses_, i);
 }
 
 std::optional<service::DepthImage> RecordedRun::read_frame(std::size_t i) const {

@@ -64,6 +64,9 @@ class RecordedRun {
  private:
   /// The event at `offset`, or nullptr.
   const lcm::LogEvent* read_event(long offset) const;
+  /// Event i of `events` decoded as a T through the wire guard.
+  template <class T>
+  std::optional<T> read_message(const std::vector<EventRef>& events, std::size_t i) const;
 
   std::string path_;
   service::LocalizerConfig config_;
