@@ -278,11 +278,12 @@ void ViewHub::on_estimate(const EstimateSample& e) {
   latest_estimate_message_ = make_message(Stream::kEstimate, estimate_json(e));
   broadcast(latest_estimate_message_);
 
-  // The slice follows the camera's height (stairs, a second floor), without flicker.
+  // The slice follows the camera to another floor or a very different height (stairs, a
+  // mezzanine), not the bob of a hand-held camera: each new slice is a map message to everyone.
   if (!std::isfinite(options_.slice_height)) {
     const double z = camera_pose(e.T_map_body, options_.config.T_body_cam).translation().z();
     const double now = steady_seconds();
-    if (std::abs(z - scene_.slice_height()) > 0.25 && now - last_slice_s_ > 2.0) {
+    if (std::abs(z - scene_.slice_height()) > 0.5 && now - last_slice_s_ > 5.0) {
       last_slice_s_ = now;
       broadcast(scene_.slice_message(z));
     }
