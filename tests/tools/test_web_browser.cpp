@@ -179,13 +179,11 @@ TEST(WebBrowser, LivePageShowsTheMapTheCloudAndTheEstimateAtTheBusRate) {
       const d = s.depth;
       let diffs = [];
       if (d.simulated) for (let i = 0; i < d.w * d.h; ++i)
-        if (d.measured[i] > 0 && d.simulated[i] > 0) diffs.push(Math.abs(1000 / d.measured[i] - 1000 / d.simulated[i]));
-      diffs.sort((a, b) => a - b);
+        if (d.measured[i] > 0 && d.simulated[i] > 0) diffs.push(i);
       const r = document.getElementById('map').getBoundingClientRect();
       const top = document.getElementById('toolbar').getBoundingClientRect().bottom;
       return {t: e.t, x: e.x, y: e.y, ex, ey, cx, cy, n: p.n, lx, ly0, ly1, top,
-              scale: v.scale, map_right: r.right, map_bottom: r.bottom,
-              depth_pairs: diffs.length, depth_median: diffs.length ? diffs[diffs.length >> 1] : -1,
+              scale: v.scale, map_right: r.right, map_bottom: r.bottom, depth_pairs: diffs.length,
               received: s.status.received, trajectory: s.trajectory.length};
     })())js";
   const tools::JsonValue at = browser.evaluate(where);
@@ -243,10 +241,11 @@ TEST(WebBrowser, LivePageShowsTheMapTheCloudAndTheEstimateAtTheBusRate) {
   EXPECT_GT(count_near(close_up, tx, ty, 8 + 0.15 * number(zoomed, "scale"), kEstimate, 35), 40)
       << "estimate marker at the true pose, zoomed in (" << tx << ", " << ty << ")";
 
-  // Measured and simulated depth side by side: ray-cast at the estimate, they agree.
+  // Measured and simulated depth side by side, at the likelihood's 20x15 (their agreement is
+  // test_web_server's DepthPairsAgreeAtTheEstimate).
   EXPECT_GT(number(at, "depth_pairs"), 100);
-  EXPECT_GE(number(at, "depth_median"), 0.0);
-  EXPECT_LT(number(at, "depth_median"), 0.05) << "median |1/d measured - 1/d simulated| (1/m)";
+  EXPECT_EQ(browser.evaluate("document.getElementById('depth-simulated').width").as_number(), 20);
+  EXPECT_FALSE(browser.evaluate("document.getElementById('depth-images').hidden").as_bool());
 }
 
 TEST(WebBrowser, PoseDraggedInThePageReachesTheDaemonWhichLocalizesFromIt) {

@@ -9,8 +9,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
 #include <thread>
@@ -344,6 +346,51 @@ TEST(WebServer, DeliversEstimatesAtTheBusRateAndCapsEachClient) {
   const auto stats = server_stats(kPort);
   ASSERT_TRUE(stats);
   EXPECT_GT(json_at(*stats, "messages_dropped"), 20) << "what the capped client was not sent";
+  EXPECT_EQ(server.process.stop(SIGINT), 0) << server.process.output();
+}
+
+TEST(WebServer, DepthPairsAgreeAtTheEstimate) {
+  // The simulated image is cast from the estimate's body pose through the config's T_body_cam
+  // (RAYMCL_ESTIMATE carries the body pose): where the localizer tracks, it matches the frame.
+  RAYMCL_REQUIRE_PRIVATE_NETWORK();
+  const TestDir dir("web_server");
+  const SimulatedRun run = simulate_office_run(dir.path(), 60);
+  Server server(dir.path(), {"--lcm-url", kTestLcmUrl, "--depth-rate", "5"});
+  ASSERT_TRUE(server.up) << server.process.output();
+  WebSocketClient ws("127.0.0.1", kPort, "/ws");
+  ASSERT_TRUE(ws.read_type("hello", 10));
+  ChildProcess player({"lcm-logplayer", "-l", kTestLcmUrl, "-s", "1", dir / "merged.lcm"},
+                      dir / "player.log");
+  std::vector<double> medians;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
+  while (std::chrono::steady_clock::now() < end) {
+    const auto m = ws.read(0.5);
+    if (!m || m->text || m->data.size() < 28 || m->data[0] != 4) continue;
+    std::uint16_t w = 0, h = 0;
+    std::uint32_t flags = 0;
+    std::memcpy(&w, m->data.data() + 12, 2);
+    std::memcpy(&h, m->data.data() + 14, 2);
+    std::memcpy(&flags, m->data.data() + 24, 4);
+    ASSERT_EQ(w, 20);
+    ASSERT_EQ(h, 15);
+    if (!(flags & 1)) continue;  // measured only: its estimate had not come
+    ASSERT_EQ(m->data.size(), 28u + 4u * w * h);
+    std::vector<double> diffs;
+    for (int i = 0; i < w * h; ++i) {
+      std::uint16_t measured = 0, simulated = 0;
+      std::memcpy(&measured, m->data.data() + 28 + 2 * i, 2);
+      std::memcpy(&simulated, m->data.data() + 28 + 2 * (w * h + i), 2);
+      if (measured > 0 && simulated > 0)
+        diffs.push_back(std::abs(1000.0 / measured - 1000.0 / simulated));
+    }
+    ASSERT_GT(diffs.size(), 100u);
+    std::sort(diffs.begin(), diffs.end());
+    medians.push_back(diffs[diffs.size() / 2]);
+  }
+  ASSERT_GE(medians.size(), 10u) << server.process.output();
+  std::sort(medians.begin(), medians.end());
+  EXPECT_LT(medians[medians.size() / 2], 0.03)
+      << "median over pairs of the median |1/d measured - 1/d simulated| (1/m)";
   EXPECT_EQ(server.process.stop(SIGINT), 0) << server.process.output();
 }
 

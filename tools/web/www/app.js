@@ -73,6 +73,12 @@ function onHello(h) {
   }
   view.setBounds(h.map);
   if ($('slow-link').checked) sendRates();
+  // A link to a moment of a recorded run: ?t=SECONDS opens it there, paused.
+  if (h.mode === 'log' && params.has('t') && !onHello.seeked) {
+    onHello.seeked = true;
+    send({ type: 'pause' });
+    send({ type: 'seek', t: Math.max(0, Number(params.get('t')) || 0) });
+  }
 }
 
 function onEstimate(e) {
@@ -271,6 +277,9 @@ $('global-init').addEventListener('click', () => {
   send({ type: 'init_global', token: token() });
 });
 $('fit').addEventListener('click', () => view.fit());
+// ?follow=1 keeps the estimate in view, ?zoom=PX_PER_M sets the scale: links to a close-up.
+if (params.get('follow') === '1') { $('follow').checked = true; view.follow = true; }
+if (params.has('zoom')) view.zoomTo = Math.min(2000, Math.max(0.5, Number(params.get('zoom')) || 20));
 $('follow').addEventListener('change', (e) => { view.follow = e.target.checked; view.requestDraw(); });
 $('slow-link').addEventListener('change', sendRates);
 $('play').addEventListener('click', () => {

@@ -8,6 +8,9 @@ export const COLORS = {
   ink: '#1e1e1e',
 };
 
+/** Consecutive trajectory points further apart are not joined (m). */
+const MAX_STEP_M = 2.0;
+
 /** 1, 2 or 5 × 10^k close to `target` (scale bar lengths). */
 function niceLength(target) {
   const mag = Math.pow(10, Math.floor(Math.log10(Math.max(target, 1e-6))));
@@ -31,6 +34,7 @@ export class MapView {
     this.poseMode = false;
     this.drag = null;      // {kind: 'pan'|'pose', ...}
     this.follow = false;
+    this.zoomTo = null;    // a scale to apply, centred on the estimate, once there is one
     this.pending = false;
     this.state = null;
     this.fitted = false;
@@ -189,6 +193,11 @@ export class MapView {
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
     g.fillStyle = COLORS.outside;
     g.fillRect(0, 0, w, h);
+    if (this.zoomTo && st && st.estimate) {
+      this.scale = this.zoomTo;
+      this.zoomTo = null;
+      this.centreOn(st.estimate.x, st.estimate.y);
+    }
     if (this.follow && st && st.estimate) {
       const [ex, ey] = this.mapToCanvas(st.estimate.x, st.estimate.y);
       if (ex < w * 0.25 || ex > w * 0.75 || ey < h * 0.25 || ey > h * 0.75) {
@@ -233,7 +242,10 @@ export class MapView {
     g.beginPath();
     for (let i = 0; i < t.length; ++i) {
       const [x, y] = this.mapToCanvas(t[i][0], t[i][1]);
-      if (i === 0) g.moveTo(x, y); else g.lineTo(x, y);
+      // A jump of the estimate (a global initialisation settling, a recovery) is no walk: the
+      // line breaks there rather than cross walls.
+      const jump = i > 0 && Math.hypot(t[i][0] - t[i - 1][0], t[i][1] - t[i - 1][1]) > MAX_STEP_M;
+      if (i === 0 || jump) g.moveTo(x, y); else g.lineTo(x, y);
     }
     g.stroke();
   }
