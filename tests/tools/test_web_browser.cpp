@@ -246,6 +246,7 @@ TEST(WebBrowser, LivePageShowsTheMapTheCloudAndTheEstimateAtTheBusRate) {
   EXPECT_GT(number(at, "depth_pairs"), 100);
   EXPECT_EQ(browser.evaluate("document.getElementById('depth-simulated').width").as_number(), 20);
   EXPECT_FALSE(browser.evaluate("document.getElementById('depth-images').hidden").as_bool());
+  EXPECT_EQ(browser.evaluate("raymcl.state.errors.join('; ')").as_string(), "") << "script errors";
 }
 
 TEST(WebBrowser, PoseDraggedInThePageReachesTheDaemonWhichLocalizesFromIt) {
@@ -332,6 +333,7 @@ TEST(WebBrowser, PoseDraggedInThePageReachesTheDaemonWhichLocalizesFromIt) {
   browser.click(gx, gy);
   ASSERT_TRUE(wait_until([&] { return bus.inits().size() == 2; }, 10));
   EXPECT_EQ(bus.inits().back().mode, raymcl::init_t::GLOBAL);
+  EXPECT_EQ(browser.evaluate("raymcl.state.errors.join('; ')").as_string(), "") << "script errors";
 }
 
 TEST(WebBrowser, RecordedRunPlaysAndJumpsWithItsSlider) {
@@ -399,4 +401,5 @@ TEST(WebBrowser, RecordedRunPlaysAndJumpsWithItsSlider) {
       browser.wait_for("raymcl.state.playback.t >= raymcl.state.playback.duration - 0.01 && "
                        "!raymcl.state.playback.playing",
                        15));
+  EXPECT_EQ(browser.evaluate("raymcl.state.errors.join('; ')").as_string(), "") << "script errors";
 }

@@ -13,8 +13,12 @@ const MAX_SAMPLES = 3000;
 const state = {
   hello: null, connected: false, estimate: null, particles: null, status: null, depth: null,
   server: null, playback: null, sliceHeight: null, trajectory: [], samples: [], lastReply: null,
+  errors: [],  // uncaught script errors (the tests require none)
   counts: { messages: 0, estimate: 0, particles: 0, status: 0, depth: 0, map: 0, free: 0, bytes: 0 },
 };
+
+window.addEventListener('error', (e) => state.errors.push(String(e.message)));
+window.addEventListener('unhandledrejection', (e) => state.errors.push(String(e.reason)));
 
 let socket = null;
 let retryMs = 500;
