@@ -40,6 +40,28 @@ foreach(name IN LISTS RAYMCL_FUZZ_SERVICE_TARGETS RAYMCL_FUZZ_CORE_TARGETS)
   set_tests_properties(fuzz_corpus_${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# raymcl-web's client messages: the parser's two sources are compiled in directly, so that the
+# target builds without the tools (`make fuzz` configures RAYMCL_BUILD_TOOLS=OFF).
+set(_client_sources ${CMAKE_SOURCE_DIR}/tools/web/client_command.cpp
+                    ${CMAKE_SOURCE_DIR}/tools/common/json_reader.cpp)
+set(_client_variants fuzz_replay_client_command)
+if(RAYMCL_FUZZ)
+  list(APPEND _client_variants fuzz_client_command)
+endif()
+foreach(exe IN LISTS _client_variants)
+  if(exe STREQUAL "fuzz_client_command")
+    add_executable(${exe} fuzz_client_command.cpp ${_client_sources})
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${exe} fuzz_client_command.cpp replay_main.cpp ${_client_sources})
+  endif()
+  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/tools/web ${CMAKE_SOURCE_DIR}/tools/common)
+  target_link_libraries(${exe} PRIVATE raymcl::service)
+endforeach()
+add_test(NAME fuzz_corpus_client_command
+         COMMAND fuzz_replay_client_command ${CMAKE_CURRENT_SOURCE_DIR}/corpus/client_command)
+set_tests_properties(fuzz_corpus_client_command PROPERTIES TIMEOUT 300)
+
 add_executable(fuzz_make_corpus make_corpus.cpp)
 target_link_libraries(fuzz_make_corpus PRIVATE raymcl::service)
 find_package(ZLIB REQUIRED)

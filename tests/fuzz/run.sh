@@ -15,10 +15,10 @@ shift 2
 HERE="$(cd "$(dirname "$0")" && pwd)"
 TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then
-  TARGETS=(kinect_frame openni_images fovis_update init bus_pipeline mesh config)
+  TARGETS=(kinect_frame openni_images fovis_update init bus_pipeline mesh config client_command)
 fi
 declare -A MAX_LEN=([kinect_frame]=16384 [openni_images]=16384 [fovis_update]=4096 [init]=512
-                    [bus_pipeline]=32768 [mesh]=8192 [config]=4096)
+                    [bus_pipeline]=32768 [mesh]=8192 [config]=4096 [client_command]=4096)
 # halt_on_error: the first report ends the run; leaks are bugs too.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:allocator_may_return_null=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
