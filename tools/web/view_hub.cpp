@@ -188,9 +188,18 @@ std::string ViewHub::hello_json() const {
          ",\"particles_max\":" + std::to_string(r.particles_max) + ",\"log\":" + log + "}";
 }
 
-std::string ViewHub::history_now() const {
-  return history_json(evenly_spaced<TrajectoryPoint>(trajectory_, kMaxSentTrajectory),
-                      evenly_spaced<PlotSample>(samples_, kMaxSentSamples));
+OutMessagePtr ViewHub::history_now() {
+  // Viewers that connect together (a page reloaded in many tabs, a reconnect storm) share one
+  // encoding of up to ~150 kB rather than each holding its own.
+  const double now = steady_seconds();
+  if (!history_message_ || now - history_message_s_ > 0.5) {
+    history_message_ =
+        make_message(Stream::kControl,
+                     history_json(evenly_spaced<TrajectoryPoint>(trajectory_, kMaxSentTrajectory),
+                                  evenly_spaced<PlotSample>(samples_, kMaxSentSamples)));
+    history_message_s_ = now;
+  }
+  return history_message_;
 }
 
 void ViewHub::attach(ClientSession& session) {
@@ -206,7 +215,7 @@ void ViewHub::attach(ClientSession& session) {
     c.playback->advance(0.0, steady_seconds());
     return;
   }
-  session.send(make_message(Stream::kControl, history_now()));
+  session.send(history_now());
   for (const OutMessagePtr& m :
        {latest_estimate_message_, latest_particles_, latest_status_, latest_depth_})
     if (m) session.send(m);
@@ -257,6 +266,7 @@ void ViewHub::on_estimate(const EstimateSample& e) {
   if (latest_estimate_ && e.utime < latest_estimate_->utime - 1000000) {
     trajectory_.clear();
     samples_.clear();
+    history_message_.reset();
     latest_particles_.reset();
     latest_depth_.reset();
     broadcast(make_message(Stream::kControl, "{\"type\":\"reset\"}"));

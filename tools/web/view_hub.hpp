@@ -81,7 +81,8 @@ class ViewHub {
   void schedule_tick();
   void send_server_counters(Client& client, double now_s);
   std::string hello_json() const;
-  std::string history_now() const;
+  /// The trajectory and plot so far, as one shared message.
+  OutMessagePtr history_now();
 
   void on_estimate(const EstimateSample& e);
   void init_pose(ClientSession& client, const InitPoseCommand& c);
@@ -111,6 +112,8 @@ class ViewHub {
   std::optional<EstimateSample> latest_estimate_;
   OutMessagePtr latest_estimate_message_, latest_particles_, latest_status_, latest_depth_;
   double last_slice_s_ = -1e9;
+  OutMessagePtr history_message_;
+  double history_message_s_ = -1e9;
 };
 
 }  // namespace raymcl::web
