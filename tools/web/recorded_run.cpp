@@ -76,7 +76,8 @@ const lcm::LogEvent* RecordedRun::read_event(long offset) const {
 }
 
 template <class T>
-std::optional<T> RecordedRun::read_message(const std::vector<EventRef>& events, std::size_t i) const {
+std::optional<T> RecordedRun::read_message(const std::vector<EventRef>& events,
+                                           std::size_t i) const {
   const lcm::LogEvent* e = i < events.size() ? read_event(events[i].offset) : nullptr;
   if (e == nullptr) return std::nullopt;
   T msg;
