@@ -75,56 +75,6 @@ cv::Mat decode_png(const std::string& png, const std::string& save_as) {
       cv::IMREAD_COLOR);
 }
 
-/// Collects what the test itself hears on the bus.
-class BusRecorder {
- public:
-  BusRecorder() : lcm_(kTestLcmUrl) {
-    lcm_.subscribe("RAYMCL_INIT", &BusRecorder::on_init, this);
-    lcm_.subscribe("RAYMCL_STATUS", &BusRecorder::on_status, this);
-    lcm_.subscribe("RAYMCL_ESTIMATE", &BusRecorder::on_estimate, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_.handleTimeout(50);
-    });
-  }
-  ~BusRecorder() {
-    stop_ = true;
-    thread_.join();
-  }
-  std::vector<raymcl::init_t> inits() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return inits_;
-  }
-  std::vector<raymcl::status_t> statuses() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return statuses_;
-  }
-  std::vector<raymcl::estimate_t> estimates() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return estimates_;
-  }
-
- private:
-  void on_init(const lcm::ReceiveBuffer*, const std::string&, const raymcl::init_t* m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inits_.push_back(*m);
-  }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const raymcl::status_t* m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    statuses_.push_back(*m);
-  }
-  void on_estimate(const lcm::ReceiveBuffer*, const std::string&, const raymcl::estimate_t* m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    estimates_.push_back(*m);
-  }
-  lcm::LCM lcm_;
-  std::mutex mutex_;
-  std::vector<raymcl::init_t> inits_;
-  std::vector<raymcl::status_t> statuses_;
-  std::vector<raymcl::estimate_t> estimates_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
 /// The centre of an element of the page, in viewport pixels.
 std::pair<double, double> element_centre(Chromium& browser, const std::string& id) {
   const tools::JsonValue r = browser.evaluate("(() => { const r = document.getElementById('" + id +

@@ -397,19 +397,9 @@ TEST(WebServer, DepthPairsAgreeAtTheEstimate) {
 TEST(WebServer, InitNeedsTheTokenAndIsRefusedWhenReadOnly) {
   RAYMCL_REQUIRE_PRIVATE_NETWORK();
   const TestDir dir("web_server");
-  lcm::LCM bus(kTestLcmUrl);
-  std::vector<raymcl::init_t> inits;
-  struct Handler {
-    std::vector<raymcl::init_t>* out;
-    void on(const lcm::ReceiveBuffer*, const std::string&, const raymcl::init_t* m) {
-      out->push_back(*m);
-    }
-  } handler{&inits};
-  bus.subscribe("RAYMCL_INIT", &Handler::on, &handler);
-  const auto drain = [&] {
-    while (bus.handleTimeout(200) > 0) {
-    }
-  };
+  BusRecorder bus;
+  // Multicast comes back within milliseconds; a second is plenty for what was published.
+  const auto drain = [] { std::this_thread::sleep_for(std::chrono::seconds(1)); };
   {
     Server server(dir.path(), {"--lcm-url", kTestLcmUrl, "--token", "s3cret"});
     ASSERT_TRUE(server.up) << server.process.output();
@@ -428,11 +418,12 @@ TEST(WebServer, InitNeedsTheTokenAndIsRefusedWhenReadOnly) {
     ASSERT_TRUE(r);
     EXPECT_FALSE(r->find("ok")->as_bool());
     drain();
-    EXPECT_TRUE(inits.empty()) << "nothing published without the token";
+    EXPECT_TRUE(bus.inits().empty()) << "nothing published without the token";
     r = reply("{\"type\":\"init_pose\",\"x\":2,\"y\":6.5,\"yaw\":1.5707963,\"token\":\"s3cret\"}");
     ASSERT_TRUE(r);
     EXPECT_TRUE(r->find("ok")->as_bool()) << r->find("message")->as_string();
     drain();
+    const auto inits = bus.inits();
     ASSERT_EQ(inits.size(), 1u);
     EXPECT_EQ(inits[0].mode, raymcl::init_t::POSE);
     EXPECT_NEAR(inits[0].pos[0], 2.0, 1e-9);
@@ -458,14 +449,14 @@ TEST(WebServer, InitNeedsTheTokenAndIsRefusedWhenReadOnly) {
     ASSERT_TRUE(hello);
     EXPECT_TRUE(hello->find("read_only")->as_bool());
     drain();  // what the first server published
-    inits.clear();
+    bus.clear();
     ws.send("{\"type\":\"init_global\"}");
     const auto r = ws.read_type("init_global", 5);
     ASSERT_TRUE(r);
     EXPECT_FALSE(r->find("ok")->as_bool());
     EXPECT_NE(r->find("message")->as_string().find("read-only"), std::string::npos);
     drain();
-    EXPECT_TRUE(inits.empty());
+    EXPECT_TRUE(bus.inits().empty());
     EXPECT_EQ(server.process.stop(SIGINT), 0);
   }
 }

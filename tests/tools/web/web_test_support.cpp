@@ -22,14 +22,17 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "program_runner.hpp"
 #include "test_support.hpp"
@@ -346,6 +349,68 @@ std::optional<tools::JsonValue> WebSocketClient::read_type(const std::string& ty
     if (t != nullptr && t->is_string() && t->as_string() == type) return json;
   }
   return std::nullopt;
+}
+
+struct BusRecorder::Impl {
+  lcm::LCM lcm;
+  std::mutex mutex;
+  std::vector<raymcl::init_t> inits;
+  std::vector<raymcl::status_t> statuses;
+  std::vector<raymcl::estimate_t> estimates;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+
+  explicit Impl(const std::string& url) : lcm(url) {}
+
+  template <class T>
+  static void on(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+    auto* out = static_cast<std::pair<Impl*, std::vector<T>*>*>(user);
+    T msg;
+    if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+    std::lock_guard<std::mutex> lock(out->first->mutex);
+    out->second->push_back(msg);
+  }
+  std::pair<Impl*, std::vector<raymcl::init_t>*> init_sink{this, &inits};
+  std::pair<Impl*, std::vector<raymcl::status_t>*> status_sink{this, &statuses};
+  std::pair<Impl*, std::vector<raymcl::estimate_t>*> estimate_sink{this, &estimates};
+};
+
+BusRecorder::BusRecorder(const std::string& url) : impl_(new Impl(url)) {
+  lcm_t* c = impl_->lcm.getUnderlyingLCM();
+  lcm_subscribe(c, "RAYMCL_INIT", &Impl::on<raymcl::init_t>, &impl_->init_sink);
+  lcm_subscribe(c, "RAYMCL_STATUS", &Impl::on<raymcl::status_t>, &impl_->status_sink);
+  lcm_subscribe(c, "RAYMCL_ESTIMATE", &Impl::on<raymcl::estimate_t>, &impl_->estimate_sink);
+  impl_->thread = std::thread([impl = impl_] {
+    while (!impl->stop) impl->lcm.handleTimeout(50);
+  });
+}
+
+BusRecorder::~BusRecorder() {
+  impl_->stop = true;
+  impl_->thread.join();
+  delete impl_;
+}
+
+std::vector<raymcl::init_t> BusRecorder::inits() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->inits;
+}
+
+std::vector<raymcl::status_t> BusRecorder::statuses() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->statuses;
+}
+
+std::vector<raymcl::estimate_t> BusRecorder::estimates() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->estimates;
+}
+
+void BusRecorder::clear() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->inits.clear();
+  impl_->statuses.clear();
+  impl_->estimates.clear();
 }
 
 namespace {

@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "json_reader.hpp"
+#include "raymcl/estimate_t.hpp"
+#include "raymcl/init_t.hpp"
+#include "raymcl/status_t.hpp"
 
 namespace raymcl::test {
 
@@ -123,6 +126,25 @@ class WebSocketClient {
   bool open() const;
   /// Raw bytes on the TCP connection under the WebSocket (hostile-frame tests).
   void send_raw(const std::string& bytes);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// What the test itself hears on the bus (RAYMCL_INIT, RAYMCL_STATUS, RAYMCL_ESTIMATE), on a
+/// thread of its own. liblcm's C API: lcm-cpp's member-function subscriptions trip UBSan in
+/// liblcm 1.3.1 (see service/daemon/daemon.cpp).
+class BusRecorder {
+ public:
+  explicit BusRecorder(const std::string& url = kTestLcmUrl);
+  ~BusRecorder();
+  BusRecorder(const BusRecorder&) = delete;
+  BusRecorder& operator=(const BusRecorder&) = delete;
+  std::vector<raymcl::init_t> inits();
+  std::vector<raymcl::status_t> statuses();
+  std::vector<raymcl::estimate_t> estimates();
+  void clear();
 
  private:
   struct Impl;
