@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,13 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
 }  // namespace
 
 LocalizerConfig::LocalizerConfig() : T_body_cam(default_T_body_cam()) {}
+
+FreeSpaceOptions localizer_free_space_options(const LocalizerConfig& config) {
+  FreeSpaceOptions options = config.free_space;
+  options.min_height = std::min(options.min_height, config.init.height_min);
+  options.max_height = std::max(options.max_height, config.init.height_max);
+  return options;
+}
 
 Pose3d parse_pose7(const std::string& text, const std::string& what) {
   std::vector<double> v;
