@@ -40,16 +40,11 @@ echo "== frames 150-299 as a log: depth, ground truth in the map's frame, synthe
   --vo-tum "$OUT/vo.txt" --check-map "$OUT/map.ply" --out-log "$OUT/kitchen.lcm" --quiet \
   | tee "$OUT/import.txt"
 
-# The reference configuration: a narrower likelihood, a fixed particle count, no recovery.
-cat > "$OUT/reference.yaml" <<YAML
-# scripts/redkitchen.sh: maps/redkitchen/raymcl.yaml with sigma2 0.003, recovery and adaptive off
+# The default configuration: only the camera of 7-Scenes, every other key at its default.
+cat > "$OUT/default.yaml" <<YAML
+# scripts/redkitchen.sh: the defaults with the 7-Scenes depth camera
 camera:
   intrinsics: [640, 480, 585.0, 585.0, 320.0, 240.0]
-likelihood:
-  sigma2: 0.003
-filter:
-  recovery: false
-  adaptive: false
 YAML
 
 replay() {  # replay NAME CONFIG LOG: one localization run; its error line goes to $OUT/NAME.txt
@@ -57,10 +52,10 @@ replay() {  # replay NAME CONFIG LOG: one localization run; its error line goes 
     --init-tum "$OUT/ground_truth.txt" --gt "$OUT/ground_truth.txt" \
     --tum-out "$OUT/$1_estimate.txt" --quiet | tee "$OUT/$1.txt"
 }
-echo "== localizing the log in the map: default configuration (maps/redkitchen/raymcl.yaml)"
-replay default "$CONFIG" "$OUT/kitchen.lcm"
-echo "== localizing the log in the map: reference (sigma2 0.003, recovery off, adaptive off)"
-replay reference "$OUT/reference.yaml" "$OUT/kitchen.lcm"
+echo "== localizing the log in the map: default configuration"
+replay default "$OUT/default.yaml" "$OUT/kitchen.lcm"
+echo "== localizing the log in the map: real-depth calibration (maps/redkitchen/raymcl.yaml)"
+replay real "$CONFIG" "$OUT/kitchen.lcm"
 
 median() { sed -n 's/.*median \(error \)\{0,1\}\([0-9.]*\) m.*/\2/p' "$1" | head -1; }
 if [ "${REDKITCHEN_VO:-}" = icp ]; then
@@ -71,8 +66,8 @@ if [ "${REDKITCHEN_VO:-}" = icp ]; then
     --intrinsics "$CAMERA" --tum-out "$OUT/icp_vo.txt"
   "$BIN/raymcl-map" transform-poses "$OUT/icp_vo.txt" "$OUT/icp_vo_anchored.txt" \
     --anchor "$OUT/ground_truth.txt" --gt "$OUT/ground_truth.txt" | tee "$OUT/icp_vo_error.txt"
-  replay icp_default "$CONFIG" "$OUT/kitchen_icp.lcm"
-  replay icp_reference "$OUT/reference.yaml" "$OUT/kitchen_icp.lcm"
+  replay icp_default "$OUT/default.yaml" "$OUT/kitchen_icp.lcm"
+  replay icp_real "$CONFIG" "$OUT/kitchen_icp.lcm"
 fi
 
 triangles=$(sed -n 's/^[^ ]*: \([0-9]*\) triangles.*/\1/p' "$OUT/fuse.txt" | head -1)
@@ -80,9 +75,9 @@ echo
 echo "== redkitchen: frames 150-299 localized in a map fused from frames 0-149 ($triangles triangles)"
 echo "   synthetic VO, dead-reckoned from the first true pose: median error $(median "$OUT/import.txt") m"
 echo "   localizer, default configuration:                     median error $(median "$OUT/default.txt") m"
-echo "   localizer, reference (sigma2 0.003, no recovery, fixed N): median error $(median "$OUT/reference.txt") m"
+echo "   localizer, real-depth calibration (maps/redkitchen):  median error $(median "$OUT/real.txt") m"
 if [ "${REDKITCHEN_VO:-}" = icp ]; then
   echo "   raymcl-vo icp, dead-reckoned from the first true pose: median error $(median "$OUT/icp_vo_error.txt") m"
-  echo "   localizer on it, default / reference:                 median error $(median "$OUT/icp_default.txt") / $(median "$OUT/icp_reference.txt") m"
+  echo "   localizer on it, default / real-depth calibration:    median error $(median "$OUT/icp_default.txt") / $(median "$OUT/icp_real.txt") m"
 fi
 echo "   files: $OUT/"
