@@ -70,6 +70,36 @@ if [ "${REDKITCHEN_VO:-}" = icp ]; then
   replay icp_real "$CONFIG" "$OUT/kitchen_icp.lcm"
 fi
 
+# The second split: the map from both ends of the sweep (frames 0-74 and 225-299), the middle
+# (85-214) localized in it. Every localized frame is 0.33 s or more from every map frame, and
+# the map covers what the middle looks at far better than the first half covers the second.
+echo "== second split: a map of frames 0-74 and 225-299, frames 85-214 localized in it"
+ENDS="$OUT/ends_frames"
+rm -rf "$ENDS" && mkdir -p "$ENDS"
+ln -s "$DATA/camera-intrinsics.txt" "$ENDS/"
+# The 7-Scenes reader wants consecutive numbers: 225-299 become 75-149 (the poses are absolute,
+# only the frame times change, and fusion does not use them).
+k=0
+for i in $(seq 0 74) $(seq 225 299); do
+  for f in "$DATA"/frame-$(printf %06d "$i").*; do
+    ln -s "$f" "$ENDS/frame-$(printf %06d "$k").${f##*/frame-??????.}"
+  done
+  k=$((k + 1))
+done
+"$BIN/raymcl-map" fuse --frames "$ENDS" --intrinsics "$CAMERA" \
+  --gravity "$DATA/gravity-direction.txt" --out "$OUT/ends_map.ply" --quiet | tee "$OUT/ends_fuse.txt"
+"$BIN/raymcl-import" --frames "$DATA" --intrinsics "$CAMERA" --first 85 --last 214 \
+  --transform "$OUT/ends_map.transform.txt" --vo synthetic --vo-noise-trans 0.027 \
+  --vo-noise-rot 1.1 --gt-tum "$OUT/ends_ground_truth.txt" --check-map "$OUT/ends_map.ply" \
+  --out-log "$OUT/ends.lcm" --quiet | tee "$OUT/ends_import.txt"
+replay_ends() {  # replay_ends NAME CONFIG
+  "$BIN/raymcl-replay" --config "$2" --map "$OUT/ends_map.ply" --log "$OUT/ends.lcm" \
+    --init-tum "$OUT/ends_ground_truth.txt" --gt "$OUT/ends_ground_truth.txt" \
+    --tum-out "$OUT/$1_estimate.txt" --quiet | tee "$OUT/$1.txt"
+}
+replay_ends ends_default "$OUT/default.yaml"
+replay_ends ends_real "$CONFIG"
+
 triangles=$(sed -n 's/^[^ ]*: \([0-9]*\) triangles.*/\1/p' "$OUT/fuse.txt" | head -1)
 echo
 echo "== redkitchen: frames 150-299 localized in a map fused from frames 0-149 ($triangles triangles)"
@@ -80,4 +110,8 @@ if [ "${REDKITCHEN_VO:-}" = icp ]; then
   echo "   raymcl-vo icp, dead-reckoned from the first true pose: median error $(median "$OUT/icp_vo_error.txt") m"
   echo "   localizer on it, default / real-depth calibration:    median error $(median "$OUT/icp_default.txt") / $(median "$OUT/icp_real.txt") m"
 fi
+echo "== redkitchen: frames 85-214 localized in a map fused from frames 0-74 and 225-299"
+echo "   synthetic VO, dead-reckoned from the first true pose: median error $(median "$OUT/ends_import.txt") m"
+echo "   localizer, default configuration:                     median error $(median "$OUT/ends_default.txt") m"
+echo "   localizer, real-depth calibration (maps/redkitchen):  median error $(median "$OUT/ends_real.txt") m"
 echo "   files: $OUT/"

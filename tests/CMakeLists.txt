@@ -17,7 +17,9 @@ function(raymcl_add_test_dir dir)
       RAYMCL_BINARY_DIR="${CMAKE_BINARY_DIR}"
       RAYMCL_SHARED_DATA_DIR="${RAYMCL_TEST_DATA_DIR}")
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-      WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES TIMEOUT 600)
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+      # A GTEST_SKIP is reported by ctest as skipped (and listed at the end), not as passed.
+      PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   endforeach()
 endfunction()
 

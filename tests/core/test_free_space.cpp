@@ -214,7 +214,7 @@ TEST(FreeSpace, RejectsBadOptions) {
 
 TEST(FreeSpace, WillowGarageIsFastAndPlausible) {
   const std::string path = willow_path();
-  if (path.empty()) GTEST_SKIP() << "shared data absent";
+  if (path.empty()) RAYMCL_SKIP_ALLOWED("shared data absent");
   const Map map(load_mesh(path));
   const auto t0 = std::chrono::steady_clock::now();
   const FreeSpace fs(map);

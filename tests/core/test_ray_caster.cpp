@@ -128,7 +128,7 @@ TEST(RayCaster, PacketWidthsMatchScalarInClutteredRoom) {
 
 TEST(RayCaster, PacketWidthsMatchScalarInWillowGarage) {
   const std::string path = willow_path();
-  if (path.empty()) GTEST_SKIP() << "shared data absent";
+  if (path.empty()) RAYMCL_SKIP_ALLOWED("shared data absent");
   const Map map(load_mesh(path));
   const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
   int finite = 0;

@@ -2,6 +2,8 @@
 /// \file pipeline_test_support.hpp
 /// Helpers for tests that run the programs: shell commands, simulated logs, LCM log reading.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <lcm/lcm-cpp.hpp>
 
 #include <unistd.h>

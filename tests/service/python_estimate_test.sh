@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Python decodes RAYMCL_ESTIMATE (issue 4): a venv with PyPI's lcm is made in the build tree on
-# first use; without network or pip the test is skipped (exit 77).
+# first use; without network or pip the test is skipped (exit 77), or fails under CI=true
+# (nothing is skipped quietly in CI).
 set -euo pipefail
+skip() { if [ "${CI:-}" = true ]; then exit 1; fi; exit 77; }
 BUILD="$1"; SRC="$2"
 VENV="$BUILD/venv-lcm"
 if ! "$VENV/bin/python" -c "import lcm" 2>/dev/null; then
-  python3 -m venv "$VENV" >/dev/null 2>&1 || { echo "SKIP: python3 -m venv unavailable"; exit 77; }
-  timeout 300 "$VENV/bin/pip" install -q "lcm>=1.5" >/dev/null 2>&1 || { echo "SKIP: cannot pip install lcm"; exit 77; }
+  python3 -m venv "$VENV" >/dev/null 2>&1 || { echo "SKIP: python3 -m venv unavailable"; skip; }
+  timeout 300 "$VENV/bin/pip" install -q "lcm>=1.5" >/dev/null 2>&1 || { echo "SKIP: cannot pip install lcm"; skip; }
 fi
 DIR="$(mktemp -d)"; trap 'rm -rf "$DIR"' EXIT
 INTR=320,240,262.5,262.5,159.5,119.5

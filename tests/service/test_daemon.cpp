@@ -47,7 +47,7 @@ std::string daemon_flags() {
 }  // namespace
 
 TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
-  if (!have_netns()) GTEST_SKIP() << "cannot create a network namespace here (needs root or user namespaces)";
+  if (!have_netns()) RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here (needs root or user namespaces)");
   const std::string dir = sim_dir();
   const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
   // Everything runs inside one private namespace: loopback up, multicast routed over it.
@@ -103,7 +103,7 @@ TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
 }
 
 TEST(Daemon, ReadsAFileUrlAndExitsAtItsEnd) {
-  if (!have_netns()) GTEST_SKIP() << "cannot create a network namespace here";
+  if (!have_netns()) RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here");
   const std::string dir = sim_dir();
   const std::string out_url = "udpm://239.255.76.68:7668?ttl=0";
   const std::string script =
@@ -136,7 +136,7 @@ TEST(Daemon, BadArguments) {
 }
 
 TEST(Daemon, CountsBadMessagesAndKeepsLocalizing) {
-  if (!have_netns()) GTEST_SKIP() << "cannot create a network namespace here";
+  if (!have_netns()) RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here");
   const std::string dir = sim_dir();
   const int injected = write_corrupted_log(dir + "/sim.lcm", dir + "/corrupted.lcm");
   ASSERT_GT(injected, 0);

@@ -9,6 +9,7 @@ Exit 0 = pass, 1 = fail, 77 = skipped (ctest SKIP_RETURN_CODE).
 import argparse
 import compileall
 import importlib
+import os
 import math
 import subprocess
 import sys
@@ -114,7 +115,8 @@ def main():
         except ImportError as e:
             if getattr(e, "name", "") == "lcm":
                 print("SKIP: generated modules need the lcm package, which is not installed")
-                return SKIP
+                # Under CI=true nothing may be skipped quietly (tests/README.md).
+                return 1 if os.environ.get("CI") == "true" else SKIP
             raise
         for t in types:
             getattr(modules[pkg], t)  # every type is exported by its package

@@ -1,11 +1,31 @@
 #pragma once
 /// \file test_support.hpp
 /// Helpers shared by tests: synthetic scenes and paths to test data.
+#include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "raymcl/mesh_io.hpp"
 
+/// Skips a test that cannot run here — or, under CI=true, fails it: CI runs everything but what
+/// needs hardware or ../shared/data (RAYMCL_SKIP_ALLOWED), so a missing package, a network
+/// namespace that cannot be made or a tool that was not built is a CI failure, not a quiet pass.
+#define RAYMCL_SKIP_UNLESS_CI(reason)                                                        \
+  do {                                                                                       \
+    if (raymcl::test::running_in_ci()) FAIL() << "needed in CI (CI=true): " << reason;       \
+    GTEST_SKIP() << reason;                                                                  \
+  } while (false)
+
+/// A skip CI accepts too: the test needs hardware CI cannot have, or ../shared/data.
+#define RAYMCL_SKIP_ALLOWED(reason) GTEST_SKIP() << reason
+
 namespace raymcl::test {
+
+/// True when the environment says CI=true (.ci/run sets it).
+inline bool running_in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::strcmp(ci, "true") == 0;
+}
 
 /// Axis-aligned box room [0,sx]×[0,sy]×[0,sz] with inward-facing walls, floor and ceiling
 /// (raymcl::make_box_room at the origin).

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -307,3 +308,35 @@ TEST_F(EvalView, ViewErrors) {
 }
 
 }  // namespace
+
+// Calibration (issue 15): the published covariance must cover the true error about as often as
+// it claims. Over three simulated tours × eight filter seeds (200 particles, the room config),
+// the share of estimates inside their own 3σ ellipsoid (claimed: 99.7 %) is measured; it was
+// 0.86 pooled when this test was written (0.77–0.96 per tour). Real depth against a fused map
+// gave 0.05 with the defaults (README "Tuning"), the overconfidence this guards against.
+TEST_F(EvalView, PublishedCovarianceCoversTheErrorOverSeeds) {
+  if (!fs::exists(kBin + "raymcl-sim")) GTEST_SKIP() << "raymcl-sim not built";
+  double covered = 0.0;
+  int runs = 0;
+  for (const int tour : {5, 6, 7}) {
+    const std::string log = path("cal" + std::to_string(tour) + ".lcm");
+    const std::string gt = path("cal" + std::to_string(tour) + ".txt");
+    const std::string json = path("cal" + std::to_string(tour) + ".json");
+    const ProgramResult sim = run("raymcl-sim", "--map " + kRoom + " --path tour --frames 60 --no-rgb --seed " +
+                                                    std::to_string(tour) + " --quiet --out-log " + log + " --gt-tum " + gt);
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    const ProgramResult r = run("raymcl-eval", "--log " + log + " --gt " + gt + " --config " + kConfig +
+                                                   " --particles 200 --runs 8 --jobs 2 --seed 1 --json " + json + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string text = read_file(json);
+    const std::regex share(R"("within_3sigma": ([0-9.eE+-]+))");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), share); it != std::sregex_iterator(); ++it) {
+      covered += std::stod((*it)[1]);
+      ++runs;
+    }
+  }
+  ASSERT_EQ(runs, 24);
+  const double pooled = covered / runs;
+  std::printf("published 3-sigma ellipsoid covers %.1f %% of estimates (24 runs)\n", 100.0 * pooled);
+  EXPECT_GE(pooled, 0.75);
+}

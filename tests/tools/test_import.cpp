@@ -4,6 +4,8 @@
 // VO against the folder; bad folders give one line, a non-zero exit and no log.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -288,7 +290,7 @@ TEST_F(Import, BadFoldersGiveOneLineAndNoLog) {
 
 TEST_F(Import, RedkitchenFramesMatchTheFolder) {
   const std::string dir = RAYMCL_SHARED_DATA_DIR "/redkitchen";
-  if (!fs::exists(dir + "/frame-000000.depth.png")) GTEST_SKIP() << "no " << dir;
+  if (!fs::exists(dir + "/frame-000000.depth.png")) RAYMCL_SKIP_ALLOWED("no " << dir);
   const ProgramResult r = run("--frames " + dir +
                               " --intrinsics 640,480,585,585,320,240 --first 20 --last 29 --rgb "
                               "--vo synthetic --out-log " +

@@ -5,6 +5,8 @@
 // exit and no half-written file.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -395,7 +397,7 @@ TEST_F(MapFusion, BadRecordingsGiveOneLineAndLeaveNoMap) {
 
 TEST_F(MapFusion, FusesTheRedkitchenFramesWithGravity) {
   const std::string dir = RAYMCL_SHARED_DATA_DIR "/redkitchen";
-  if (!fs::exists(dir + "/frame-000000.depth.png")) GTEST_SKIP() << "no " << dir;
+  if (!fs::exists(dir + "/frame-000000.depth.png")) RAYMCL_SKIP_ALLOWED("no " << dir);
   // 30 frames at 4 cm: the real depth fuses into a kitchen whose floor gravity finds.
   const ProgramResult r = run("fuse --frames " + dir +
                               " --intrinsics 640,480,585,585,320,240 --last 29 --voxel 0.04 "

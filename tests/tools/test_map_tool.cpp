@@ -123,7 +123,7 @@ TEST_F(MapTool, ExtrudesWillowGarageSlamMap) {
   // The definition directly: raymcl::test::shared_data_dir() lives in a library compiled
   // without it.
   const std::string pgm = RAYMCL_SHARED_DATA_DIR "/willow-full.pgm";
-  if (!fs::exists(pgm)) GTEST_SKIP() << "no " << pgm;
+  if (!fs::exists(pgm)) RAYMCL_SKIP_ALLOWED("no " << pgm);
   write(path("willow.yaml"), "image: " + pgm +
                                  "\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n");

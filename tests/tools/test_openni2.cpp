@@ -87,7 +87,7 @@ std::vector<Frame> read_frames(const std::string& path) {
 class Openni2Test : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kTool)) GTEST_SKIP() << "raymcl-openni2 not built (OpenNI2 not found at configure time)";
+    if (!std::filesystem::exists(kTool)) RAYMCL_SKIP_UNLESS_CI("raymcl-openni2 not built (OpenNI2 not found at configure time)");
     dir_ = fresh_dir(unique_test_dir_name("openni2"));
   }
   /// Runs the tool on the Dummy device; skips the test when this OpenNI2 has no Dummy driver.
@@ -102,7 +102,7 @@ class Openni2Test : public ::testing::Test {
 };
 
 #define SKIP_WITHOUT_DUMMY(r)                                                                    \
-  if (skip_) GTEST_SKIP() << "this OpenNI2 installation has no Dummy device driver: " << (r).output
+  if (skip_) RAYMCL_SKIP_UNLESS_CI("this OpenNI2 installation has no Dummy device driver: " << (r).output)
 
 int count_lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
 
@@ -275,7 +275,7 @@ TEST_F(Openni2Test, UnplayableRecordingTimesOut) {
 
 TEST_F(Openni2Test, NoDevice) {
   const auto r = run(kTool + " --out-log " + dir_ + "/x.lcm");
-  if (r.exit_code == 0) GTEST_SKIP() << "a real OpenNI2 device is connected";
+  if (r.exit_code == 0) RAYMCL_SKIP_ALLOWED("a real OpenNI2 device is connected");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("raymcl-openni2: no OpenNI2 device found"), std::string::npos) << r.output;
   EXPECT_EQ(count_lines(r.output), 1) << r.output;

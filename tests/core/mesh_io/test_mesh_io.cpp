@@ -326,7 +326,7 @@ TEST(Mesh, ErrorsNameThePath) {
 
 TEST(Mesh, LoadsWillowGarage) {
   const std::string path = willow_path();
-  if (path.empty()) GTEST_SKIP() << "shared data absent";
+  if (path.empty()) RAYMCL_SKIP_ALLOWED("shared data absent");
   const TriangleMesh m = load_mesh(path);
   // The file holds 13,839 faces, 248 of them exactly zero-area (collinear corners).
   EXPECT_EQ(m.triangles.size() + m.degenerate_dropped, 13839u);

@@ -58,11 +58,6 @@ TestDir::~TestDir() {
   }
 }
 
-bool running_in_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
-
 namespace {
 bool write_proc(const std::string& path, const std::string& text) {
   std::ofstream out(path);

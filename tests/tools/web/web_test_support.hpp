@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "json_reader.hpp"
+#include "test_support.hpp"
 #include "raymcl/estimate_t.hpp"
 #include "raymcl/init_t.hpp"
 #include "raymcl/status_t.hpp"
@@ -33,7 +34,6 @@ bool enter_private_network();
     }                                                                                            \
   } while (0)
 
-bool running_in_ci();
 
 /// A fresh directory named after the running test, removed at the end unless the test failed
 /// (then its logs and screenshots stay for a look).
