@@ -85,7 +85,7 @@ void ParticleFilter::restart_cloud(int n, Draw draw) {
   parallel_for(cloud_.size(), 256, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       RandomStream rng(config_.seed, frame, i, StreamPurpose::kInit);
-      cloud_.particles[i] = draw(rng);
+      cloud_.particles[i] = draw(rng, i);
       cloud_.particles[i].velocity = sample_initial_velocity(config_.motion, rng);
     }
   });
@@ -101,11 +101,18 @@ void ParticleFilter::restart_cloud(int n, Draw draw) {
 }
 
 void ParticleFilter::init_gaussian(const Pose3d& T_map_body, const Vector6d& sigma, int particles) {
+  init_gaussian(std::vector<Pose3d>{T_map_body}, sigma, particles);
+}
+
+void ParticleFilter::init_gaussian(const std::vector<Pose3d>& centres, const Vector6d& sigma,
+                                   int particles) {
   if (particles < 0) throw std::invalid_argument("filter: negative particle count");
   if (!sigma.allFinite() || (sigma.array() < 0).any())
     throw std::invalid_argument("filter: initial sigma must be finite and non-negative");
+  if (centres.empty()) throw std::invalid_argument("filter: no pose to initialise around");
   const int n = particles > 0 ? particles : config_.initial_particles;
-  restart_cloud(n, [&](RandomStream& rng) {
+  restart_cloud(n, [&](RandomStream& rng, std::size_t i) {
+    const Pose3d& T_map_body = centres[i % centres.size()];
     Particle p;
     // One draw per statement (C++ leaves the order of constructor arguments unspecified: clang
     // drew x first where g++ drew z first, so one seed gave two clouds); z, y, x is g++'s order.
@@ -120,7 +127,8 @@ void ParticleFilter::init_gaussian(const Pose3d& T_map_body, const Vector6d& sig
     p.T_map_body.translation() = T_map_body.translation() + dp;
     return p;
   });
-  estimate_.pose = weighted_mean({T_map_body}, {1.0});
+  estimate_.pose =
+      weighted_mean(centres, std::vector<double>(centres.size(), 1.0 / centres.size()));
 }
 
 void ParticleFilter::init_global(int particles) {
@@ -135,7 +143,7 @@ void ParticleFilter::init_global(double camera_height_min, double camera_height_
   GlobalPriorParams heights{camera_height_min, camera_height_max};
   prior_.emplace(*free_space_, heights, sensors_.front().T_body_cam());
   const int n = particles > 0 ? particles : global_particle_count();
-  restart_cloud(n, [this](RandomStream& rng) { return prior_->sample(rng); });
+  restart_cloud(n, [this](RandomStream& rng, std::size_t) { return prior_->sample(rng); });
   search_pending_ = config_.global_search.rounds > 0;
 }
 

@@ -458,3 +458,33 @@ TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {
     }
   }
 }
+
+TEST(ParticleFilter, GaussianAroundSeveralPosesTakesThemInTurn) {
+  const Map map(test::corridor_and_rooms());
+  FilterConfig config;
+  ParticleFilter filter(map, nullptr, {CameraSensorParams{}}, config);
+  const std::vector<Pose3d> centres = {make_pose_rpy(1, 1, 1, 0, 0, 0),
+                                       make_pose_rpy(5, 4, 1.5, 0, 0, 1.0),
+                                       make_pose_rpy(7, 2, 1.2, 0, 0, -2.0)};
+  Vector6d sigma;
+  sigma << 0.01, 0.01, 0.01, 0.0, 0.0, 0.01;
+  filter.init_gaussian(centres, sigma, 300);
+  ASSERT_EQ(filter.particles().size(), 300u);
+  for (std::size_t i = 0; i < 300; ++i) {
+    const Pose3d& c = centres[i % 3];
+    EXPECT_LT((filter.particles()[i].T_map_body.translation() - c.translation()).norm(), 0.1) << i;
+    const Eigen::AngleAxisd error(filter.particles()[i].T_map_body.linear().transpose() *
+                                  c.linear());
+    EXPECT_LT(std::abs(error.angle()), 0.1) << i;
+  }
+  // One centre: the same cloud as the single-pose overload, bit for bit.
+  // (Fresh filters: the draws depend on how many initialisations came before.)
+  ParticleFilter one(map, nullptr, {CameraSensorParams{}}, config);
+  ParticleFilter other(map, nullptr, {CameraSensorParams{}}, config);
+  one.init_gaussian(centres[1], sigma, 50);
+  other.init_gaussian(std::vector<Pose3d>{centres[1]}, sigma, 50);
+  for (std::size_t i = 0; i < 50; ++i)
+    EXPECT_TRUE(one.particles()[i].T_map_body.matrix() ==
+                other.particles()[i].T_map_body.matrix());
+  EXPECT_THROW(filter.init_gaussian(std::vector<Pose3d>{}, sigma, 10), std::invalid_argument);
+}

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "raymcl/mesh_io.hpp"
 #include "program_runner.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -153,7 +153,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 // Width and height from a PNG's IHDR chunk (big-endian at bytes 16..23), or {-1, -1}.
 std::pair<int, int> png_size(const std::string& bytes) {
   static const std::string kSignature = "\x89PNG\r\n\x1a\n";
-  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature) != 0 || bytes.compare(12, 4, "IHDR") != 0)
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature) != 0 ||
+      bytes.compare(12, 4, "IHDR") != 0)
     return {-1, -1};
   const auto be32 = [&](std::size_t at) {
     std::uint32_t v = 0;
@@ -179,8 +180,10 @@ const char* const kStages[] = {"predict", "raycast", "score", "resample", "estim
 TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
   const std::string png = path("chart.png");
   // 2 maps × 2 particle counts × 2 sizes × 1 thread count × 2 spreads = 16 configurations.
-  const ProgramResult r = run("--map " + kRoom + " --map " + kRoom + " --particles 100,200 --size 20x15,8x6"
-                       " --threads 1 --repeat 2 --json --png " + png + " --png-size 800x500");
+  const ProgramResult r = run("--map " + kRoom + " --map " + kRoom +
+                              " --particles 100,200 --size 20x15,8x6"
+                              " --threads 1 --repeat 2 --json --png " +
+                              png + " --png-size 800x500");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 16u) << r.out;
@@ -192,14 +195,59 @@ TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
     Json j;
     ASSERT_NO_THROW(j = JsonParser(line).parse_document());
     ASSERT_EQ(j.type, Json::Type::kObject);
-    for (const char* key : {"map", "triangles", "particles", "width", "height", "threads", "spread",
-                            "repeats", "ms", "ms_min", "ms_max", "mrays_per_s", "particles_at_10hz",
-                            "max_rss_mb", "wall_ms", "cores_used", "cpu_ms", "load1"})
+    for (const char* key : {"map",
+                            "triangles",
+                            "particles",
+                            "width",
+                            "height",
+                            "threads",
+                            "spread",
+                            "repeats",
+                            "ms",
+                            "ms_min",
+                            "ms_max",
+                            "mrays_per_s",
+                            "particles_at_10hz",
+                            "max_rss_mb",
+                            "wall_ms",
+                            "cores_used",
+                            "cpu_ms",
+                            "load1",
+                            "update_cpu_ms",
+                            "particles_at_10hz_cpu",
+                            "hit_fraction",
+                            "prototype"})
       ASSERT_TRUE(j.has(key)) << key;
     EXPECT_GT(j.num("cpu_ms"), 0.0);
+    EXPECT_GT(j.num("update_cpu_ms"), 0.0);
+    EXPECT_LE(j.num("update_cpu_ms"), j.num("cpu_ms") + 1e-6);
+    EXPECT_NEAR(j.num("particles_at_10hz_cpu"),
+                std::floor(100.0 * j.num("threads") / (j.num("cpu_ms") / j.num("particles"))), 1.0);
+    // The closed room: (almost) every ray of a particle inside it hits a wall within 8 m.
+    EXPECT_GT(j.num("hit_fraction"), 0.9);
+    EXPECT_LE(j.num("hit_fraction"), 1.0);
+    const Json& proto = j.at("prototype");
+    for (const char* key :
+         {"packets_ms", "single_ms", "packets_cpu_ms", "single_cpu_ms", "packets_mrays_per_s",
+          "single_mrays_per_s", "best_mrays_per_s", "speedup", "speedup_cpu"})
+      ASSERT_TRUE(proto.has(key)) << key;
+    const double rays = j.num("particles") * j.num("width") * j.num("height");
+    EXPECT_NEAR(proto.num("packets_mrays_per_s"), rays / (proto.num("packets_ms") * 1e3),
+                1e-6 * proto.num("packets_mrays_per_s"));
+    EXPECT_NEAR(proto.num("single_mrays_per_s"), rays / (proto.num("single_ms") * 1e3),
+                1e-6 * proto.num("single_mrays_per_s"));
+    EXPECT_EQ(proto.num("best_mrays_per_s"),
+              std::max(proto.num("packets_mrays_per_s"), proto.num("single_mrays_per_s")));
+    EXPECT_NEAR(proto.num("speedup"), j.num("mrays_per_s") / proto.num("best_mrays_per_s"),
+                1e-6 * proto.num("speedup"));
+    EXPECT_NEAR(
+        proto.num("speedup_cpu"),
+        std::min(proto.num("packets_cpu_ms"), proto.num("single_cpu_ms")) / j.num("update_cpu_ms"),
+        1e-6 * proto.num("speedup_cpu"));
     for (const char* object : {"ms", "ms_min", "ms_max"}) {
       ASSERT_EQ(j.at(object).type, Json::Type::kObject);
-      for (const char* stage : kStages) ASSERT_TRUE(j.at(object).has(stage)) << object << "." << stage;
+      for (const char* stage : kStages)
+        ASSERT_TRUE(j.at(object).has(stage)) << object << "." << stage;
     }
     EXPECT_EQ(j.at("map").string, kRoom);
     EXPECT_EQ(j.num("triangles"), static_cast<double>(room_triangles));
@@ -243,7 +291,8 @@ TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
   for (const char* n : {"100", "200"})
     for (const char* size : {"20x15", "8x6"})
       for (const char* spread : {"tracking", "global"})
-        EXPECT_EQ(configs.count(std::string(n) + " " + size + " " + spread), 2u) << n << size << spread;
+        EXPECT_EQ(configs.count(std::string(n) + " " + size + " " + spread), 2u)
+            << n << size << spread;
 
   const std::string bytes = read_file(png);
   ASSERT_FALSE(bytes.empty()) << png;
@@ -251,8 +300,10 @@ TEST_F(BenchTool, JsonLinesAreCompleteAndConsistent) {
 }
 
 TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
-  const ProgramResult r = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1,2 --spread tracking"
-                       " --repeat 1 --png " + path("default.png"));
+  const ProgramResult r = run("--map " + kRoom +
+                              " --particles 50 --size 20x15 --threads 1,2 --spread tracking"
+                              " --repeat 1 --png " +
+                              path("default.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
   // Comment line, column header, rule, then one row per configuration.
@@ -263,8 +314,9 @@ TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
   EXPECT_EQ(lines[3].rfind("room", 0), 0u) << lines[3];
   EXPECT_EQ(png_size(read_file(path("default.png"))), std::make_pair(1000, 600));
 
-  const ProgramResult md = run("--map " + kRoom + " --particles 50 --size 20x15 --threads 1 --spread global"
-                        " --repeat 1 --markdown");
+  const ProgramResult md = run("--map " + kRoom +
+                               " --particles 50 --size 20x15 --threads 1 --spread global"
+                               " --repeat 1 --markdown");
   ASSERT_EQ(md.code, 0) << md.err;
   const auto md_lines = lines_of(md.out);
   ASSERT_EQ(md_lines.size(), 4u) << md.out;
@@ -273,7 +325,50 @@ TEST_F(BenchTool, TableHasOneRowPerConfiguration) {
   EXPECT_EQ(md_lines[3].rfind("| room | ", 0), 0u) << md_lines[3];
 }
 
+// A trajectory through the room (camera optical frame: z forward, here along map +x or +y).
+std::string write_room_trajectory(const std::string& path) {
+  std::ofstream out(path);
+  out << "# t tx ty tz qx qy qz qw\n";
+  // Optical frame looking along map +x: R = [[0,0,1],[-1,0,0],[0,-1,0]] as a quaternion.
+  out << "0.0 1.5 2.5 1.4 -0.5 0.5 -0.5 0.5\n";
+  out << "0.1 2.5 2.5 1.4 -0.5 0.5 -0.5 0.5\n";
+  out << "0.2 3.5 2.0 1.3 -0.5 0.5 -0.5 0.5\n";
+  return path;
+}
+
+TEST_F(BenchTool, PosesFromATrajectory) {
+  const std::string tum = write_room_trajectory(path("room.tum"));
+  const ProgramResult r = run("--map " + kRoom + " --poses " + tum +
+                              " --spread tracking,trajectory --sigma 0.1,0.1,0.02,0,0,3"
+                              " --particles 64 --size 16x12 --threads 1 --repeat 3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  std::set<std::string> spreads;
+  for (const std::string& line : lines) {
+    SCOPED_TRACE(line);
+    const Json j = JsonParser(line).parse_document();
+    spreads.insert(j.at("spread").string);
+    EXPECT_EQ(j.num("repeats"), 3.0);
+    // Particles within decimetres of poses 1 m from the walls of a closed room: every ray hits.
+    EXPECT_GT(j.num("hit_fraction"), 0.99);
+    EXPECT_GT(j.num("valid_pixels"), 16.0 * 12.0 * 0.9);
+  }
+  EXPECT_EQ(spreads, (std::set<std::string>{"tracking", "trajectory"}));
+  // Without the prototype there is no prototype object and no hit fraction.
+  const ProgramResult plain = run("--map " + kRoom + " --poses " + tum +
+                                  " --spread tracking --particles 16 --size 8x6 --threads 1"
+                                  " --repeat 1 --no-prototype --json");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const Json j = JsonParser(lines_of(plain.out).at(0)).parse_document();
+  EXPECT_FALSE(j.has("prototype"));
+  EXPECT_FALSE(j.has("hit_fraction"));
+}
+
 TEST_F(BenchTool, BadArgumentsExitTwoWithOneLine) {
+  expect_error("--spread trajectory", 2, "--poses");
+  expect_error("--sigma 1,2,3", 2, "--sigma");
+  expect_error("--sigma 0.5,0.5,0.05,0,0,-10", 2, "--sigma");
   expect_error("--bogus", 2, "bogus");
   expect_error("--size 20by15", 2, "--size");
   expect_error("--size 0x15", 2, "--size");
@@ -288,7 +383,12 @@ TEST_F(BenchTool, BadArgumentsExitTwoWithOneLine) {
 TEST_F(BenchTool, MissingMapExitsOneNamingIt) {
   const std::string missing = path("no_such_map.ply");
   expect_error("--map " + kRoom + "," + missing + " --particles 10 --size 4x3 --json", 1, missing);
-  expect_error("--map " + kRoom + " --png " + path("no/such/dir/chart.png"), 1, "no/such/dir/chart.png");
+  expect_error("--map " + kRoom + " --png " + path("no/such/dir/chart.png"), 1,
+               "no/such/dir/chart.png");
+  expect_error("--map " + kRoom + " --poses " + path("no_such.tum"), 1, "no_such.tum");
+  std::ofstream(path("bad.tum")) << "0.0 1 2 3 0 0 0\n";  // Seven numbers.
+  expect_error("--map " + kRoom + " --poses " + path("bad.tum") + " --particles 8 --size 4x3", 1,
+               "bad.tum");
 }
 
 }  // namespace

@@ -15,12 +15,14 @@ namespace raymcl::bench {
 
 /// How the cloud is spread before each timed step.
 enum class Spread {
-  kTracking,  ///< Gaussian around the true pose: σ 0.5 m in x, y, 0.05 m in z, 10° in yaw.
-  kGlobal,    ///< Uniform over the map's free space (ParticleFilter::init_global).
+  kTracking,    ///< Gaussian (BenchOptions::sigma) around the step's true pose.
+  kGlobal,      ///< Uniform over the map's free space (ParticleFilter::init_global).
+  kTrajectory,  ///< Gaussian (sigma) around every pose of the --poses trajectory, particle i
+                ///< around pose i mod P: a multi-modal cloud where a camera really was.
 };
 
 const char* to_string(Spread spread);
-/// "tracking" or "global"; throws std::invalid_argument otherwise.
+/// "tracking", "global" or "trajectory"; throws std::invalid_argument otherwise.
 Spread parse_spread(const std::string& text);
 
 struct ImageSize {
@@ -32,37 +34,54 @@ struct ImageSize {
 ImageSize parse_image_size(const std::string& text);
 
 struct BenchOptions {
-  std::vector<std::string> maps;                        ///< Mesh files, in sweep order.
-  std::vector<int> particles{100, 1000, 10000};         ///< Fixed particle counts N.
+  std::vector<std::string> maps;                               ///< Mesh files, in sweep order.
+  std::vector<int> particles{100, 1000, 10000};                ///< Fixed particle counts N.
   std::vector<ImageSize> sizes{{20, 15}, {40, 30}, {80, 60}};  ///< Likelihood image sizes.
-  std::vector<int> threads{1, 2};                       ///< Thread limits (ThreadLimit).
+  std::vector<int> threads{1, 2};                              ///< Thread limits (ThreadLimit).
   std::vector<Spread> spreads{Spread::kTracking, Spread::kGlobal};  ///< Cloud spreads.
-  int repeat = 10;            ///< Timed steps per configuration (after one warm-up step).
-  int min_repeat = 3;         ///< Timed steps always run, whatever max_seconds says.
-  double max_seconds = 0.0;   ///< Stop a configuration's repeats once its timed steps took this
-                              ///< long (after min_repeat); 0 = always run `repeat` steps.
-  std::uint64_t seed = 1;     ///< Fixes the true pose, the noise and every filter draw.
-  int window = 5;             ///< Decimation window of the measured image (DecimationOptions).
+  int repeat = 10;             ///< Timed steps per configuration (after one warm-up step).
+  int min_repeat = 3;          ///< Timed steps always run, whatever max_seconds says.
+  double max_seconds = 0.0;    ///< Stop a configuration's repeats once its timed steps took this
+                               ///< long (after min_repeat); 0 = always run `repeat` steps.
+  std::uint64_t seed = 1;      ///< Fixes the true pose, the noise and every filter draw.
+  int window = 5;              ///< Decimation window of the measured image (DecimationOptions).
   double camera_height = 1.4;  ///< True camera height above the floor (m).
+  std::string poses;           ///< TUM trajectory (camera optical frame in the map): the steps'
+                               ///< true poses are taken along it; empty = one sampled free-space
+                               ///< pose per map.
+  Vector6d sigma = default_sigma();  ///< Tracking and trajectory spread: x, y, z (m), roll,
+                                     ///< pitch, yaw (rad), in the map frame.
+  bool prototype = true;             ///< Also time the naive prototype on every step's cloud.
+
+  /// σ 0.5 m in x and y, 0.05 m in z, 10° in yaw, none in roll and pitch.
+  static Vector6d default_sigma();
 };
 
-/// One map prepared for benchmarking: the Embree scene, its free space, a true camera pose and
-/// the full-resolution noisy depth image seen from it (the "measured" frame).
+/// One measured frame: where the camera was and what it saw.
+struct MeasuredFrame {
+  Pose3d T_map_cam = Pose3d::Identity();  ///< True camera (optical frame) pose.
+  std::vector<std::uint16_t> depth_mm;    ///< Full-resolution depth, mm, 0 = no return.
+  double valid_fraction = 0.0;            ///< Share of its pixels with a valid return.
+};
+
+/// One map prepared for benchmarking: the Embree scene, its free space, the true camera poses and
+/// the full-resolution noisy depth images seen from them (the "measured" frames).
 struct Scene {
-  std::string path;                   ///< As given on the command line.
-  std::string name;                   ///< File name without directory and extension.
+  std::string path;  ///< As given on the command line.
+  std::string name;  ///< File name without directory and extension.
   std::unique_ptr<Map> map;
-  std::unique_ptr<FreeSpace> free_space;
-  Intrinsics full;                    ///< Full-resolution camera (640×480 Kinect-class).
-  Pose3d true_pose = Pose3d::Identity();  ///< T_map_cam of the measured frame.
-  std::vector<std::uint16_t> depth_mm;    ///< Measured full-resolution depth, mm, 0 = no return.
-  double valid_fraction = 0.0;        ///< Share of full-resolution pixels with a return.
-  double setup_s = 0.0;               ///< Seconds spent loading and preparing the map.
+  std::unique_ptr<FreeSpace> free_space;  ///< Null when the map has none (allowed with --poses).
+  Intrinsics full;                        ///< Full-resolution camera (640×480 Kinect-class).
+  std::vector<MeasuredFrame> frames;      ///< Step k is measured from frames[k mod size()].
+  std::vector<Pose3d> trajectory;         ///< T_map_cam of every --poses pose; empty without it.
+  double setup_s = 0.0;                   ///< Seconds spent loading and preparing the map.
 };
 
-/// Loads the mesh, builds the map and its free space, and picks a true pose in free space that
-/// sees mostly valid depth (deterministic in seed). Throws std::runtime_error naming the file.
-Scene prepare_scene(const std::string& path, const BenchOptions& options);
+/// Loads the mesh, builds the map and its free space, and renders the measured frames: without
+/// --poses one from a free-space pose that sees mostly valid depth (deterministic in seed), with
+/// it up to `frame_count` poses evenly spaced along the trajectory. Throws std::runtime_error
+/// naming the file.
+Scene prepare_scene(const std::string& path, const BenchOptions& options, int frame_count);
 
 /// Median milliseconds of one stage (and its extremes) over the timed repeats.
 struct StageStats {
@@ -85,19 +104,36 @@ struct ConfigResult {
   ImageSize size;
   int threads = 0;
   Spread spread = Spread::kTracking;
-  int repeats = 0;             ///< Timed steps actually run.
-  int resampled = 0;           ///< Timed steps in which the filter resampled (should be all).
-  int valid_pixels = 0;        ///< Valid pixels of the decimated measured image.
+  int repeats = 0;       ///< Timed steps actually run.
+  int resampled = 0;     ///< Timed steps in which the filter resampled (should be all).
+  int valid_pixels = 0;  ///< Valid pixels of the decimated measured image.
   StageTimes ms;
-  double wall_ms = 0.0;        ///< Median wall time of predict() + update() measured outside.
-  double cores_used = 0.0;     ///< Process CPU time / wall time over the timed steps: below the
-                               ///< thread count when other processes took the cores.
-  double cpu_ms = 0.0;         ///< Median process CPU time of a step (all threads): on a shared
-                               ///< machine the steadier figure for comparing 1-thread runs.
-  double mrays_per_s = 0.0;    ///< particles·W·H / median raycast time.
+  double wall_ms = 0.0;      ///< Median wall time of predict() + update() measured outside.
+  double cores_used = 0.0;   ///< Process CPU time / wall time over the timed steps: below the
+                             ///< thread count when other processes took the cores.
+  double cpu_ms = 0.0;       ///< Median process CPU time of a step (all threads): on a shared
+                             ///< machine the steadier figure for comparing 1-thread runs.
+  double mrays_per_s = 0.0;  ///< particles·W·H / median raycast time.
   long long particles_at_10hz = 0;  ///< floor(100 ms / (total / particles)).
-  double max_rss_mb = 0.0;     ///< Peak resident memory of the process so far (getrusage).
-  double load1 = 0.0;          ///< 1-minute load average when the configuration started.
+  double max_rss_mb = 0.0;          ///< Peak resident memory of the process so far (getrusage).
+  double load1 = 0.0;               ///< 1-minute load average when the configuration started.
+  double update_cpu_ms = 0.0;       ///< Median process CPU time of update() (ray casting, scoring,
+                                    ///< estimate, resampling).
+  long long particles_at_10hz_cpu = 0;  ///< floor(100 ms · threads / (cpu_ms / particles)): the
+                                        ///< count if every thread had a core to itself.
+  double hit_fraction = 0.0;            ///< Share of the prototype's rays that hit within range.
+  /// The naive prototype cast on the same clouds (cast only, no scoring), when run.
+  struct Prototype {
+    bool run = false;
+    double packets_ms = 0.0, single_ms = 0.0;          ///< Median wall time per step.
+    double packets_cpu_ms = 0.0, single_cpu_ms = 0.0;  ///< Median process CPU time per step.
+    double packets_mrays_per_s = 0.0, single_mrays_per_s = 0.0;
+    double best_mrays_per_s = 0.0;  ///< The faster of the two modes (wall).
+    double speedup = 0.0;           ///< mrays_per_s (cast + score) / best_mrays_per_s (cast only).
+    double speedup_cpu = 0.0;  ///< The same from CPU times: best prototype CPU time per ray over
+                               ///< update() CPU time per ray (update also estimates and
+                               ///< resamples, so this is the conservative one).
+  } prototype;
 };
 
 /// Times one configuration: ThreadLimit(threads); filter with a fixed count (KLD off) that

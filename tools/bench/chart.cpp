@@ -1,11 +1,10 @@
 // The --png chart: one stacked bar per configuration (seed fig. 1.9 style), drawn with OpenCV.
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,11 +34,16 @@ std::string format(const char* fmt, auto... args) {
 
 double stage_ms(const ConfigResult& r, int stage) {
   switch (stage) {
-    case 0: return r.ms.predict.median;
-    case 1: return r.ms.raycast.median;
-    case 2: return r.ms.score.median;
-    case 3: return r.ms.resample.median;
-    default: return r.ms.estimate.median;
+    case 0:
+      return r.ms.predict.median;
+    case 1:
+      return r.ms.raycast.median;
+    case 2:
+      return r.ms.score.median;
+    case 3:
+      return r.ms.resample.median;
+    default:
+      return r.ms.estimate.median;
   }
 }
 
@@ -54,8 +58,8 @@ double nice_step(double range, int ticks) {
 
 // Vertical text reading bottom to top. anchor is the middle of its bottom end (top_anchored =
 // false) or of its top end (true). Clipped to the canvas.
-void put_vertical_text(cv::Mat& canvas, const std::string& text, cv::Point anchor, bool top_anchored,
-                       double scale, const cv::Scalar& color) {
+void put_vertical_text(cv::Mat& canvas, const std::string& text, cv::Point anchor,
+                       bool top_anchored, double scale, const cv::Scalar& color) {
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, kFont, scale, 1, &baseline);
   cv::Mat mask(size.height + baseline + 2, size.width + 2, CV_8UC1, cv::Scalar(0));
@@ -83,7 +87,8 @@ Labels make_labels(const std::vector<ConfigResult>& results) {
   const std::size_t count = 5;
   std::vector<bool> varies(count, false);
   for (const auto& r : results)
-    for (std::size_t f = 0; f < count; ++f) varies[f] = varies[f] || fields(r)[f] != fields(results[0])[f];
+    for (std::size_t f = 0; f < count; ++f)
+      varies[f] = varies[f] || fields(r)[f] != fields(results[0])[f];
   Labels labels;
   for (const auto& r : results) {
     const auto fs = fields(r);
@@ -108,7 +113,8 @@ std::string total_label(const ConfigResult& r) {
 
 void write_chart(const std::vector<ConfigResult>& results, const std::string& path, int width,
                  int height, double y_max_ms) {
-  if (width < 200 || height < 200) throw std::runtime_error(path + ": chart must be at least 200x200");
+  if (width < 200 || height < 200)
+    throw std::runtime_error(path + ": chart must be at least 200x200");
   cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar black(0, 0, 0), grey(210, 210, 210), dark(90, 90, 90), red(0, 0, 200);
   constexpr double kLabelScale = 0.35;
@@ -134,16 +140,18 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
   int total_text = 0;
   for (const auto& r : results) {
     int baseline = 0;
-    total_text = std::max(total_text, cv::getTextSize(total_label(r), kFont, kLabelScale, 1, &baseline).width);
+    total_text = std::max(total_text,
+                          cv::getTextSize(total_label(r), kFont, kLabelScale, 1, &baseline).width);
   }
   const double headroom = std::min(0.5, (total_text + 8.0) / std::max(plot.height, 1));
   const double y_max = y_max_ms > 0.0 ? y_max_ms : std::max(stacked_max / (1.0 - headroom), 1e-3);
   const auto y_of = [&](double ms) {
-    return plot.y + plot.height - static_cast<int>(std::lround(std::min(ms, y_max) / y_max * plot.height));
+    return plot.y + plot.height -
+           static_cast<int>(std::lround(std::min(ms, y_max) / y_max * plot.height));
   };
 
-  cv::putText(canvas, "raymcl-bench: median ms per filter step, stacked by stage", {left, 22}, kFont,
-              0.6, black, 1, cv::LINE_AA);
+  cv::putText(canvas, "raymcl-bench: median ms per filter step, stacked by stage", {left, 22},
+              kFont, 0.6, black, 1, cv::LINE_AA);
   if (!labels.constant.empty())
     cv::putText(canvas, labels.constant, {left, 46}, kFont, 0.45, dark, 1, cv::LINE_AA);
   // Legend, top right: the stages, then the 10 Hz budget line.
@@ -197,12 +205,14 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
         const double ms = stage_ms(r, s);
         const int y0 = y_of(base), y1 = y_of(base + ms);
         if (y0 > y1)
-          cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), kStageColors[s], cv::FILLED);
+          cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), kStageColors[s],
+                        cv::FILLED);
         base += ms;
       }
       const bool clipped = base > y_max;
       const std::string total = total_label(r) + (clipped ? " ^" : "");
-      put_vertical_text(canvas, total, {cx, y_of(base) - 3}, false, kLabelScale, clipped ? red : dark);
+      put_vertical_text(canvas, total, {cx, y_of(base) - 3}, false, kLabelScale,
+                        clipped ? red : dark);
       if (i % label_every == 0)
         put_vertical_text(canvas, labels.bars[static_cast<std::size_t>(i)],
                           {cx, plot.y + plot.height + 6}, true, kLabelScale, black);

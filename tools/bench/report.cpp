@@ -48,38 +48,66 @@ std::string json_line(const ConfigResult& r) {
   s += ",\"particles_at_10hz\":" + std::to_string(r.particles_at_10hz);
   s += ",\"max_rss_mb\":" + num(r.max_rss_mb);
   s += ",\"load1\":" + num(r.load1);
+  s += ",\"update_cpu_ms\":" + num(r.update_cpu_ms);
+  s += ",\"particles_at_10hz_cpu\":" + std::to_string(r.particles_at_10hz_cpu);
+  if (r.prototype.run) {
+    const ConfigResult::Prototype& p = r.prototype;
+    s += ",\"hit_fraction\":" + num(r.hit_fraction);
+    s += ",\"prototype\":{\"packets_ms\":" + num(p.packets_ms) +
+         ",\"single_ms\":" + num(p.single_ms) + ",\"packets_cpu_ms\":" + num(p.packets_cpu_ms) +
+         ",\"single_cpu_ms\":" + num(p.single_cpu_ms) +
+         ",\"packets_mrays_per_s\":" + num(p.packets_mrays_per_s) +
+         ",\"single_mrays_per_s\":" + num(p.single_mrays_per_s) +
+         ",\"best_mrays_per_s\":" + num(p.best_mrays_per_s) + ",\"speedup\":" + num(p.speedup) +
+         ",\"speedup_cpu\":" + num(p.speedup_cpu) + "}";
+  }
   return s + "}";
 }
 
+// The prototype's columns, or dashes when it was not run.
+std::string prototype_cells(const ConfigResult& r, const char* fmt, const char* none) {
+  if (!r.prototype.run) return none;
+  return format(fmt, r.prototype.best_mrays_per_s, r.prototype.speedup, r.prototype.speedup_cpu,
+                r.hit_fraction);
+}
+
 std::string table_header() {
-  return format("%-14s %7s %6s %6s %3s %-8s %8s %9s %7s %8s %8s %9s %8s %9s %5s %7s", "map",
-                "tris", "N", "WxH", "thr", "spread", "predict", "raycast", "score", "resample",
-                "estimate", "total", "Mrays/s", "N@10Hz", "cores", "rss MB") +
-         "\n" + std::string(140, '-');
+  return format(
+             "%-14s %7s %6s %6s %3s %-10s %8s %9s %7s %8s %8s %9s %8s %9s %9s %5s %7s %7s %5s "
+             "%5s %5s",
+             "map", "tris", "N", "WxH", "thr", "spread", "predict", "raycast", "score", "resample",
+             "estimate", "total", "Mrays/s", "N@10Hz", "N@10Hz/c", "cores", "rss MB", "proto", "x",
+             "x/c", "hit") +
+         "\n" + std::string(173, '-');
 }
 
 std::string table_row(const ConfigResult& r) {
   return format(
-      "%-14.14s %7zu %6d %6s %3d %-8s %8.3f %9.3f %7.3f %8.3f %8.3f %9.3f %8.2f %9lld %5.2f %7.1f",
-      r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
-      to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
-      r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
-      r.particles_at_10hz, r.cores_used, r.max_rss_mb);
+             "%-14.14s %7zu %6d %6s %3d %-10s %8.3f %9.3f %7.3f %8.3f %8.3f %9.3f %8.2f %9lld "
+             "%9lld %5.2f %7.1f ",
+             r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
+             to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
+             r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
+             r.particles_at_10hz, r.particles_at_10hz_cpu, r.cores_used, r.max_rss_mb) +
+         prototype_cells(r, "%7.2f %5.2f %5.2f %5.3f", "      -     -     -     -");
 }
 
 std::string markdown_header() {
   return "| map | triangles | N | W×H | threads | spread | predict | raycast | score | resample | "
-         "estimate | total (ms) | Mrays/s | N @ 10 Hz | cores used |\n"
-         "|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|";
+         "estimate | total (ms) | Mrays/s | N @ 10 Hz | N @ 10 Hz (CPU) | cores used | "
+         "prototype Mrays/s | raymcl / prototype | (CPU) | hit fraction |\n"
+         "|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|";
 }
 
 std::string markdown_row(const ConfigResult& r) {
   return format(
-      "| %s | %zu | %d | %s | %d | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f | %.1f | %lld | %.2f |",
-      r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
-      to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
-      r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
-      r.particles_at_10hz, r.cores_used);
+             "| %s | %zu | %d | %s | %d | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f | %.1f | "
+             "%lld | %lld | %.2f | ",
+             r.map_name.c_str(), r.triangles, r.particles, size_text(r).c_str(), r.threads,
+             to_string(r.spread), r.ms.predict.median, r.ms.raycast.median, r.ms.score.median,
+             r.ms.resample.median, r.ms.estimate.median, r.ms.total.median, r.mrays_per_s,
+             r.particles_at_10hz, r.particles_at_10hz_cpu, r.cores_used) +
+         prototype_cells(r, "%.1f | %.2f | %.2f | %.3f |", "- | - | - | - |");
 }
 
 }  // namespace raymcl::bench

@@ -86,6 +86,11 @@ class ParticleFilter {
   /// Gaussian cloud around T_map_body; sigma = (x, y, z [m], roll, pitch, yaw [rad]) applied in
   /// the map frame (yaw about map Z). particles = 0: initial_particles.
   void init_gaussian(const Pose3d& T_map_body, const Vector6d& sigma, int particles = 0);
+  /// Gaussian clouds around several body poses: particle i around T_map_body[i mod size()], with
+  /// the same sigma (tools: a cloud over the poses of a trajectory). Preconditions as above and a
+  /// non-empty list (std::invalid_argument).
+  void init_gaussian(const std::vector<Pose3d>& T_map_body, const Vector6d& sigma,
+                     int particles = 0);
   /// Uniform over free space (GlobalPrior) with the camera height range given, or the config's;
   /// the first frame then runs the global search. particles = 0: global_particle_count().
   /// Throws std::logic_error without free space.
