@@ -54,18 +54,21 @@ TriangleMesh cluttered_room() {
   return mesh;
 }
 
-void expect_packets_match_scalar(const Map& map, const std::vector<Eigen::Vector3f>& rays, const Eigen::Vector3d& lo,
-                                 const Eigen::Vector3d& hi, int poses, int* finite_count) {
+void expect_packets_match_scalar(const Map& map, const std::vector<Eigen::Vector3f>& rays,
+                                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int poses,
+                                 int* finite_count) {
   RandomStream rng(99, 0, 0, StreamPurpose::kTest);
   std::vector<float> scalar(rays.size()), packet(rays.size());
   for (int width : {4, 8, 16}) {
-    const RayCaster caster(map, rays, {8.f, 0.f, width});
+    const RayCaster caster(map, rays, {8.f, 0.f, width, RayCastMode::kPackets});
     ASSERT_EQ(caster.packet_width(), width);
+    ASSERT_EQ(caster.mode(), RayCastMode::kPackets);
     RandomStream poses_rng = rng;  // Same poses for each width.
     for (int p = 0; p < poses; ++p) {
-      const Pose3d T = camera_pose(poses_rng.uniform(lo.x(), hi.x()), poses_rng.uniform(lo.y(), hi.y()),
-                                   poses_rng.uniform(lo.z(), hi.z()), poses_rng.normal(0, 0.3),
-                                   poses_rng.normal(0, 0.3), poses_rng.uniform(-M_PI, M_PI));
+      const Pose3d T =
+          camera_pose(poses_rng.uniform(lo.x(), hi.x()), poses_rng.uniform(lo.y(), hi.y()),
+                      poses_rng.uniform(lo.z(), hi.z()), poses_rng.normal(0, 0.3),
+                      poses_rng.normal(0, 0.3), poses_rng.uniform(-M_PI, M_PI));
       caster.render_scalar(T, scalar.data());
       caster.render(T, packet.data());
       for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -91,12 +94,14 @@ TEST(RayCaster, DepthsEqualAnalyticBoxDistances) {
   RandomStream rng(5, 0, 0, StreamPurpose::kTest);
   std::vector<float> depth(cam.pixel_count());
   for (int p = 0; p < 50; ++p) {
-    const Pose3d T = camera_pose(rng.uniform(0.5, 3.5), rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.0),
-                                 rng.normal(0, 0.2), rng.normal(0, 0.2), rng.uniform(-M_PI, M_PI));
+    const Pose3d T =
+        camera_pose(rng.uniform(0.5, 3.5), rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.0),
+                    rng.normal(0, 0.2), rng.normal(0, 0.2), rng.uniform(-M_PI, M_PI));
     caster.render(T, depth.data());
     for (int i = 0; i < cam.pixel_count(); ++i) {
       const Eigen::Vector3d d = T.linear() * cam.rays()[i].cast<double>();
-      ASSERT_NEAR(depth[i], box_depth(size, T.translation(), d), 1e-4f) << "pose " << p << " ray " << i;
+      ASSERT_NEAR(depth[i], box_depth(size, T.translation(), d), 1e-4f)
+          << "pose " << p << " ray " << i;
     }
   }
   // Looking straight at a wall 2 m away, every pixel of a fronto-parallel wall has depth 2.
@@ -163,7 +168,7 @@ TEST(RayCaster, ExactlyAxisAlignedRaysHit) {
   std::vector<float> depth(cam.pixel_count()), scalar(cam.pixel_count());
   int checked = 0;
   for (int width : {4, 8, 16}) {
-    const RayCaster caster(map, cam.rays(), {8.f, 0.f, width});
+    const RayCaster caster(map, cam.rays(), {8.f, 0.f, width, RayCastMode::kPackets});
     for (const auto& rot : rotations) {
       ASSERT_NEAR(rot.determinant(), 1.0, 1e-12);
       for (double a = 0.5; a < 3.0; a += 0.5) {
@@ -175,17 +180,29 @@ TEST(RayCaster, ExactlyAxisAlignedRaysHit) {
         caster.render_scalar(T, scalar.data());
         const Eigen::Vector3d axis = rot.col(2);
         const double want = axis.sum() > 0 ? 3.0 - a : a;
-        ASSERT_NEAR(depth[centre], want, 1e-5) << "width " << width << " axis " << axis.transpose() << " a " << a;
+        ASSERT_NEAR(depth[centre], want, 1e-5)
+            << "width " << width << " axis " << axis.transpose() << " a " << a;
         ASSERT_NEAR(scalar[centre], want, 1e-5);
         for (int i = 0; i < cam.pixel_count(); ++i) {
           ASSERT_TRUE(std::isfinite(depth[i])) << i;
-          ASSERT_NEAR(depth[i], box_depth({3, 3, 3}, T.translation(), rot * cam.rays()[i].cast<double>()), 1e-4);
+          ASSERT_NEAR(depth[i],
+                      box_depth({3, 3, 3}, T.translation(), rot * cam.rays()[i].cast<double>()),
+                      1e-4);
         }
         ++checked;
       }
     }
   }
   EXPECT_EQ(checked, 3 * 6 * 5);
+  // The same in single-ray mode.
+  const RayCaster single(map, cam.rays(), {8.f, 0.f, 0, RayCastMode::kSingleRays});
+  for (const auto& rot : rotations) {
+    Pose3d T = Pose3d::Identity();
+    T.linear() = rot;
+    T.translation() = Eigen::Vector3d(1.5, 1.5, 1.5);
+    single.render(T, depth.data());
+    ASSERT_NEAR(depth[centre], 1.5, 1e-5);
+  }
 }
 
 TEST(RayCaster, MissesAreInfinite) {
@@ -227,6 +244,114 @@ TEST(RayCaster, OptionsAndWidths) {
   none.render(Pose3d::Identity(), nullptr);  // No rays: nothing to write.
 }
 
+TEST(RayCaster, GroupsCoverEveryRayOnceInCompactTiles) {
+  const Map map(test::box_room(4, 3, 2.5));
+  for (const auto& [w, h] :
+       {std::pair{20, 15}, std::pair{7, 1}, std::pair{37, 3}, std::pair{1, 1}, std::pair{16, 16}}) {
+    const DecimatedCamera cam(Intrinsics{}, {w, h, 1});
+    for (int width : {4, 8, 16}) {
+      const RayCaster caster(map, cam.rays(), {8.f, 0.f, width, RayCastMode::kPackets});
+      std::vector<int> seen(cam.rays().size(), 0);
+      const std::size_t n = cam.rays().size();
+      ASSERT_EQ(caster.group_count(), (n + width - 1) / width);
+      for (std::size_t g = 0; g < caster.group_count(); ++g) {
+        // Full groups but the last.
+        ASSERT_EQ(caster.group_size(g),
+                  g + 1 < caster.group_count() ? width : static_cast<int>(n - g * width));
+        const unsigned* rays = caster.group_rays(g);
+        int min_col = w, max_col = -1, min_row = h, max_row = -1;
+        for (int k = 0; k < caster.group_size(g); ++k) {
+          ++seen[rays[k]];
+          min_col = std::min(min_col, static_cast<int>(rays[k]) % w);
+          max_col = std::max(max_col, static_cast<int>(rays[k]) % w);
+          min_row = std::min(min_row, static_cast<int>(rays[k]) / w);
+          max_row = std::max(max_row, static_cast<int>(rays[k]) / w);
+        }
+        if (w == 16 && h == 16) {
+          // On a power-of-two grid every group is an aligned tile: 2×2, 4×2, 4×4 pixels.
+          EXPECT_EQ(max_col - min_col + 1, width == 4 ? 2 : 4) << g;
+          EXPECT_EQ(max_row - min_row + 1, width == 16 ? 4 : 2) << g;
+          EXPECT_EQ(min_col % (width == 4 ? 2 : 4), 0) << g;
+        }
+      }
+      for (int c : seen) ASSERT_EQ(c, 1);
+    }
+  }
+}
+
+TEST(RayCaster, SingleRayModeMatchesScalar) {
+  const Map map(cluttered_room());
+  const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
+  const RayCaster caster(map, cam.rays(), {8.f, 0.f, 0, RayCastMode::kSingleRays});
+  EXPECT_EQ(caster.mode(), RayCastMode::kSingleRays);
+  RandomStream rng(23, 0, 0, StreamPurpose::kTest);
+  std::vector<float> a(cam.pixel_count()), b(cam.pixel_count());
+  for (int p = 0; p < 200; ++p) {
+    const Pose3d T =
+        camera_pose(rng.uniform(0.2, 7.8), rng.uniform(0.2, 5.8), rng.uniform(0.2, 2.8),
+                    rng.normal(0, 0.3), rng.normal(0, 0.3), rng.uniform(-M_PI, M_PI));
+    caster.render(T, a.data());
+    caster.render_scalar(T, b.data());
+    for (int i = 0; i < cam.pixel_count(); ++i) {
+      if (std::isinf(b[i])) {
+        ASSERT_TRUE(std::isinf(a[i]));
+      } else {
+        ASSERT_NEAR(a[i], b[i], 1e-5f * std::max(1.f, b[i]));
+      }
+    }
+  }
+}
+
+/// A closed box of side 4 m whose faces are a fine grid of small triangles (~2.5 cm), like a
+/// scanned room: every ray of a 20×15 image hits its own triangle.
+TriangleMesh fine_box() {
+  TriangleMesh mesh;
+  const int n = 160;
+  const double side = 4.0;
+  for (int face = 0; face < 6; ++face) {
+    const int axis = face / 2;
+    const double level = (face % 2) * side;
+    const int base = static_cast<int>(mesh.vertices.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        Eigen::Vector3f v;
+        v[axis] = static_cast<float>(level);
+        v[(axis + 1) % 3] = static_cast<float>(side * i / n);
+        v[(axis + 2) % 3] = static_cast<float>(side * j / n);
+        mesh.vertices.push_back(v);
+      }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const int a = base + i * (n + 1) + j;
+        mesh.triangles.push_back({a, a + 1, a + n + 1});
+        mesh.triangles.push_back({a + 1, a + n + 2, a + n + 1});
+      }
+  }
+  return mesh;
+}
+
+TEST(RayCaster, AutoModeChoosesPacketsForLargeWallsAndSingleRaysForFineMeshes) {
+  const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
+  const Map walls(test::box_room(4, 4, 4));
+  const RayCaster coarse(walls, cam.rays(), {});
+  EXPECT_EQ(coarse.mode(), RayCastMode::kPackets);
+  EXPECT_LT(coarse.coherence(), 0.2);
+  const Map fine(fine_box());
+  const RayCaster dense(fine, cam.rays(), {});
+  EXPECT_EQ(dense.mode(), RayCastMode::kSingleRays);
+  EXPECT_GT(dense.coherence(), 0.8);
+  EXPECT_LE(dense.coherence(), 1.0);
+  // Deterministic: the same map and rays always decide the same.
+  EXPECT_EQ(RayCaster(fine, cam.rays(), {}).coherence(), dense.coherence());
+  // A given mode is kept and nothing is measured.
+  const RayCaster forced(fine, cam.rays(), {8.f, 0.f, 0, RayCastMode::kPackets});
+  EXPECT_EQ(forced.mode(), RayCastMode::kPackets);
+  EXPECT_TRUE(std::isnan(forced.coherence()));
+  // Denser rays on the same fine mesh: at 160×120 a group's rays share triangles again.
+  const DecimatedCamera sharp(Intrinsics{}, {160, 120, 1});
+  EXPECT_LT(RayCaster(fine, sharp.rays(), {}).coherence(), dense.coherence());
+}
+
 TEST(RayCaster, ThreadSafeRendering) {
   const Map map(cluttered_room());
   const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
@@ -235,8 +360,8 @@ TEST(RayCaster, ThreadSafeRendering) {
   std::vector<Pose3d> poses;
   RandomStream rng(3, 0, 0, StreamPurpose::kTest);
   for (int i = 0; i < n; ++i)
-    poses.push_back(camera_pose(rng.uniform(0.5, 7.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5), 0, 0,
-                                rng.uniform(-M_PI, M_PI)));
+    poses.push_back(camera_pose(rng.uniform(0.5, 7.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5),
+                                0, 0, rng.uniform(-M_PI, M_PI)));
   std::vector<float> serial(n * 300), parallel(n * 300);
   for (int i = 0; i < n; ++i) caster.render(poses[i], &serial[i * 300]);
   parallel_for(n, 8, [&](std::size_t b, std::size_t e) {
@@ -248,20 +373,22 @@ TEST(RayCaster, ThreadSafeRendering) {
 TEST(RayCaster, ReportsSpeed) {
   // Informational: single-thread rays/s at 20×15 (the likelihood image) for the log.
   const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
-  const auto measure = [&](const Map& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const char* name) {
+  const auto measure = [&](const Map& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                           const char* name) {
     RandomStream rng(11, 0, 0, StreamPurpose::kTest);
     std::vector<Pose3d> poses;
     for (int i = 0; i < 2000; ++i)
-      poses.push_back(camera_pose(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()),
-                                  rng.normal(0, 0.05), rng.normal(0, 0.05), rng.uniform(-M_PI, M_PI)));
+      poses.push_back(camera_pose(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
+                                  rng.uniform(lo.z(), hi.z()), rng.normal(0, 0.05),
+                                  rng.normal(0, 0.05), rng.uniform(-M_PI, M_PI)));
     std::vector<float> depth(cam.pixel_count());
     for (int width : {0, 4, 8, 16}) {
-      const RayCaster caster(map, cam.rays(), {8.f, 0.f, width});
+      const RayCaster caster(map, cam.rays(), {8.f, 0.f, width, RayCastMode::kPackets});
       const auto t0 = std::chrono::steady_clock::now();
       for (const auto& T : poses) caster.render(T, depth.data());
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%s: packet width %2d%s: %.1f Mrays/s\n", name, caster.packet_width(), width == 0 ? " (auto)" : "",
-                  poses.size() * depth.size() / s / 1e6);
+      std::printf("%s: packet width %2d%s: %.1f Mrays/s\n", name, caster.packet_width(),
+                  width == 0 ? " (auto)" : "", poses.size() * depth.size() / s / 1e6);
     }
     const RayCaster caster(map, cam.rays(), {});
     const auto t0 = std::chrono::steady_clock::now();

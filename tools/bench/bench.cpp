@@ -221,6 +221,8 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
       ++r.valid_pixels;  // NaN fails.
 
   ParticleFilter filter(*scene.map, scene.free_space.get(), {camera_params}, config);
+  r.ray_cast_mode = to_string(filter.sensor(0).ray_caster().mode());
+  r.coherence = filter.sensor(0).ray_caster().coherence();
   Odometry odometry;
   odometry.T_prev_curr.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);  // 0.1 m along body +X.
   const double dt = 0.1;                                                // 10 Hz frames.

@@ -122,6 +122,9 @@ struct ConfigResult {
   long long particles_at_10hz_cpu = 0;  ///< floor(100 ms · threads / (cpu_ms / particles)): the
                                         ///< count if every thread had a core to itself.
   double hit_fraction = 0.0;            ///< Share of the prototype's rays that hit within range.
+  std::string ray_cast_mode;            ///< How the filter's ray caster traces (packets, single).
+  double coherence = 0.0;               ///< RayCaster::coherence() it decided by (NaN: not
+                                        ///< measured).
   /// The naive prototype cast on the same clouds (cast only, no scoring), when run.
   struct Prototype {
     bool run = false;

@@ -48,6 +48,8 @@ std::string json_line(const ConfigResult& r) {
   s += ",\"particles_at_10hz\":" + std::to_string(r.particles_at_10hz);
   s += ",\"max_rss_mb\":" + num(r.max_rss_mb);
   s += ",\"load1\":" + num(r.load1);
+  s += ",\"ray_cast_mode\":" + json_string(r.ray_cast_mode);
+  s += ",\"coherence\":" + tools::json_number(r.coherence, "%.9g");
   s += ",\"update_cpu_ms\":" + num(r.update_cpu_ms);
   s += ",\"particles_at_10hz_cpu\":" + std::to_string(r.particles_at_10hz_cpu);
   if (r.prototype.run) {

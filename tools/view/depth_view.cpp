@@ -67,7 +67,10 @@ cv::Mat render_depth_view(const service::Localizer& localizer, const ReplayedFra
   RayCasterOptions cast;
   cast.max_range = static_cast<float>(lp.d_max);
   std::vector<float> simulated_full(static_cast<std::size_t>(full.width) * full.height);
-  RayCaster(localizer.map(), full_rays.rays(), cast).render(pose, simulated_full.data());
+  // One render of 640×480-ish rays: kAuto's sample views would cost about as much as the render.
+  RayCasterOptions cast_full = cast;
+  cast_full.mode = RayCastMode::kPackets;
+  RayCaster(localizer.map(), full_rays.rays(), cast_full).render(pose, simulated_full.data());
   std::vector<float> simulated_small(static_cast<std::size_t>(decimated.pixel_count()));
   RayCaster(localizer.map(), decimated.rays(), cast).render(pose, simulated_small.data());
 
