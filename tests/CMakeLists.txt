@@ -40,6 +40,14 @@ if(TARGET raymcl::service)
 endif()
 if(RAYMCL_BUILD_TOOLS)
   raymcl_add_test_dir(tools raymcl::core raymcl::mesh_io raymcl::simulation)
+  # Unit tests of raymcl-sim's parts (tools/sim is the raymcl_sim_tool library).
+  if(TARGET raymcl::sim_tool)
+    raymcl_add_test_dir(tools/sim raymcl::sim_tool raymcl::mesh_io)
+  endif()
+  if(TARGET raymcl::scenarios_tool)
+    raymcl_add_test_dir(tools/scenarios raymcl::scenarios_tool)
+    add_dependencies(test_recording_cache raymcl-sim)
+  endif()
 endif()
 
 # Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and
@@ -91,6 +99,11 @@ if(TARGET test_sim AND TARGET raymcl-sim)
   target_link_libraries(test_sim PRIVATE raymcl::service opencv_core opencv_imgcodecs)
 endif()
 
+# tests/tools/test_scenarios runs the built raymcl-scenarios (which runs raymcl-sim and -replay).
+if(TARGET test_scenarios AND TARGET raymcl-scenarios)
+  add_dependencies(test_scenarios raymcl-scenarios)
+endif()
+
 # tests/tools/test_eval_view runs the built raymcl-eval, raymcl-view and raymcl-replay on a log
 # made by raymcl-sim (or, without it, by the test itself); it reads the PNGs back with OpenCV.
 if(TARGET test_eval_view)
@@ -133,4 +146,24 @@ if(TARGET test_vo AND TARGET raymcl-vo)
   add_dependencies(test_vo raymcl-vo raymcl-sim raymcl-replay)
   target_include_directories(test_vo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/service)
   target_link_libraries(test_vo PRIVATE raymcl::service)
+endif()
+
+# tests/tools/test_map_fusion runs raymcl-map fuse/simplify/transform-poses on recordings
+# raymcl-sim makes; it measures surfaces with the map tool's own surface distance (unit-tested
+# in test_surface_distance) and reads transforms with the recording library.
+foreach(test test_map_fusion test_surface_distance)
+  if(TARGET ${test} AND TARGET raymcl::map_building)
+    target_link_libraries(${test} PRIVATE raymcl::map_building raymcl::recording raymcl::mesh_io)
+  endif()
+endforeach()
+if(TARGET test_map_fusion AND TARGET raymcl-map AND TARGET raymcl-sim)
+  add_dependencies(test_map_fusion raymcl-map raymcl-sim)
+endif()
+
+# tests/tools/test_import runs raymcl-import (and raymcl-sim) and decodes the logs.
+if(TARGET test_import AND TARGET raymcl-import)
+  add_dependencies(test_import raymcl-import raymcl-sim)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_include_directories(test_import SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_import PRIVATE raymcl::service opencv_core opencv_imgcodecs)
 endif()

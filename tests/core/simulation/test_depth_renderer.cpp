@@ -69,6 +69,7 @@ TEST(DepthRenderer, FullResolutionDepthEqualsRayCaster) {
     RayCasterOptions caster_options;
     caster_options.max_range = 8.0f;
     caster_options.packet_width = width;
+    caster_options.mode = RayCastMode::kPackets;  // The renderer traces packets too.
     const RayCaster caster(map, renderer.rays(), caster_options);
     std::vector<float> reference(caster.ray_count());
     RenderedImage image;
