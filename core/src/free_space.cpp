@@ -206,7 +206,7 @@ FreeSpace::FreeSpace(const Map& map, const FreeSpaceOptions& options) : options_
   std::vector<float> floor_z(static_cast<std::size_t>(grid_w_) * grid_h_);
   // Rows in parallel; every cell writes only its own slot, so the result is split-independent.
   parallel_for(static_cast<std::size_t>(grid_h_), 1, [&](std::size_t row_begin, std::size_t row_end) {
-    set_flush_denormals();
+    const FlushDenormalsScope flush_denormals;
     for (std::size_t r = row_begin; r < row_end; ++r) {
       const float y = static_cast<float>(origin_y_ + (r + 0.5) * options.cell_size);
       for (int c = 0; c < grid_w_; ++c) {

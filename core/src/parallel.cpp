@@ -34,9 +34,15 @@ ThreadLimit::~ThreadLimit() = default;
 
 int hardware_threads() { return tbb::info::default_concurrency(); }
 
-void set_flush_denormals() {
+FlushDenormalsScope::FlushDenormalsScope() : saved_mxcsr_(_mm_getcsr()) {
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+FlushDenormalsScope::~FlushDenormalsScope() {
+  // Only the two mode bits go back: exception flags raised meanwhile stay as they are.
+  constexpr unsigned int kModes = _MM_FLUSH_ZERO_MASK | _MM_DENORMALS_ZERO_MASK;
+  _mm_setcsr((_mm_getcsr() & ~kModes) | (saved_mxcsr_ & kModes));
 }
 
 }  // namespace raymcl

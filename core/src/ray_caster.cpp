@@ -116,7 +116,7 @@ void RayCaster::render(const Pose3d& T_map_cam, float* depth) const {
 
 template <int K>
 void RayCaster::render_packets(const Pose3d& T_map_cam, float* depth) const {
-  set_flush_denormals();
+  const FlushDenormalsScope flush_denormals;
   const std::size_t n = rays_cam_.size();
   if (n == 0) return;
   const Eigen::Matrix3f R = T_map_cam.linear().cast<float>();
@@ -167,7 +167,7 @@ void RayCaster::render_packets(const Pose3d& T_map_cam, float* depth) const {
 
 
 void RayCaster::render_scalar(const Pose3d& T_map_cam, float* depth) const {
-  set_flush_denormals();
+  const FlushDenormalsScope flush_denormals;
   const Eigen::Matrix3f R = T_map_cam.linear().cast<float>();
   const Eigen::Vector3f o = T_map_cam.translation().cast<float>();
   RTCIntersectContext context;

@@ -29,8 +29,19 @@ class ThreadLimit {
 /// Number of hardware threads.
 int hardware_threads();
 
-/// Sets flush-to-zero and denormals-are-zero on the calling thread (Embree's advice for
-/// tracing threads). Cheap; called at the start of every tracing task.
-void set_flush_denormals();
+/// Flush-to-zero and denormals-are-zero on the calling thread while this object lives (Embree's
+/// advice for tracing threads), then the thread's previous MXCSR modes again: FTZ/DAZ set for
+/// tracing must not change later maths on the same thread (a TBB worker, or the caller's own
+/// thread, which runs tasks too). Cheap; one at the start of every tracing task.
+class FlushDenormalsScope {
+ public:
+  FlushDenormalsScope();
+  ~FlushDenormalsScope();
+  FlushDenormalsScope(const FlushDenormalsScope&) = delete;
+  FlushDenormalsScope& operator=(const FlushDenormalsScope&) = delete;
+
+ private:
+  unsigned int saved_mxcsr_;
+};
 
 }  // namespace raymcl

@@ -61,7 +61,7 @@ void DepthRenderer::render(const Pose3d& T_map_cam, RenderedImage& out) const {
   const std::size_t tile_rows = static_cast<std::size_t>((h + tile_h_ - 1) / tile_h_);
   // Each band (one row of tiles) writes only its own pixels: the result does not depend on the split.
   parallel_for(tile_rows, 2, [&](std::size_t begin, std::size_t end) {
-    set_flush_denormals();
+    const FlushDenormalsScope flush_denormals;
     for (std::size_t r = begin; r < end; ++r) {
       switch (packet_width_) {
         case 16: render_band<16>(T_map_cam, static_cast<int>(r), out); break;
