@@ -1,5 +1,5 @@
-# raymcl_service: the LCM layer around the I/O-free core (SPEC §4, §5): depth decoding, wire
-# guards against hostile messages, VO accumulation, rejection counters.
+# raymcl_service: the LCM layer around the I/O-free core (docs/lcm_interface.md): depth decoding,
+# wire guards against hostile messages, VO accumulation, the Localizer and its bookkeeping.
 find_package(ZLIB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
@@ -10,6 +10,11 @@ add_library(raymcl::service ALIAS raymcl_service)
 target_include_directories(raymcl_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(raymcl_service PUBLIC raymcl::core raymcl::mesh_io raymcl::lcmtypes lcm::lcm ZLIB::ZLIB Boost::program_options PRIVATE yaml-cpp)
 
-# The daemon's main (SPEC §5 raymcl-daemon).
-add_executable(raymcl-daemon daemon/main.cpp daemon/daemon.cpp)
-target_link_libraries(raymcl-daemon PRIVATE raymcl::service Threads::Threads)
+# raymcl_daemon: the daemon's inbox, filter worker and LCM wiring (tests use the first two
+# without LCM threads); raymcl-daemon is its main.
+add_library(raymcl_daemon STATIC daemon/inbox.cpp daemon/filter_worker.cpp daemon/daemon.cpp)
+add_library(raymcl::daemon ALIAS raymcl_daemon)
+target_include_directories(raymcl_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/daemon)
+target_link_libraries(raymcl_daemon PUBLIC raymcl::service Threads::Threads)
+add_executable(raymcl-daemon daemon/main.cpp)
+target_link_libraries(raymcl-daemon PRIVATE raymcl::daemon)

@@ -57,6 +57,13 @@ if(TARGET raymcl::service)
   endif()
 endif()
 
+# The daemon's inbox and filter worker, in process (service/daemon/).
+foreach(daemon_test test_inbox test_filter_worker)
+  if(TARGET ${daemon_test})
+    target_link_libraries(${daemon_test} PRIVATE raymcl::daemon)
+  endif()
+endforeach()
+
 # tests/tools/test_map_tool runs the built raymcl-map binary.
 if(TARGET test_map_tool AND TARGET raymcl-map)
   add_dependencies(test_map_tool raymcl-map)

@@ -93,3 +93,5 @@ lcm:
   particles_max: 2000
   status_rate_hz: 1.0
   odometry_wait_s: 0.05   # how long a frame waits for its VO before constant velocity
+  odometry_absent_s: 1.0  # no VO for this long: VO is absent, frames go at once (the next VO ends it)
+  queue_capacity: 30      # daemon: LCM's receive queue per channel (messages not yet handled)

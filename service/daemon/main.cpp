@@ -1,4 +1,4 @@
-// raymcl-daemon: localize an RGB-D camera on a live LCM bus (SPEC §5).
+// raymcl-daemon: localize an RGB-D camera on a live LCM bus (docs/lcm_interface.md).
 #include <csignal>
 #include <iostream>
 

@@ -1,96 +1,8 @@
 #include "raymcl/service/bus_messages.hpp"
 
 #include <algorithm>
-#include <type_traits>
-
-#include "bot_core/images_t.hpp"
-#include "kinect/frame_msg_t.hpp"
 
 namespace raymcl::service {
-
-BusDecoder::BusDecoder(const ChannelConfig& channels, const DecodeLimits& decode_limits,
-                       const WireLimits& wire_limits)
-    : channels_(channels), decode_limits_(decode_limits), wire_limits_(wire_limits) {}
-
-bool BusDecoder::subscribed(const std::string& channel) const {
-  return channel == channels_.kinect_frame || channel == channels_.openni_frame ||
-         channel == channels_.odometry || channel == channels_.init;
-}
-
-namespace {
-Rejection named(const std::string& channel, Rejection why) {
-  why.message = channel + ": " + (why.message.empty() ? why.reason : why.message);
-  return why;
-}
-
-/// Wire check and LCM decode of a T; frames are then decoded to a DepthImage.
-template <class T>
-BusInput decode_as(const std::string& channel, const void* data, std::size_t size,
-                   const WireLimits& wire_limits, const DecodeLimits& decode_limits) {
-  Rejection why;
-  T msg;
-  if (!safe_decode(data, size, msg, why, wire_limits)) return named(channel, why);
-  if constexpr (std::is_same_v<T, kinect::frame_msg_t> || std::is_same_v<T, bot_core::images_t>) {
-    DepthImage image;
-    if (!decode_depth(msg, image, why, decode_limits, channel)) return why;
-    return image;
-  } else {
-    return msg;
-  }
-}
-}  // namespace
-
-BusInput BusDecoder::decode(const std::string& channel, const void* data,
-                            std::size_t size) const noexcept {
-  try {
-    if (channel == channels_.kinect_frame)
-      return decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits_, decode_limits_);
-    if (channel == channels_.openni_frame)
-      return decode_as<bot_core::images_t>(channel, data, size, wire_limits_, decode_limits_);
-    if (channel == channels_.odometry)
-      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_);
-    if (channel == channels_.init)
-      return decode_as<raymcl::init_t>(channel, data, size, wire_limits_, decode_limits_);
-    return Ignored{};
-  } catch (...) {
-    return Rejection{"internal", channel + ": unexpected failure while decoding"};
-  }
-}
-
-std::optional<DepthImage> route_input(BusInput&& input, const std::string& channel,
-                                      const ChannelConfig& channels, Localizer& localizer) {
-  ServiceStats& stats = localizer.stats();
-  if (auto* image = std::get_if<DepthImage>(&input)) {
-    ++stats.frames_received;
-    if (auto problem = localizer.frame_problem(*image)) {
-      ++stats.frames_rejected;
-      stats.reject(*problem);
-      return std::nullopt;
-    }
-    return std::move(*image);
-  }
-  if (auto* vo = std::get_if<fovis::update_t>(&input)) {
-    localizer.add_odometry(*vo);
-  } else if (auto* init = std::get_if<raymcl::init_t>(&input)) {
-    localizer.handle_init(*init);
-  } else if (auto* why = std::get_if<Rejection>(&input)) {
-    // Wire-level failures make a message undecodable; decoded frames that fail validation
-    // (sizes, formats, zlib) are rejected frames.
-    const bool wire = why->reason == "truncated" || why->reason == "bad_hash" ||
-                      why->reason == "claimed_size" || why->reason == "decode" ||
-                      why->reason == "too_large";
-    if (wire) {
-      ++stats.messages_undecodable;
-    } else if (channel == channels.kinect_frame || channel == channels.openni_frame) {
-      ++stats.frames_received;  // Decoded, then refused: received = processed + dropped + rejected.
-      ++stats.frames_rejected;
-    }
-    if (channel == channels.odometry && wire) ++stats.odometry_rejected;
-    if (channel == channels.init && wire) ++stats.init_rejected;
-    stats.reject(*why);
-  }
-  return std::nullopt;
-}
 
 raymcl::estimate_t make_estimate_msg(const LocalizerOutput& out, double latency_ms) {
   raymcl::estimate_t msg;
@@ -196,7 +108,7 @@ raymcl::status_t make_status_msg(const ServiceStats& stats, std::int64_t utime, 
   msg.init_rejected = stats.init_rejected;
   msg.messages_undecodable = stats.messages_undecodable;
   for (const auto& [reason, count] : stats.reasons.counts()) {
-    msg.reason.push_back(reason);
+    msg.reason.emplace_back(name(reason));
     msg.reason_count.push_back(count);
   }
   msg.n_reasons = static_cast<int32_t>(msg.reason.size());

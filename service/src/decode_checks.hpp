@@ -12,7 +12,7 @@
 namespace raymcl::service::detail {
 
 /// Fills `why` and returns false, so that a check reads `return fail(why, ...)`.
-inline bool fail(Rejection& why, const char* reason, std::string message) {
+inline bool fail(Rejection& why, Reason reason, std::string message) {
   why.reason = reason;
   why.message = std::move(message);
   return false;
@@ -31,16 +31,16 @@ inline std::string dims(long long width, long long height) {
   return std::to_string(width) + "×" + std::to_string(height);
 }
 
-/// Image size sanity: "bad_size" for a side that is not positive ("<size_name> W×H is not
-/// positive"), "too_large" beyond `limits` ("<image_name> W×H exceeds the limit MW×MH").
+/// Image size sanity: bad_size for a side that is not positive ("<size_name> W×H is not
+/// positive"), oversized beyond `limits` ("<image_name> W×H exceeds the limit MW×MH").
 inline bool check_dims(long long width, long long height, const DecodeLimits& limits,
                        const std::string& size_name, const std::string& image_name,
                        Rejection& why) {
   if (width <= 0 || height <= 0) {
-    return fail(why, "bad_size", size_name + " " + dims(width, height) + " is not positive");
+    return fail(why, Reason::kBadSize, size_name + " " + dims(width, height) + " is not positive");
   }
   if (width > limits.max_width || height > limits.max_height) {
-    return fail(why, "too_large",
+    return fail(why, Reason::kOversized,
                 image_name + " " + dims(width, height) + " exceeds the limit " +
                     dims(limits.max_width, limits.max_height));
   }

@@ -83,7 +83,8 @@ long long inflate_capped(const std::uint8_t* src, std::size_t src_len, std::size
   return -1;
 }
 
-/// Little-endian uint16 pixels (SPEC §1), packed rows of `width` pixels `stride` bytes apart.
+/// Little-endian uint16 pixels (docs/frames.md "Units and encodings"), packed rows of `width`
+/// pixels `stride` bytes apart.
 void unpack_le16(const std::uint8_t* src, int width, int height, std::size_t stride,
                  bool big_endian, std::vector<std::uint16_t>& out) {
   out.resize(static_cast<std::size_t>(width) * height);
@@ -98,11 +99,22 @@ void unpack_le16(const std::uint8_t* src, int width, int height, std::size_t str
   }
 }
 
+/// The frame size against the intrinsics, before anything is unpacked or inflated.
+bool check_rule(int w, int h, const FrameSizeRule& rule, std::string_view channel, Rejection& why) {
+  if (auto problem = rule.check(w, h, channel)) {
+    why = std::move(*problem);
+    return false;
+  }
+  return true;
+}
+
 bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection& why,
-                   const DecodeLimits& limits, std::string_view channel) {
+                   const DecodeLimits& limits, std::string_view channel,
+                   const FrameSizeRule& rule) {
   const kinect::depth_msg_t& d = frame.depth;
   if (!check_dims(d.width, d.height, limits, channel, "kinect.depth_msg_t", why)) return false;
   const int w = d.width, h = d.height;
+  if (!check_rule(w, h, rule, channel, why)) return false;
   const std::size_t expected = static_cast<std::size_t>(w) * h * 2;
 
   const bool is_mm = d.depth_data_format == kinect::depth_msg_t::DEPTH_MM ||
@@ -110,7 +122,7 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
                       d.depth_data_format == kinect::depth_msg_t::DEPTH_REGISTERED);
   const bool is_11bit = d.depth_data_format == kinect::depth_msg_t::DEPTH_11BIT;
   if (!is_mm && !is_11bit) {
-    return fail(why, "bad_format",
+    return fail(why, Reason::kBadFormat,
                 where(channel, "kinect.depth_msg_t.depth_data_format") + " " +
                     std::to_string(static_cast<int>(d.depth_data_format)) +
                     " is not supported (DEPTH_MM 5 or DEPTH_11BIT 0)");
@@ -118,7 +130,7 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
   // A message built in-process (not decoded) could disagree with its own length field.
   if (d.depth_data_nbytes < 0 ||
       static_cast<std::size_t>(d.depth_data_nbytes) != d.depth_data.size()) {
-    return fail(why, "bad_size",
+    return fail(why, Reason::kBadSize,
                 where(channel, "kinect.depth_msg_t.depth_data_nbytes") + " " +
                     std::to_string(d.depth_data_nbytes) + " != payload " +
                     std::to_string(d.depth_data.size()) + " bytes");
@@ -128,35 +140,35 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
   std::vector<std::uint8_t> inflated;
   if (d.compression == kinect::depth_msg_t::COMPRESSION_NONE) {
     if (d.depth_data.size() != expected) {
-      return fail(why, "bad_size",
+      return fail(why, Reason::kBadSize,
                   where(channel, "kinect.depth_msg_t.depth_data_nbytes") + " " +
-                      std::to_string(d.depth_data.size()) + " != width·height·2 = " +
-                      std::to_string(expected));
+                      std::to_string(d.depth_data.size()) +
+                      " != width·height·2 = " + std::to_string(expected));
     }
     pixels = d.depth_data.data();
   } else if (d.compression == kinect::depth_msg_t::COMPRESSION_ZLIB) {
     // The claim is checked before inflating, so the output buffer is bounded by the image size.
     if (d.uncompressed_size < 0 || static_cast<std::size_t>(d.uncompressed_size) != expected) {
-      return fail(why, "bad_size",
+      return fail(why, Reason::kBadSize,
                   where(channel, "kinect.depth_msg_t.uncompressed_size") + " " +
-                      std::to_string(d.uncompressed_size) + " != width·height·2 = " +
-                      std::to_string(expected));
+                      std::to_string(d.uncompressed_size) +
+                      " != width·height·2 = " + std::to_string(expected));
     }
     std::string msg;
     const long long n =
         inflate_capped(d.depth_data.data(), d.depth_data.size(), expected, inflated, msg);
     if (n < 0) {
-      return fail(why, "zlib", where(channel, "kinect.depth_msg_t.depth_data") + " " + msg);
+      return fail(why, Reason::kZlib, where(channel, "kinect.depth_msg_t.depth_data") + " " + msg);
     }
     if (static_cast<std::size_t>(n) != expected) {
-      return fail(why, "zlib",
+      return fail(why, Reason::kZlib,
                   where(channel, "kinect.depth_msg_t.depth_data") + " inflated to " +
                       std::to_string(n) + " bytes, uncompressed_size claims " +
                       std::to_string(expected));
     }
     pixels = inflated.data();
   } else {
-    return fail(why, "bad_compression",
+    return fail(why, Reason::kBadCompression,
                 where(channel, "kinect.depth_msg_t.compression") + " " +
                     std::to_string(static_cast<int>(d.compression)) +
                     " is not supported (NONE 0 or ZLIB 1)");
@@ -177,10 +189,11 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
 }
 
 bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& why,
-                   const DecodeLimits& limits, std::string_view channel) {
+                   const DecodeLimits& limits, std::string_view channel,
+                   const FrameSizeRule& rule) {
   if (msg.n_images < 0 || static_cast<std::size_t>(msg.n_images) != msg.image_types.size() ||
       static_cast<std::size_t>(msg.n_images) != msg.images.size()) {
-    return fail(why, "bad_size",
+    return fail(why, Reason::kBadSize,
                 where(channel, "bot_core.images_t.n_images") + " " + std::to_string(msg.n_images) +
                     " disagrees with image_types[" + std::to_string(msg.image_types.size()) +
                     "] / images[" + std::to_string(msg.images.size()) + "]");
@@ -194,7 +207,7 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
     }
   }
   if (index < 0) {
-    return fail(why, "no_depth_image",
+    return fail(why, Reason::kNoDepthImage,
                 where(channel, "bot_core.images_t.image_types") +
                     " has no DEPTH_MM (4) or DEPTH_MM_ZIPPED (6) image among " +
                     std::to_string(msg.n_images));
@@ -206,6 +219,7 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
 
   if (!check_dims(img.width, img.height, limits, channel, field.c_str(), why)) return false;
   const int w = img.width, h = img.height;
+  if (!check_rule(w, h, rule, channel, why)) return false;
 
   bool big_endian = false;
   switch (img.pixelformat) {
@@ -217,7 +231,7 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
       big_endian = true;
       break;
     default:
-      return fail(why, "bad_format",
+      return fail(why, Reason::kBadFormat,
                   where(channel, (field + ".pixelformat").c_str()) + " " +
                       std::to_string(img.pixelformat) +
                       " is not a 16-bit depth format (INVALID, LE_GRAY16, BE_GRAY16)");
@@ -226,7 +240,7 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
   const std::size_t packed_row = static_cast<std::size_t>(w) * 2;
   if (img.row_stride != 0 &&
       (img.row_stride < 0 || static_cast<std::size_t>(img.row_stride) < packed_row)) {
-    return fail(why, "bad_size",
+    return fail(why, Reason::kBadSize,
                 where(channel, (field + ".row_stride").c_str()) + " " +
                     std::to_string(img.row_stride) + " < width·2 = " + std::to_string(packed_row));
   }
@@ -238,14 +252,14 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
   const std::size_t max_bytes =
       static_cast<std::size_t>(limits.max_width) * static_cast<std::size_t>(limits.max_height) * 2;
   if (full > max_bytes) {
-    return fail(why, "too_large",
+    return fail(why, Reason::kOversized,
                 where(channel, (field + ".row_stride").c_str()) + " " + std::to_string(stride) +
                     " × height " + std::to_string(h) + " exceeds the limit of " +
                     std::to_string(max_bytes) + " bytes");
   }
 
   if (img.size < 0 || static_cast<std::size_t>(img.size) != img.data.size()) {
-    return fail(why, "bad_size",
+    return fail(why, Reason::kBadSize,
                 where(channel, (field + ".size").c_str()) + " " + std::to_string(img.size) +
                     " != data " + std::to_string(img.data.size()) + " bytes");
   }
@@ -257,7 +271,7 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
     // images_t carries no uncompressed size: the image geometry is the claim, and the cap.
     std::string m;
     const long long n = inflate_capped(img.data.data(), img.data.size(), full, inflated, m);
-    if (n < 0) return fail(why, "zlib", where(channel, (field + ".data").c_str()) + " " + m);
+    if (n < 0) return fail(why, Reason::kZlib, where(channel, (field + ".data").c_str()) + " " + m);
     pixels = inflated.data();
     have = static_cast<std::size_t>(n);
   } else {
@@ -265,11 +279,10 @@ bool decode_images(const bot_core::images_t& msg, DepthImage& out, Rejection& wh
     have = img.data.size();
   }
   if (have != full && have != minimal) {
-    return fail(why, zipped ? "zlib" : "bad_size",
+    return fail(why, zipped ? Reason::kZlib : Reason::kBadSize,
                 where(channel, (field + ".data").c_str()) +
-                    std::string(zipped ? " inflated to " : " has ") +
-                    std::to_string(have) + " bytes, expected row_stride·height = " +
-                    std::to_string(full));
+                    std::string(zipped ? " inflated to " : " has ") + std::to_string(have) +
+                    " bytes, expected row_stride·height = " + std::to_string(full));
   }
 
   out.utime = msg.utime != 0 ? msg.utime : img.utime;
@@ -291,29 +304,31 @@ std::uint16_t disparity_to_mm(std::uint16_t raw, const KinectDisparityParams& pa
 }
 
 bool decode_depth(const kinect::frame_msg_t& msg, DepthImage& out, Rejection& why,
-                  const DecodeLimits& limits, std::string_view channel) noexcept {
+                  const DecodeLimits& limits, std::string_view channel,
+                  const FrameSizeRule& rule) noexcept {
   try {
-    return decode_kinect(msg, out, why, limits, channel);
+    return decode_kinect(msg, out, why, limits, channel, rule);
   } catch (const std::exception& e) {  // bad_alloc: report, never crash the daemon
-    why.reason = "internal";
+    why.reason = Reason::kInternal;
     why.message = std::string(channel) + ": kinect.frame_msg_t decode failed: " + e.what();
     return false;
   } catch (...) {
-    why.reason = "internal";
+    why.reason = Reason::kInternal;
     return false;
   }
 }
 
 bool decode_depth(const bot_core::images_t& msg, DepthImage& out, Rejection& why,
-                  const DecodeLimits& limits, std::string_view channel) noexcept {
+                  const DecodeLimits& limits, std::string_view channel,
+                  const FrameSizeRule& rule) noexcept {
   try {
-    return decode_images(msg, out, why, limits, channel);
+    return decode_images(msg, out, why, limits, channel, rule);
   } catch (const std::exception& e) {
-    why.reason = "internal";
+    why.reason = Reason::kInternal;
     why.message = std::string(channel) + ": bot_core.images_t decode failed: " + e.what();
     return false;
   } catch (...) {
-    why.reason = "internal";
+    why.reason = Reason::kInternal;
     return false;
   }
 }

@@ -375,6 +375,13 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("particles_max", c.publish.particles_max);
     s.get("status_rate_hz", c.publish.status_rate_hz);
     s.get("odometry_wait_s", c.publish.odometry_wait_s);
+    if (!(c.publish.odometry_wait_s >= 0.0 && c.publish.odometry_wait_s <= 10.0))
+      s.fail("lcm.odometry_wait_s", "must be in [0, 10]");
+    s.get_positive("odometry_absent_s", c.publish.odometry_absent_s);
+    if (c.publish.odometry_absent_s > 1e4) s.fail("lcm.odometry_absent_s", "at most 10000");
+    s.get("queue_capacity", c.publish.queue_capacity);
+    if (c.publish.queue_capacity < 1 || c.publish.queue_capacity > 100000)
+      s.fail("lcm.queue_capacity", "must be in [1, 100000]");
     if (c.publish.particles_max < 0) s.fail("lcm.particles_max", "must be non-negative");
   }
 }

@@ -60,8 +60,7 @@ OdometryAccumulator::OdometryAccumulator(OdometryAccumulatorConfig config)
   if (config_.max_updates < 1) config_.max_updates = 1;
 }
 
-OdometryAddResult OdometryAccumulator::reject(const char* reason, std::string message,
-                                              Rejection* why) {
+OdometryAddResult OdometryAccumulator::reject(Reason reason, std::string message, Rejection* why) {
   rejections_.add(reason);
   if (why) {
     why->reason = reason;
@@ -83,43 +82,44 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
   if (m.estimate_status != fovis::update_t::ESTIMATE_VALID) {
     ++not_valid_;
     if (why) {
-      why->reason = "not_valid";
+      why->reason = Reason::kNone;  // Not a fault: the VO says it has no estimate.
       why->message = label(m) + " estimate_status " + std::to_string(int{m.estimate_status});
     }
     return OdometryAddResult::kNotValid;
   }
   for (double v : m.translation) {
     if (!std::isfinite(v)) {
-      return reject("non_finite", label(m) + " translation is not finite", why);
+      return reject(Reason::kNonFinite, label(m) + " translation is not finite", why);
     }
   }
   for (double v : m.rotation) {
-    if (!std::isfinite(v)) return reject("non_finite", label(m) + " rotation is not finite", why);
+    if (!std::isfinite(v))
+      return reject(Reason::kNonFinite, label(m) + " rotation is not finite", why);
   }
   Eigen::Quaterniond q(m.rotation[0], m.rotation[1], m.rotation[2], m.rotation[3]);  // w,x,y,z
   const double norm = q.norm();
   if (!(std::abs(norm - 1.0) <= config_.quaternion_tolerance)) {
-    return reject("bad_quaternion",
+    return reject(Reason::kBadQuaternion,
                   label(m) + " rotation norm " + std::to_string(norm) + " is not 1", why);
   }
   q.coeffs() /= norm;
   if (m.timestamp <= m.prev_timestamp) {
-    return reject("backwards", label(m) + " timestamp is not after prev_timestamp", why);
+    return reject(Reason::kBackwards, label(m) + " timestamp is not after prev_timestamp", why);
   }
   if (consumed_ && m.timestamp <= *consumed_) {
-    return reject("stale",
-                  label(m) + " ends at or before the last processed frame " +
-                      std::to_string(*consumed_),
-                  why);
+    return reject(
+        Reason::kStale,
+        label(m) + " ends at or before the last processed frame " + std::to_string(*consumed_),
+        why);
   }
   for (const Update& u : updates_) {
     if (u.prev_timestamp == m.prev_timestamp && u.timestamp == m.timestamp) {
-      return reject("duplicate", label(m) + " was already received", why);
+      return reject(Reason::kDuplicate, label(m) + " was already received", why);
     }
   }
   if (!updates_.empty() && m.prev_timestamp < updates_.back().timestamp &&
       !links(m.prev_timestamp, updates_.back().timestamp)) {
-    return reject("out_of_order",
+    return reject(Reason::kOutOfOrder,
                   label(m) + " starts before the newest update ends at " +
                       std::to_string(updates_.back().timestamp),
                   why);

@@ -2,33 +2,31 @@
 
 namespace raymcl::service {
 
-ReasonCounter::ReasonCounter(std::size_t max_reasons)
-    : max_reasons_(max_reasons < 1 ? 1 : max_reasons) {}
-
-void ReasonCounter::add(std::string_view reason, std::int64_t n) {
-  if (n <= 0) return;
-  if (reason.empty()) reason = "unknown";
-  auto it = counts_.find(reason);
-  if (it == counts_.end()) {
-    // Keep one slot for "other" so that the map never grows past max_reasons_.
-    if (counts_.size() + 1 >= max_reasons_ && reason != "other") reason = "other";
-    it = counts_.try_emplace(std::string(reason), 0).first;
-  }
-  it->second += n;
+void ReasonCounter::add(Reason reason, std::int64_t n) {
+  if (n <= 0 || reason == Reason::kNone) return;
+  counts_[static_cast<std::size_t>(reason)] += n;
   total_ += n;
 }
 
 void ReasonCounter::merge(const ReasonCounter& other) {
-  for (const auto& [reason, n] : other.counts_) add(reason, n);
+  for (const auto& [reason, n] : other.counts()) add(reason, n);
 }
 
-std::int64_t ReasonCounter::count(std::string_view reason) const {
-  const auto it = counts_.find(reason);
-  return it == counts_.end() ? 0 : it->second;
+std::size_t ReasonCounter::size() const {
+  std::size_t n = 0;
+  for (std::int64_t c : counts_) n += c > 0;
+  return n;
+}
+
+std::vector<std::pair<Reason, std::int64_t>> ReasonCounter::counts() const {
+  std::vector<std::pair<Reason, std::int64_t>> out;
+  for (std::size_t i = 0; i < counts_.size(); ++i)
+    if (counts_[i] > 0) out.emplace_back(static_cast<Reason>(i), counts_[i]);
+  return out;
 }
 
 void ReasonCounter::clear() {
-  counts_.clear();
+  counts_.fill(0);
   total_ = 0;
 }
 

@@ -19,8 +19,9 @@ class Walker {
   /// A fixed-size field (or fixed array) of `n` bytes.
   bool skip(std::size_t n, const std::string& field) {
     if (n > left()) {
-      return fail("truncated", field + " needs " + std::to_string(n) + " bytes at offset " +
-                                   std::to_string(pos_) + ", " + std::to_string(left()) + " left");
+      return fail(Reason::kTruncated, field + " needs " + std::to_string(n) + " bytes at offset " +
+                                          std::to_string(pos_) + ", " + std::to_string(left()) +
+                                          " left");
     }
     pos_ += n;
     return true;
@@ -47,15 +48,15 @@ class Walker {
   /// at least `min_element_bytes` — not more than the rest of the buffer can hold.
   bool check_count(std::int64_t count, std::int64_t cap, std::size_t min_element_bytes,
                    const std::string& field) {
-    if (count < 0) return fail("claimed_size", field + " claims " + std::to_string(count));
+    if (count < 0) return fail(Reason::kClaimedSize, field + " claims " + std::to_string(count));
     if (min_element_bytes > 0 &&
         static_cast<std::uint64_t>(count) > left() / min_element_bytes) {
-      return fail("claimed_size", field + " claims " + std::to_string(count) + " × " +
-                                      std::to_string(min_element_bytes) + " bytes, " +
-                                      std::to_string(left()) + " left");
+      return fail(Reason::kClaimedSize, field + " claims " + std::to_string(count) + " × " +
+                                            std::to_string(min_element_bytes) + " bytes, " +
+                                            std::to_string(left()) + " left");
     }
     if (count > cap) {
-      return fail("too_large",
+      return fail(Reason::kTooLarge,
                   field + " claims " + std::to_string(count) + ", limit " + std::to_string(cap));
     }
     return true;
@@ -72,7 +73,7 @@ class Walker {
     std::int32_t n = 0;
     if (!read_i32(n, field + " length")) return false;
     // LCM's length includes the NUL, so 0 is malformed (and makes the C++ decoder assign -1).
-    if (n < 1) return fail("claimed_size", field + " length " + std::to_string(n) + " < 1");
+    if (n < 1) return fail(Reason::kClaimedSize, field + " length " + std::to_string(n) + " < 1");
     return array(n, 1, limits_.max_string_bytes, field);
   }
 
@@ -85,23 +86,25 @@ class Walker {
       std::snprintf(buf, sizeof buf, " fingerprint 0x%016llx != 0x%016llx",
                     static_cast<unsigned long long>(h),
                     static_cast<unsigned long long>(static_cast<std::uint64_t>(expected)));
-      return fail("bad_hash", std::string(type) + buf);
+      return fail(Reason::kBadHash, std::string(type) + buf);
     }
     return true;
   }
 
   bool message_size(const char* type) {
     if (len_ > limits_.max_message_bytes) {
-      return fail("too_large", std::string(type) + " message of " + std::to_string(len_) +
-                                   " bytes, limit " + std::to_string(limits_.max_message_bytes));
+      return fail(Reason::kTooLarge, std::string(type) + " message of " + std::to_string(len_) +
+                                         " bytes, limit " +
+                                         std::to_string(limits_.max_message_bytes));
     }
-    if (p_ == nullptr && len_ > 0) return fail("truncated", std::string(type) + " null buffer");
+    if (p_ == nullptr && len_ > 0)
+      return fail(Reason::kTruncated, std::string(type) + " null buffer");
     return true;
   }
 
   const WireLimits& limits() const { return limits_; }
 
-  bool fail(const char* reason, std::string message) {
+  bool fail(Reason reason, std::string message) {
     why_.reason = reason;
     why_.message = std::move(message);
     return false;

@@ -2,13 +2,15 @@
 // [channel selector u8][length u16 little-endian][message bytes]; the selector picks the
 // channel (KINECT_FRAME, OPENNI_FRAME, KINECT_REL_ODOMETRY, RAYMCL_INIT or one the daemon does
 // not listen to), the last record takes what is left. Each message goes through
-// BusDecoder::decode and route_input into a real Localizer on maps/room/room.ply; decoded frames
-// go through process_frame, and the outputs are encoded as the daemon publishes them.
+// BusDecoder::decode and Localizer::accept into a real Localizer on maps/room/room.ply; decoded
+// frames go through process_frame (or drop_frame past the first four), and the outputs are
+// encoded as the daemon publishes them.
 #include <cmath>
 #include <memory>
 #include <string>
 
 #include "fuzz_common.hpp"
+#include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/bus_messages.hpp"
 #include "raymcl/service/output_publisher.hpp"
 
@@ -50,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   loc.initialize_from_config();  // Same start for every input (counters accumulate).
   const LocalizerConfig& config = loc.config();
   const ChannelConfig& ch = config.channels;
-  static const BusDecoder decoder(ch, config.decode);
+  static const BusDecoder decoder(config);
   const std::string channels[] = {ch.kinect_frame, ch.openni_frame, ch.odometry, ch.init,
                                   "GROUND_TRUTH"};
   OutputPublisher publisher(ch, config.publish,
@@ -68,10 +70,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     BusInput input = decoder.decode(channel, data + pos, len);
     pos += len;
     if (auto* why = std::get_if<Rejection>(&input))
-      raymcl::fuzz::require(!why->reason.empty(), "rejection without a reason");
-    auto frame = route_input(std::move(input), channel, ch, loc);
+      raymcl::fuzz::require(why->reason != Reason::kNone, "rejection without a reason");
+    auto frame = loc.accept(channel, std::move(input), static_cast<std::int64_t>(pos));
     if (!frame) continue;
-    if (++frames > 4) continue;  // Bound the work per input; the rest is only decoded.
+    if (++frames > 4) {  // Bound the work per input; the rest is only decoded, and dropped.
+      loc.drop_frame(Reason::kSuperseded, frame->utime);
+      continue;
+    }
     if (auto out = loc.process_frame(*frame)) {
       raymcl::fuzz::require(out->estimate.pose.T_map_body.matrix().allFinite(),
                             "estimate is not finite");
@@ -82,8 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const ServiceStats& s = loc.stats();
   raymcl::fuzz::require(s.frames_received == s.frames_processed + s.frames_dropped + s.frames_rejected,
                         "frames_received != processed + dropped + rejected");
-  raymcl::fuzz::require(s.reasons.size() <= ReasonCounter::kDefaultMaxReasons,
-                        "reason counter beyond its cap");
+  raymcl::fuzz::require(s.reasons.size() <= kReasonCount, "reason counter beyond the table");
   publisher.publish_status(s, loc.filter(), 0, 0.0);
   if (std::getenv("RAYMCL_FUZZ_VERBOSE"))
     std::fprintf(stderr, "  frames received %lld processed %lld rejected %lld, VO %lld (%lld rejected), "

@@ -27,7 +27,7 @@ bool checked_safe_decode(const std::uint8_t* data, std::size_t size, Msg& msg,
                          const service::WireLimits& wire) {
   service::Rejection why;
   if (service::safe_decode(data, size, msg, why, wire)) return true;
-  require(!why.reason.empty(), "safe_decode failed without a reason");
+  require(why.reason != service::Reason::kNone, "safe_decode failed without a reason");
   return false;
 }
 
@@ -45,7 +45,7 @@ bool checked_decode_depth(const Msg& msg, service::DepthImage& image,
             "decoded image has the wrong pixel count");
     return true;
   }
-  require(!why.reason.empty() && !why.message.empty(),
+  require(why.reason != service::Reason::kNone && !why.message.empty(),
           "decode_depth failed without a reason and message");
   return false;
 }

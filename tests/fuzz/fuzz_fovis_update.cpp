@@ -27,11 +27,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (safe_decode(data + pos, len, msg, why)) {
       const OdometryAddResult r = acc.add(msg, &why);
       if (r == OdometryAddResult::kRejected)
-        raymcl::fuzz::require(!why.reason.empty(), "odometry rejected without a reason");
+        raymcl::fuzz::require(why.reason != Reason::kNone, "odometry rejected without a reason");
       stamps.push_back(msg.prev_timestamp);
       stamps.push_back(msg.timestamp);
     } else {
-      raymcl::fuzz::require(!why.reason.empty(), "safe_decode failed without a reason");
+      raymcl::fuzz::require(why.reason != Reason::kNone, "safe_decode failed without a reason");
     }
     raymcl::fuzz::require(acc.size() <= config.max_updates, "accumulator beyond max_updates");
     pos += len;

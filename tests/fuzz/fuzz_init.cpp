@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   raymcl::init_t msg;
   Rejection why;
   const bool ok = safe_decode(data, size, msg, why);
-  raymcl::fuzz::require(ok || !why.reason.empty(), "safe_decode failed without a reason");
+  raymcl::fuzz::require(ok || why.reason != Reason::kNone, "safe_decode failed without a reason");
   if (ok) {
     // A decoded message re-encodes to what was read (trailing bytes aside).
     raymcl::fuzz::require(static_cast<std::size_t>(msg.getEncodedSize()) <= size,

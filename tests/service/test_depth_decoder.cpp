@@ -17,6 +17,7 @@ using raymcl::service::DecodeLimits;
 using raymcl::service::DepthImage;
 using raymcl::service::disparity_to_mm;
 using raymcl::service::KinectDisparityParams;
+using raymcl::service::Reason;
 using raymcl::service::Rejection;
 
 std::vector<std::uint8_t> to_le16(const std::vector<std::uint16_t>& px) {
@@ -122,12 +123,12 @@ TEST(DepthDecoder, ZlibBombRejected) {
   DepthImage img;
   Rejection why;
   EXPECT_FALSE(decode_depth(kinect_frame(4, 4, bomb, kMm, kZlib, 32), img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
   EXPECT_NE(why.message.find("KINECT_FRAME"), std::string::npos);
   // One byte more than claimed is refused too.
   const auto over = zlib_compress(std::vector<std::uint8_t>(33, 7));
   EXPECT_FALSE(decode_depth(kinect_frame(4, 4, over, kMm, kZlib, 32), img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
 }
 
 TEST(DepthDecoder, ZlibShortOrCorruptRejected) {
@@ -138,15 +139,15 @@ TEST(DepthDecoder, ZlibShortOrCorruptRejected) {
   // Inflates to fewer bytes than claimed.
   const auto small = zlib_compress(std::vector<std::uint8_t>(raw.begin(), raw.end() - 2));
   EXPECT_FALSE(decode_depth(kinect_frame(4, 4, small, kMm, kZlib, 32), img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
   // Truncated stream.
   const std::vector<std::uint8_t> cut(z.begin(), z.begin() + static_cast<long>(z.size() / 2));
   EXPECT_FALSE(decode_depth(kinect_frame(4, 4, cut, kMm, kZlib, 32), img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
   // Garbage.
   EXPECT_FALSE(decode_depth(kinect_frame(4, 4, std::vector<std::uint8_t>(20, 0xAB), kMm, kZlib, 32),
                             img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
 }
 
 TEST(DepthDecoder, WrongSizesRejected) {
@@ -157,26 +158,26 @@ TEST(DepthDecoder, WrongSizesRejected) {
   EXPECT_FALSE(decode_depth(
       kinect_frame(4, 3, std::vector<std::uint8_t>(raw.begin(), raw.end() - 2), kMm, kNone, 0),
       img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   // uncompressed_size disagrees with width·height·2: refused before inflating.
   EXPECT_FALSE(decode_depth(kinect_frame(4, 3, zlib_compress(raw), kMm, kZlib, 1 << 30), img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   EXPECT_NE(why.message.find("uncompressed_size"), std::string::npos);
   // Non-positive dimensions.
   EXPECT_FALSE(decode_depth(kinect_frame(-4, 3, raw, kMm, kNone, 0), img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   EXPECT_FALSE(decode_depth(kinect_frame(0, 0, {}, kMm, kNone, 0), img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   // Length field disagreeing with the vector (a message built in-process).
   auto f = kinect_frame(4, 3, raw, kMm, kNone, 0);
   f.depth.depth_data_nbytes = 1000;
   EXPECT_FALSE(decode_depth(f, img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   // Over the configured limit.
   DecodeLimits small;
   small.max_width = 2;
   EXPECT_FALSE(decode_depth(kinect_frame(4, 3, raw, kMm, kNone, 0), img, why, small));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kOversized);
 }
 
 TEST(DepthDecoder, UnsupportedFormatAndCompression) {
@@ -185,9 +186,9 @@ TEST(DepthDecoder, UnsupportedFormatAndCompression) {
   Rejection why;
   EXPECT_FALSE(decode_depth(
       kinect_frame(4, 3, raw, kinect::depth_msg_t::DEPTH_10BIT_PACKED, kNone, 0), img, why));
-  EXPECT_EQ(why.reason, "bad_format");
+  EXPECT_EQ(why.reason, Reason::kBadFormat);
   EXPECT_FALSE(decode_depth(kinect_frame(4, 3, raw, kMm, 7, 0), img, why));
-  EXPECT_EQ(why.reason, "bad_compression");
+  EXPECT_EQ(why.reason, Reason::kBadCompression);
   // DEPTH_REGISTERED is millimetres unless disabled.
   EXPECT_TRUE(decode_depth(
       kinect_frame(4, 3, raw, kinect::depth_msg_t::DEPTH_REGISTERED, kNone, 0), img, why));
@@ -195,7 +196,7 @@ TEST(DepthDecoder, UnsupportedFormatAndCompression) {
   strict.accept_registered = false;
   EXPECT_FALSE(decode_depth(
       kinect_frame(4, 3, raw, kinect::depth_msg_t::DEPTH_REGISTERED, kNone, 0), img, why, strict));
-  EXPECT_EQ(why.reason, "bad_format");
+  EXPECT_EQ(why.reason, Reason::kBadFormat);
 }
 
 /// images_t with an RGB image first and the depth image second.
@@ -294,40 +295,40 @@ TEST(DepthDecoder, ImagesRejections) {
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, raw, bot_core::images_t::RIGHT,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
-  EXPECT_EQ(why.reason, "no_depth_image");
+  EXPECT_EQ(why.reason, Reason::kNoDepthImage);
   EXPECT_NE(why.message.find("OPENNI_FRAME"), std::string::npos);
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, raw, bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_RGB),
                             img, why));
-  EXPECT_EQ(why.reason, "bad_format");
+  EXPECT_EQ(why.reason, Reason::kBadFormat);
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 2 * w - 1, raw, bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   const std::vector<std::uint8_t> short_raw(raw.begin() + 1, raw.end());
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, short_raw,
                                          bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   // Zipped bomb: inflates far beyond row_stride·height.
   const auto bomb = zlib_compress(std::vector<std::uint8_t>(4u << 20, 0));
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, bomb, bot_core::images_t::DEPTH_MM_ZIPPED,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
-  EXPECT_EQ(why.reason, "zlib");
+  EXPECT_EQ(why.reason, Reason::kZlib);
   // A huge row_stride on a thin image must not buy a huge inflate buffer.
   EXPECT_FALSE(decode_depth(openni_frame(1, 4000, 1 << 30, bomb,
                                          bot_core::images_t::DEPTH_MM_ZIPPED,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kOversized);
   // n_images disagreeing with the arrays.
   auto m = openni_frame(w, h, 0, raw, bot_core::images_t::DEPTH_MM,
                         bot_core::image_t::PIXEL_FORMAT_INVALID);
   m.n_images = 3;
   EXPECT_FALSE(decode_depth(m, img, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
 }
 
 }  // namespace

@@ -76,7 +76,7 @@ TEST(KinectFrameEncoder, UncompressedDepthIsLittleEndian) {
   EXPECT_EQ(d.depth_mm, depth);
   RgbImage c;
   EXPECT_FALSE(decode_rgb(msg, c, why));
-  EXPECT_EQ(why.reason, "no_image");
+  EXPECT_EQ(why.reason, Reason::kNoImage);
 }
 
 TEST(KinectFrameEncoder, ColourMayDifferInSizeFromDepth) {

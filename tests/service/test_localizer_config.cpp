@@ -52,7 +52,24 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.decimation.height, 15);
     EXPECT_EQ(c.intrinsics.width, 640);
     EXPECT_NEAR(c.init.sigma[5], 5.0 * M_PI / 180.0, 1e-12);
+    EXPECT_EQ(c.publish.odometry_absent_s, d.publish.odometry_absent_s);
+    EXPECT_EQ(c.publish.queue_capacity, d.publish.queue_capacity);
   }
+}
+
+TEST(LocalizerConfig, DaemonTimingKeys) {
+  LocalizerConfig c;
+  apply_localizer_yaml(
+      "lcm:\n  odometry_absent_s: 2.5\n  queue_capacity: 60\n",
+      "t.yaml", "/base", c);
+  EXPECT_EQ(c.publish.odometry_absent_s, 2.5);
+  EXPECT_EQ(c.publish.queue_capacity, 60);
+  EXPECT_EQ(error_of("lcm:\n  queue_capacity: 0\n"),
+            "test.yaml: lcm.queue_capacity: must be in [1, 100000]");
+  EXPECT_EQ(error_of("lcm:\n  odometry_wait_s: -1\n"),
+            "test.yaml: lcm.odometry_wait_s: must be in [0, 10]");
+  EXPECT_NE(error_of("lcm:\n  odometry_absent_s: 0\n").find("lcm.odometry_absent_s"),
+            std::string::npos);
 }
 
 TEST(LocalizerConfig, ErrorsNameFileAndKey) {

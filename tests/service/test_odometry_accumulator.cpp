@@ -14,6 +14,7 @@ using raymcl::Matrix6d;
 using raymcl::Pose3d;
 using raymcl::service::OdometryAccumulator;
 using raymcl::service::OdometryAddResult;
+using raymcl::service::Reason;
 using raymcl::service::Rejection;
 
 fovis::update_t update(std::int64_t prev, std::int64_t curr, const Pose3d& T,
@@ -113,11 +114,11 @@ TEST(OdometryAccumulator, NonFiniteRejected) {
   u.translation[1] = std::numeric_limits<double>::quiet_NaN();
   Rejection why;
   EXPECT_EQ(acc.add(u, &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "non_finite");
+  EXPECT_EQ(why.reason, Reason::kNonFinite);
   u = update(100, 200, kA);
   u.rotation[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(acc.add(u, &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(acc.rejections().count("non_finite"), 2);
+  EXPECT_EQ(acc.rejections().count(Reason::kNonFinite), 2);
   EXPECT_FALSE(acc.take(100, 200).has_value());
 }
 
@@ -133,11 +134,11 @@ TEST(OdometryAccumulator, QuaternionNormalisedOrRejected) {
   for (double& c : u.rotation) c *= 2.0;
   Rejection why;
   EXPECT_EQ(acc.add(u, &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "bad_quaternion");
+  EXPECT_EQ(why.reason, Reason::kBadQuaternion);
   u = update(200, 300, kB);
   for (double& c : u.rotation) c = 0.0;
   EXPECT_EQ(acc.add(u, &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "bad_quaternion");
+  EXPECT_EQ(why.reason, Reason::kBadQuaternion);
 }
 
 TEST(OdometryAccumulator, OrderingRules) {
@@ -145,24 +146,24 @@ TEST(OdometryAccumulator, OrderingRules) {
   Rejection why;
   ASSERT_EQ(acc.add(update(200, 300, kB)), OdometryAddResult::kAccepted);
   EXPECT_EQ(acc.add(update(200, 300, kB), &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "duplicate");
+  EXPECT_EQ(why.reason, Reason::kDuplicate);
   EXPECT_EQ(acc.add(update(100, 200, kA), &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "out_of_order");
+  EXPECT_EQ(why.reason, Reason::kOutOfOrder);
   EXPECT_EQ(acc.add(update(250, 350, kA), &why), OdometryAddResult::kRejected);  // overlaps
-  EXPECT_EQ(why.reason, "out_of_order");
+  EXPECT_EQ(why.reason, Reason::kOutOfOrder);
   EXPECT_EQ(acc.add(update(400, 400, kA), &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "backwards");
+  EXPECT_EQ(why.reason, Reason::kBackwards);
   EXPECT_EQ(acc.add(update(500, 450, kA), &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "backwards");
+  EXPECT_EQ(why.reason, Reason::kBackwards);
   // A gap is allowed (VO restarted); it just breaks chains across it.
   EXPECT_EQ(acc.add(update(400, 500, kC)), OdometryAddResult::kAccepted);
   EXPECT_FALSE(acc.compose(200, 500).has_value());
   EXPECT_TRUE(acc.take(200, 300).has_value());
   // Ends at or before the consumed frame: stale.
   EXPECT_EQ(acc.add(update(250, 300, kA), &why), OdometryAddResult::kRejected);
-  EXPECT_EQ(why.reason, "stale");
+  EXPECT_EQ(why.reason, Reason::kStale);
   EXPECT_EQ(acc.rejected(), 6);
-  EXPECT_EQ(acc.rejections().count("out_of_order"), 2);
+  EXPECT_EQ(acc.rejections().count(Reason::kOutOfOrder), 2);
   EXPECT_EQ(acc.accepted(), 2);
 }
 

@@ -153,3 +153,32 @@ TEST(Replay, BadArgumentsAndFiles) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--init-pose"), std::string::npos) << r.output;
 }
+
+// A new user's first run: intrinsics of another aspect ratio refuse every frame, and the run
+// fails saying why; intrinsics of the same camera at another resolution are scaled to the
+// frames (the log's frames are 320x240).
+TEST(Replay, AFirstRunWhoseEveryFrameIsRefusedFailsSayingWhy) {
+  const std::string common = bin("raymcl-replay") + " --config " +
+                             source("maps/office/raymcl.yaml") + " --log " + sim_dir() +
+                             "/sim.lcm --init-tum " + sim_dir() + "/gt.txt --particles 300";
+  auto r = run(common + " --intrinsics 320,180,262.5,262.5,159.5,89.5");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("0 frames processed: " + std::to_string(kFrames) + " received, " +
+                          std::to_string(kFrames) +
+                          " rejected: wrong_size: KINECT_FRAME: depth "
+                          "frame is 320x240, intrinsics say 320x180 (another aspect ratio)"),
+            std::string::npos)
+      << r.output;
+
+  const std::string out = sim_dir() + "/scaled.txt";
+  r = run(common + " --intrinsics 640,480,525,525,319.5,239.5 --tum-out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(kFrames) + " frames processed"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("depth frames are 320x240: intrinsics 640x480 scaled"), std::string::npos)
+      << r.output;
+  const auto errors =
+      position_errors(service::read_tum(out), service::read_tum(sim_dir() + "/gt.txt"));
+  ASSERT_EQ(errors.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_LT(median_of(errors), 0.15);
+}

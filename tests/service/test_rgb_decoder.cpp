@@ -51,7 +51,7 @@ TEST(RgbDecoder, RawRgbOfTheWrongSize) {
   RgbImage out;
   Rejection why;
   EXPECT_FALSE(decode_rgb(frame(3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(17)), out, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   EXPECT_NE(why.message.find("KINECT_FRAME: kinect.image_msg_t.image_data_nbytes"), std::string::npos) << why.message;
 }
 
@@ -59,7 +59,7 @@ TEST(RgbDecoder, NoImage) {
   RgbImage out;
   Rejection why;
   EXPECT_FALSE(decode_rgb(frame(0, 0, kinect::image_msg_t::VIDEO_NONE, {}), out, why));
-  EXPECT_EQ(why.reason, "no_image");
+  EXPECT_EQ(why.reason, Reason::kNoImage);
 }
 
 TEST(RgbDecoder, ClaimsAreChecked) {
@@ -68,13 +68,13 @@ TEST(RgbDecoder, ClaimsAreChecked) {
   auto f = frame(3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(18));
   f.image.image_data_nbytes = 5;
   EXPECT_FALSE(decode_rgb(f, out, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   EXPECT_FALSE(decode_rgb(frame(-3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(18)), out, why));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   EXPECT_FALSE(decode_rgb(frame(5000, 1, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(15000)), out, why));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kOversized);
   EXPECT_FALSE(decode_rgb(frame(3, 2, kinect::image_msg_t::VIDEO_BAYER, std::vector<std::uint8_t>(6)), out, why));
-  EXPECT_EQ(why.reason, "bad_format");
+  EXPECT_EQ(why.reason, Reason::kBadFormat);
 }
 
 TEST(RgbDecoder, JpegNeedsADecoder) {
@@ -82,7 +82,7 @@ TEST(RgbDecoder, JpegNeedsADecoder) {
   Rejection why;
   const auto f = frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 200, 0});
   EXPECT_FALSE(decode_rgb(f, out, why));
-  EXPECT_EQ(why.reason, "bad_format");
+  EXPECT_EQ(why.reason, Reason::kBadFormat);
   ASSERT_TRUE(decode_rgb(f, out, why, fake_jpeg(4, 2))) << why.message;
   EXPECT_EQ(out.rgb.size(), 24u);
   EXPECT_EQ(out.rgb[5], 200);
@@ -92,12 +92,12 @@ TEST(RgbDecoder, JpegFailuresAreRejections) {
   RgbImage out;
   Rejection why;
   EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0x00, 1, 2}), out, why, fake_jpeg(4, 2)));
-  EXPECT_EQ(why.reason, "jpeg");
+  EXPECT_EQ(why.reason, Reason::kJpeg);
   EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why, fake_jpeg(5, 2)));
-  EXPECT_EQ(why.reason, "bad_size");
+  EXPECT_EQ(why.reason, Reason::kBadSize);
   const JpegDecoder throws = [](const std::uint8_t*, std::size_t, RgbImage&) -> bool { throw std::runtime_error("boom"); };
   EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why, throws));
-  EXPECT_EQ(why.reason, "internal");
+  EXPECT_EQ(why.reason, Reason::kInternal);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 namespace {
 
 using raymcl::service::check_wire;
+using raymcl::service::Reason;
 using raymcl::service::Rejection;
 using raymcl::service::safe_decode;
 using raymcl::service::WireLimits;
@@ -109,10 +110,10 @@ void expect_every_truncation_rejected(const T& msg) {
     // A fresh exact-size copy so that reading past `n` would be a real overrun (ASan).
     std::vector<std::uint8_t> cut(buf.begin(), buf.begin() + static_cast<long>(n));
     EXPECT_FALSE(check_wire<T>(cut.data(), cut.size(), {}, why)) << "prefix " << n;
-    EXPECT_TRUE(why.reason == "truncated" || why.reason == "claimed_size")
-        << "prefix " << n << ": " << why.reason;
+    EXPECT_TRUE(why.reason == Reason::kTruncated || why.reason == Reason::kClaimedSize)
+        << "prefix " << n << ": " << why.text();
     T out;
-    std::string reason;
+    Reason reason = Reason::kNone;
     EXPECT_FALSE(safe_decode(cut.data(), cut.size(), out, reason)) << "prefix " << n;
   }
 }
@@ -141,15 +142,15 @@ TEST(WireGuard, HugeClaimInSmallBuffer) {
   put_be32(buf, nbytes_at, 0x7fffffff);
   Rejection why;
   EXPECT_FALSE(check_wire<kinect::frame_msg_t>(buf.data(), buf.size(), {}, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
   EXPECT_NE(why.message.find("image_data_nbytes"), std::string::npos) << why.message;
   kinect::frame_msg_t out;
   EXPECT_FALSE(safe_decode(buf.data(), buf.size(), out, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
 
   put_be32(buf, nbytes_at, -1);  // negative: a huge size_t in vector::resize
   EXPECT_FALSE(check_wire<kinect::frame_msg_t>(buf.data(), buf.size(), {}, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
 }
 
 TEST(WireGuard, HugeClaimsInImages) {
@@ -160,24 +161,24 @@ TEST(WireGuard, HugeClaimsInImages) {
   buf.resize(100);
   put_be32(buf, 16, 0x7fffffff);
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), {}, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
   // images[0].size: hash 8, utime 8, n_images 4, image_types 4, then image: utime 8, 4 ints 16.
   buf = valid;
   const std::size_t size_at = 8 + 8 + 4 + 2 * 2 + 8 + 4 * 4;
   put_be32(buf, size_at, 0x7fffffff);
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), {}, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
   EXPECT_NE(why.message.find("images[0].size"), std::string::npos) << why.message;
   // images[0].nmetadata after its 4 data bytes; then the metadata key length.
   buf = valid;
   put_be32(buf, size_at + 4 + 4, 0x7fffffff);
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), {}, why));
-  EXPECT_EQ(why.reason, "claimed_size");
+  EXPECT_EQ(why.reason, Reason::kClaimedSize);
   for (std::int32_t bad_key : {0, -5, 0x7fffffff}) {
     buf = valid;
     put_be32(buf, size_at + 4 + 4 + 4, bad_key);
     EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), {}, why)) << bad_key;
-    EXPECT_EQ(why.reason, "claimed_size") << bad_key;
+    EXPECT_EQ(why.reason, Reason::kClaimedSize) << bad_key;
   }
 }
 
@@ -187,15 +188,15 @@ TEST(WireGuard, CapsAreEnforced) {
   WireLimits small;
   small.max_array_bytes = 3;  // the payloads are 4 bytes
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), small, why));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kTooLarge);
   small = {};
   small.max_images = 1;
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), small, why));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kTooLarge);
   small = {};
   small.max_message_bytes = buf.size() - 1;
   EXPECT_FALSE(check_wire<bot_core::images_t>(buf.data(), buf.size(), small, why));
-  EXPECT_EQ(why.reason, "too_large");
+  EXPECT_EQ(why.reason, Reason::kTooLarge);
 }
 
 TEST(WireGuard, WrongHash) {
@@ -203,16 +204,16 @@ TEST(WireGuard, WrongHash) {
   const auto vo = encode(u);
   Rejection why;
   EXPECT_FALSE(check_wire<kinect::frame_msg_t>(vo.data(), vo.size(), {}, why));
-  EXPECT_EQ(why.reason, "bad_hash");
+  EXPECT_EQ(why.reason, Reason::kBadHash);
   raymcl::init_t init;
   EXPECT_FALSE(safe_decode(vo.data(), vo.size(), init, why));
-  EXPECT_EQ(why.reason, "bad_hash");
+  EXPECT_EQ(why.reason, Reason::kBadHash);
   auto frame = encode(sample_frame());
   frame[3] ^= 0x10;
   EXPECT_FALSE(check_wire<kinect::frame_msg_t>(frame.data(), frame.size(), {}, why));
-  EXPECT_EQ(why.reason, "bad_hash");
+  EXPECT_EQ(why.reason, Reason::kBadHash);
   EXPECT_FALSE(check_wire<kinect::frame_msg_t>(nullptr, 0, {}, why));
-  EXPECT_EQ(why.reason, "truncated");
+  EXPECT_EQ(why.reason, Reason::kTruncated);
 }
 
 TEST(WireGuard, TrailingBytesAllowed) {
@@ -244,7 +245,7 @@ TEST(WireGuard, MutatedMessagesNeverCrash) {
       ++accepted;
       EXPECT_EQ(out.images.size(), static_cast<std::size_t>(out.n_images));
     } else {
-      EXPECT_FALSE(why.reason.empty());
+      EXPECT_NE(why.reason, Reason::kNone);
     }
   }
   EXPECT_GT(accepted, 0);

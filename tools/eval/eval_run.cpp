@@ -1,11 +1,9 @@
 #include "eval_run.hpp"
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <chrono>
 #include <stdexcept>
 
-#include "raymcl/service/frame_scheduler.hpp"
+#include "raymcl/service/log_replay.hpp"
 
 namespace raymcl::eval {
 
@@ -26,29 +24,27 @@ RunResult run_once(const service::LocalizerConfig& config, const RunSpec& spec,
                    const service::MetricsOptions& metrics,
                    const std::function<void(std::int64_t)>& on_frame) {
   service::Localizer localizer(config);
-  lcm::LogFile log(log_path, "r");
-  if (!log.good()) throw std::runtime_error(log_path + ": cannot open LCM log");
-
   std::vector<service::StampedEstimate> estimates;
-  service::FrameScheduler scheduler(
-      localizer, [&](const service::LocalizerOutput& out, std::int64_t /*event_utime*/) {
-        estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance,
-                             out.timings.total_ms()});
-        if (on_frame) on_frame(static_cast<std::int64_t>(estimates.size()));
-      });
+  service::LogReplayHandlers handlers;
+  handlers.on_output = [&](const service::LocalizerOutput& out, std::int64_t /*event_utime*/) {
+    estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance, out.timings.total_ms()});
+    if (on_frame) on_frame(static_cast<std::int64_t>(estimates.size()));
+    return service::ReplayControl::kContinue;
+  };
   const auto start = std::chrono::steady_clock::now();
-  while (const lcm::LogEvent* event = log.readNextEvent())
-    scheduler.on_message(event->channel, event->data, static_cast<std::size_t>(event->datalen),
-                         event->timestamp);
-  scheduler.finish();
+  service::replay_log(log_path, localizer, handlers);
   const double wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  // A run whose every frame was refused is a failed run, with the reason.
+  if (const auto why = service::nothing_processed(localizer.stats()))
+    throw std::runtime_error(log_path + ": " + *why);
 
   RunResult result;
   result.spec = spec;
   result.metrics = service::evaluate_run(estimates, truth, metrics);
   result.frames = static_cast<std::int64_t>(estimates.size());
-  result.wall_ms_per_frame = estimates.empty() ? 0.0 : wall_ms / static_cast<double>(estimates.size());
+  result.wall_ms_per_frame =
+      estimates.empty() ? 0.0 : wall_ms / static_cast<double>(estimates.size());
   result.final_particles = static_cast<double>(localizer.filter().particles().size());
   return result;
 }

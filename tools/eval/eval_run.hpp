@@ -1,7 +1,7 @@
 #pragma once
 /// \file eval_run.hpp
-/// One Monte Carlo run: the whole pipeline (service::Localizer behind a FrameScheduler, exactly
-/// as raymcl-replay drives it) over an LCM log, scored against ground truth.
+/// One Monte Carlo run: the whole pipeline (service::replay_log, exactly as raymcl-replay drives
+/// it) over an LCM log, scored against ground truth.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -35,7 +35,8 @@ service::LocalizerConfig run_config(const service::LocalizerConfig& base, const 
                                     bool adaptive);
 
 /// Replays the log through the pipeline and scores the estimates. `on_frame(frames)` is called
-/// after every processed frame. Throws std::runtime_error for an unreadable map or log.
+/// after every processed frame. Throws std::runtime_error for an unreadable map or log, and
+/// when not one frame was processed (the message says why: "<log>: 0 frames processed: ...").
 RunResult run_once(const service::LocalizerConfig& config, const RunSpec& spec,
                    const std::string& log_path, const std::vector<service::StampedPose>& truth,
                    const service::MetricsOptions& metrics,

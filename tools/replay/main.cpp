@@ -1,17 +1,17 @@
 // raymcl-replay: the localization pipeline over an LCM log, every frame, as fast as possible,
-// deterministic (SPEC §5). Same pipeline as raymcl-daemon.
-#include <lcm/lcm-cpp.hpp>
+// deterministic (docs/lcm_interface.md). Same pipeline as raymcl-daemon.
 #include <sys/stat.h>
 
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 
 #include "progress_bar.hpp"
 #include "raymcl/parallel.hpp"
-#include "raymcl/service/frame_scheduler.hpp"
 #include "raymcl/service/localizer_cli.hpp"
+#include "raymcl/service/log_replay.hpp"
 #include "raymcl/service/output_publisher.hpp"
 #include "raymcl/service/trajectory_metrics.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
@@ -19,7 +19,6 @@
 namespace po = boost::program_options;
 using namespace raymcl;
 using namespace raymcl::service;
-
 
 int main(int argc, char** argv) {
   po::options_description options("raymcl-replay --log IN.lcm [options]");
@@ -41,17 +40,6 @@ int main(int argc, char** argv) {
     std::cerr << "raymcl-replay: no initial pose given (--init-pose, --init-tum, --init-global);"
                  " waiting for RAYMCL_INIT in the log\n";
 
-  struct stat st {};
-  if (stat(log_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-    std::cerr << "raymcl-replay: " << log_path << ": no such log file\n";
-    return 1;
-  }
-  lcm::LogFile log(log_path, "r");
-  if (!log.good()) {
-    std::cerr << "raymcl-replay: " << log_path << ": cannot open LCM log\n";
-    return 1;
-  }
-
   std::vector<StampedPose> ground_truth;
   if (vm.count("gt")) {
     try {
@@ -62,8 +50,12 @@ int main(int argc, char** argv) {
     }
   }
   try {
+    check_lcm_log(log_path);  // Before the map is loaded: a wrong path fails at once.
     ThreadLimit threads(vm["threads"].as<int>());
     Localizer localizer(config);
+    if (!quiet)
+      localizer.set_note_sink(
+          [](const std::string& note) { std::cerr << "raymcl-replay: " << note << "\n"; });
 
     std::ofstream tum;
     if (vm.count("tum-out")) {
@@ -92,10 +84,18 @@ int main(int argc, char** argv) {
         });
 
     FilterStatus final_status = FilterStatus::kInitializing;
-    std::int64_t first_log_utime = -1, last_log_utime = 0;
+    std::int64_t first_log_utime = -1;
     const auto start = std::chrono::steady_clock::now();
     std::vector<StampedEstimate> estimates;
-    FrameScheduler scheduler(localizer, [&](const LocalizerOutput& out, std::int64_t event_utime) {
+    std::unique_ptr<tools::ProgressBar> progress;
+    LogReplayHandlers handlers;
+    handlers.on_event = [&](const LogEventView& event) {
+      if (first_log_utime < 0) first_log_utime = event.utime;
+      if (progress)
+        progress->update(event.file_offset,
+                         std::to_string(localizer.stats().frames_processed) + " frames");
+    };
+    handlers.on_output = [&](const LocalizerOutput& out, std::int64_t event_utime) {
       estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance, out.timings.total_ms()});
       if (tum) tum << format_tum_line(out.utime, out.T_map_cam) << '\n';
       publisher.publish_frame(out, localizer.filter(), out.timings.total_ms(), event_utime);
@@ -103,37 +103,30 @@ int main(int argc, char** argv) {
         publisher.publish_status(localizer.stats(), localizer.filter(), event_utime,
                                  (event_utime - first_log_utime) * 1e-6);
       final_status = out.estimate.status;
-    });
-
-    tools::ProgressBar progress("replay", static_cast<std::uint64_t>(st.st_size), !quiet);
-    while (const lcm::LogEvent* event = log.readNextEvent()) {
-      if (first_log_utime < 0) first_log_utime = event->timestamp;
-      last_log_utime = event->timestamp;
-      scheduler.on_message(event->channel, event->data, static_cast<std::size_t>(event->datalen),
-                           event->timestamp);
-      progress.update(static_cast<std::uint64_t>(std::ftell(log.getFilePtr())),
-                      std::to_string(localizer.stats().frames_processed) + " frames");
-    }
-    scheduler.finish();
-    progress.finish();
+      return ReplayControl::kContinue;
+    };
+    struct stat st {};
+    if (stat(log_path.c_str(), &st) == 0)
+      progress = std::make_unique<tools::ProgressBar>(
+          "replay", static_cast<std::uint64_t>(st.st_size), !quiet);
+    const LogReplayResult replayed = replay_log(log_path, localizer, handlers);
+    if (progress) progress->finish();
     if (out_log)
-      publisher.publish_status(localizer.stats(), localizer.filter(), last_log_utime,
-                               (last_log_utime - std::max<std::int64_t>(first_log_utime, 0)) * 1e-6);
+      publisher.publish_status(
+          localizer.stats(), localizer.filter(), replayed.last_utime,
+          (replayed.last_utime - std::max<std::int64_t>(replayed.first_utime, 0)) * 1e-6);
 
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const ServiceStats& s = localizer.stats();
     if (!quiet) {
-      std::fprintf(stderr,
-                   "raymcl-replay: %lld frames processed (%lld received, %lld rejected, %lld "
-                   "dropped) in %.2f s, %.1f frames/s; VO %lld received, %lld rejected; final "
-                   "status %s, %zu particles\n",
-                   static_cast<long long>(s.frames_processed), static_cast<long long>(s.frames_received),
-                   static_cast<long long>(s.frames_rejected), static_cast<long long>(s.frames_dropped),
-                   seconds, seconds > 0 ? s.frames_processed / seconds : 0.0,
-                   static_cast<long long>(s.odometry_received),
-                   static_cast<long long>(s.odometry_rejected), to_string(final_status),
-                   localizer.filter().particles().size());
+      std::fprintf(
+          stderr,
+          "raymcl-replay: %s in %.2f s, %.1f frames/s; VO %lld received, %lld rejected; final "
+          "status %s, %zu particles\n",
+          frames_summary(s).c_str(), seconds, seconds > 0 ? s.frames_processed / seconds : 0.0,
+          static_cast<long long>(s.odometry_received), static_cast<long long>(s.odometry_rejected),
+          to_string(final_status), localizer.filter().particles().size());
       if (!s.last_error.empty()) std::fprintf(stderr, "raymcl-replay: last rejection: %s\n", s.last_error.c_str());
     }
     if (!ground_truth.empty()) {
@@ -147,6 +140,11 @@ int main(int argc, char** argv) {
     if (s.frames_received == 0) {
       std::cerr << "raymcl-replay: " << log_path << ": no depth frames on "
                 << config.channels.kinect_frame << " or " << config.channels.openni_frame << "\n";
+      return 1;
+    }
+    // A first run whose every frame is refused fails, saying why (the most frequent reason).
+    if (const auto why = nothing_processed(s)) {
+      std::cerr << "raymcl-replay: " << log_path << ": " << *why << "\n";
       return 1;
     }
   } catch (const std::exception& e) {

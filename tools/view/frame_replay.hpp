@@ -1,6 +1,6 @@
 #pragma once
 /// \file frame_replay.hpp
-/// Replays an LCM log through the pipeline (Localizer + FrameScheduler, as raymcl-replay does)
+/// Replays an LCM log through the pipeline (service::replay_log, as raymcl-replay does)
 /// and stops after a given frame, keeping that frame's depth image and the filter's state.
 #include <cstdint>
 #include <memory>

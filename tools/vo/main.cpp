@@ -27,7 +27,8 @@ void print_summary(const VoOptions& o, const VoPipeline& vo) {
   const VoStats& s = vo.stats();
   std::fprintf(stderr, "raymcl-vo: %lld frames, %lld updates (%lld valid", static_cast<long long>(s.frames),
                static_cast<long long>(s.updates), static_cast<long long>(s.valid));
-  for (const auto& [status, n] : s.not_valid.counts()) std::fprintf(stderr, ", %lld %s", static_cast<long long>(n), status.c_str());
+  for (const auto& [status, n] : s.not_valid)
+    std::fprintf(stderr, ", %lld %s", static_cast<long long>(n), status.c_str());
   std::fprintf(stderr, "), %lld frames skipped; %s, %.1f ms/frame\n", static_cast<long long>(s.rejected.total()),
                to_string(o.odometry.method), s.frames > 0 ? s.odometry_ms / static_cast<double>(s.frames) : 0.0);
   if (!s.rejected.empty()) std::fprintf(stderr, "raymcl-vo: last skipped frame: %s\n", s.last_rejection.c_str());

@@ -30,12 +30,12 @@ std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, 
   const auto start = std::chrono::steady_clock::now();
   const auto reject = [&](const service::Rejection& why) {
     stats_.rejected.add(why.reason);
-    stats_.last_rejection = why.message.empty() ? why.reason : why.message;
+    stats_.last_rejection = why.text();
   };
   kinect::frame_msg_t msg{};
   service::Rejection why;
   if (!service::safe_decode(data, size, msg, why)) {
-    if (why.message.empty()) why.message = options_.frame_channel + ": " + why.reason;
+    if (why.message.empty()) why.message = options_.frame_channel + ": " + why.text();
     reject(why);
     return std::nullopt;
   }
@@ -52,9 +52,11 @@ std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, 
       return std::nullopt;
     }
     if (rgb.width != depth.width || rgb.height != depth.height) {
-      reject({"colour_size", options_.frame_channel + ": colour " + std::to_string(rgb.width) + "×" +
-                                 std::to_string(rgb.height) + " is not the depth's " + std::to_string(depth.width) +
-                                 "×" + std::to_string(depth.height) + " (--method needs registered RGB-D)"});
+      reject({service::Reason::kColourSize,
+              options_.frame_channel + ": colour " + std::to_string(rgb.width) + "×" +
+                  std::to_string(rgb.height) + " is not the depth's " +
+                  std::to_string(depth.width) + "×" + std::to_string(depth.height) +
+                  " (--method needs registered RGB-D)"});
       return std::nullopt;
     }
   }
@@ -63,7 +65,7 @@ std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, 
   try {
     result = odometry_.process(depth, colour ? &rgb : nullptr);
   } catch (const std::exception& e) {
-    reject({"odometry", options_.frame_channel + ": " + e.what()});
+    reject({service::Reason::kOdometryFailed, options_.frame_channel + ": " + e.what()});
     return std::nullopt;
   }
   stats_.odometry_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -76,7 +78,7 @@ std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, 
   if (result->status == fovis::update_t::ESTIMATE_VALID) {
     ++stats_.valid;
   } else {
-    stats_.not_valid.add(status_name(result->status));
+    ++stats_.not_valid[status_name(result->status)];
   }
   const Pose3d last = trajectory_.empty() ? Pose3d::Identity() : trajectory_.back().T_map_cam;
   trajectory_.push_back({depth.utime, last * result->T_prev_curr});

@@ -5,6 +5,7 @@
 /// odometry, and encode the fovis.update_t to publish. A bad message is counted and skipped.
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +24,7 @@ struct VoStats {
   std::string last_rejection;         ///< Message of the last skipped frame.
   std::int64_t updates = 0;           ///< fovis.update_t produced.
   std::int64_t valid = 0;             ///< Of those, ESTIMATE_VALID.
-  service::ReasonCounter not_valid;   ///< The others by status name.
+  std::map<std::string, std::int64_t> not_valid;  ///< The others by status name.
   double odometry_ms = 0.0;           ///< Time in decoding and odometry, all frames.
 };
 

@@ -1,14 +1,17 @@
 #pragma once
 /// \file frame_scheduler.hpp
-/// Orders a stream of bus inputs for the pipeline: a depth frame waits until the VO update that
-/// ends at its time has arrived (a live VO publishes it after the frame), or until the next
-/// frame comes, then it is processed. Used by raymcl-replay and raymcl-eval over logs, where
-/// every frame is processed, deterministically.
+/// Orders a stream of inputs for the pipeline where every frame is processed (raymcl-replay,
+/// raymcl-eval, raymcl-view over logs), deterministically: a depth frame waits until the VO
+/// update that ends at its time has arrived (a live VO publishes it after the frame), or until
+/// the next frame comes, then it is processed. While no VO is on the input
+/// (Localizer::odometry_absent, on the log's event times) a frame is processed at once: the
+/// same rule as the daemon's, so that both behave alike without VO.
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
-#include "raymcl/service/bus_messages.hpp"
+#include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/localizer.hpp"
 
 namespace raymcl::service {
@@ -22,8 +25,12 @@ class FrameScheduler {
   /// One raw message of the log, with the log's event time.
   void on_message(const std::string& channel, const void* data, std::size_t size,
                   std::int64_t event_utime);
+  /// One decoded input, with its event time.
+  void on_input(const std::string& channel, BusInput&& input, std::int64_t event_utime);
   /// Processes a frame still waiting (end of the log).
   void finish();
+  /// The decoder on_message uses (the pipeline's own: channels, limits, intrinsics).
+  const BusDecoder& decoder() const { return decoder_; }
 
  private:
   void process_pending();

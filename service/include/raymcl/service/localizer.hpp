@@ -1,19 +1,27 @@
 #pragma once
 /// \file localizer.hpp
-/// The localization pipeline shared by raymcl-daemon, raymcl-replay and raymcl-eval: decoded
-/// depth frames and VO in, filter steps and estimates out. One copy, so the daemon and the
-/// replay tool cannot disagree.
+/// The localization pipeline shared by raymcl-daemon, raymcl-replay, raymcl-eval and raymcl-view:
+/// decoded inputs in, filter steps and estimates out. One copy, so that the programs cannot
+/// disagree, and the one owner of the service's bookkeeping: every input (frames, VO, init,
+/// undecodable messages, drops) is counted here through the reason table (reason.hpp).
+///
+/// A frame's life: accept() validates it and hands it back to the caller's scheduler, uncounted;
+/// the scheduler then gives it to exactly one of process_frame() or drop_frame(), which count it.
+/// So frames_received = processed + dropped + rejected holds at every moment no frame is held.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "raymcl/particle_filter.hpp"
+#include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/depth_image.hpp"
 #include "raymcl/service/localizer_config.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
-#include "raymcl/service/reason_counter.hpp"
 #include "raymcl/service/rejection.hpp"
-#include "raymcl/service/step_statistics.hpp"
+#include "raymcl/service/service_stats.hpp"
 
 namespace fovis {
 class update_t;
@@ -23,26 +31,6 @@ class init_t;
 }
 
 namespace raymcl::service {
-
-/// Cumulative counters reported on RAYMCL_STATUS (raymcl.status_t).
-struct ServiceStats {
-  std::int64_t frames_received = 0;
-  std::int64_t frames_processed = 0;
-  std::int64_t frames_dropped = 0;
-  std::int64_t frames_rejected = 0;
-  std::int64_t odometry_received = 0;
-  std::int64_t odometry_rejected = 0;
-  std::int64_t init_received = 0;
-  std::int64_t init_rejected = 0;
-  std::int64_t messages_undecodable = 0;
-  ReasonCounter reasons;   ///< Every rejection and drop, by reason.
-  std::string last_error;  ///< Most recent rejection message.
-  RecentSamples step_ms;          ///< Latest filter step times (ms).
-  RecentSamples frame_period_ms;  ///< Latest intervals between processed frames (ms).
-
-  /// Counts a rejection under its reason and remembers its message.
-  void reject(const Rejection& why);
-};
 
 /// What one processed frame produced.
 struct LocalizerOutput {
@@ -58,6 +46,9 @@ struct LocalizerOutput {
 
 class Localizer {
  public:
+  /// One line for the program's log (stderr): intrinsics scaled, VO gone or back, ...
+  using NoteSink = std::function<void(const std::string& note)>;
+
   /// Loads the map (std::runtime_error naming the file), scans free space, and initialises
   /// as config.init says.
   explicit Localizer(const LocalizerConfig& config);
@@ -67,39 +58,90 @@ class Localizer {
   const ParticleFilter& filter() const { return *filter_; }
   const Map& map() const { return *map_; }
   const FreeSpace& free_space() const { return *free_space_; }
-  ServiceStats& stats() { return stats_; }
   const ServiceStats& stats() const { return stats_; }
   bool initialized() const { return filter_->initialized(); }
+  /// Where notes go (none by default).
+  void set_note_sink(NoteSink sink) { note_sink_ = std::move(sink); }
 
+  // ---- Inputs. `clock_utime` is when the input arrived: the daemon's receive time, or a log's
+  // event time. VO absence is measured on it.
+
+  /// Counts and applies one decoded input of `channel`: VO and init are applied, a Rejection
+  /// counted under its reason. A depth frame is validated (frame_problem) and, when good,
+  /// returned for the caller to schedule (not counted yet); a bad one is counted as rejected.
+  std::optional<DepthImage> accept(const std::string& channel, BusInput&& input,
+                                   std::int64_t clock_utime);
   /// Stores a VO update (counted; invalid ones rejected with their reason).
-  void add_odometry(const fovis::update_t& msg);
-  /// True when the VO covering (previous frame, utime] has arrived, so that processing the
-  /// frame now uses it. Always true for the first frame after (re)initialisation.
-  bool odometry_ready(std::int64_t utime) const;
+  void accept_odometry(const fovis::update_t& msg, std::int64_t clock_utime);
   /// Re-initialises from a RAYMCL_INIT request; false (and counted) when it is invalid.
-  bool handle_init(const raymcl::init_t& msg);
-  /// Initialises as the config's `init` section says (done by the constructor).
-  void initialize_from_config();
+  bool accept_init(const raymcl::init_t& msg);
+  /// Counts `n` inputs of `channel` refused with `why`: by its row of the reason table an
+  /// undecodable message, a rejected or dropped frame, a rejected VO or init.
+  void refuse(const std::string& channel, const Rejection& why, std::int64_t n = 1);
+  /// Counts a good frame that will not be processed (superseded, shutdown, inbox overflow, a
+  /// fault while processing it). `frame_utime`: its time when known (it then counts as an
+  /// input frame for the period and gap statistics).
+  void drop_frame(Reason why, std::optional<std::int64_t> frame_utime = std::nullopt,
+                  const std::string& message = {}, std::int64_t n = 1);
 
-  /// Why a decoded frame cannot be processed at all (its size does not match the intrinsics:
-  /// "wrong_size"; not one pixel has a return: "no_valid_depth"), or nothing. Reads only the config: safe from any thread. Callers reject such frames before
-  /// they can displace a good frame waiting for its VO.
-  std::optional<Rejection> frame_problem(const DepthImage& image) const;
+  /// Counts `n` under why.reason and keeps its message (last_error too for a fault), touching
+  /// no frame, VO or init counter: a fault that is not an input's (e.g. a failed publication).
+  void count(const Rejection& why, std::int64_t n = 1);
+
+  /// Why a decoded frame cannot be processed at all (wrong_size: another aspect ratio or smaller
+  /// than the likelihood image; no_valid_depth: not one pixel has a return), or nothing. Reads
+  /// only the config: safe from any thread. Callers reject such frames before they can
+  /// displace a good frame waiting for its VO.
+  std::optional<Rejection> frame_problem(const DepthImage& image, std::string_view channel) const;
+
+  /// True when the VO covering (previous frame, utime] has arrived (or VO has reported up to
+  /// utime without an estimate), so that processing the frame now loses nothing. Always true
+  /// for the first frame after (re)initialisation.
+  bool odometry_ready(std::int64_t frame_utime) const;
+  /// True when no VO message has arrived for publish.odometry_absent_s before clock_utime
+  /// (counted from the first input while none ever came): frames should not wait for VO.
+  bool odometry_absent(std::int64_t clock_utime) const;
+  /// odometry_ready or odometry_absent: a scheduler processes the frame now.
+  bool ready_to_process(const DepthImage& image, std::int64_t clock_utime) const {
+    return odometry_ready(image.utime) || odometry_absent(clock_utime);
+  }
 
   /// One filter step on a depth frame: decimate, predict with the VO since the last frame (or
   /// constant velocity), update, estimate. Nothing (and the frame counted as rejected or
-  /// dropped with its reason) when the frame has the wrong size, goes back in time, or the
-  /// filter is not initialised.
+  /// dropped with its reason) when the frame cannot be used, goes back in time, or the filter
+  /// is not initialised. Frames of another resolution with the intrinsics' aspect ratio are
+  /// decimated with the intrinsics scaled to them (a note says so when the size changes).
   std::optional<LocalizerOutput> process_frame(const DepthImage& image);
 
+  /// Initialises as the config's `init` section says (done by the constructor).
+  void initialize_from_config();
+  /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled
+  /// to the frames' resolution).
+  const Intrinsics& frame_intrinsics() const { return decimator_->full(); }
+
  private:
+  void note(const std::string& text) const;
+  /// A frame reached process_frame or drop_frame: counts it as received and, when its time is
+  /// after the previous input frame's, adds the interval and counts frames a gap shows missing.
+  void count_input_frame(std::optional<std::int64_t> frame_utime);
+  void saw_input(std::int64_t clock_utime);
+  void reset_stream();
+
   LocalizerConfig config_;
   std::unique_ptr<Map> map_;
   std::unique_ptr<FreeSpace> free_space_;
   std::unique_ptr<ParticleFilter> filter_;
+  std::unique_ptr<DecimatedCamera> decimator_;  ///< Decimates frames of the current resolution.
   OdometryAccumulator odometry_;
   ServiceStats stats_;
-  std::optional<std::int64_t> last_frame_utime_;
+  NoteSink note_sink_;
+  std::optional<std::int64_t> last_frame_utime_;        ///< Last processed frame (since (re)init).
+  std::optional<std::int64_t> last_input_frame_utime_;  ///< Last frame processed or dropped.
+  std::optional<std::int64_t> odometry_heard_until_;    ///< Latest VO timestamp heard (valid or
+                                                        ///< not), since (re)init.
+  std::optional<std::int64_t> first_clock_utime_;       ///< First input's clock.
+  std::optional<std::int64_t> last_odometry_clock_utime_;  ///< Latest VO's clock.
+  bool odometry_absent_noted_ = false;
   std::int64_t frames_processed_ = 0;
   std::vector<float> measured_depth_m_;
 };

@@ -49,6 +49,12 @@ struct PublishConfig {
   double status_rate_hz = 1.0;     ///< RAYMCL_STATUS period.
   double odometry_wait_s = 0.05;   ///< Daemon: how long a frame waits for its VO before it is
                                    ///< processed with the constant-velocity model.
+  double odometry_absent_s = 1.0;  ///< No VO received for this long (on the input's clock: receive
+                                   ///< time live, event time in a log): VO is absent, frames are
+                                   ///< processed at once without waiting; the next VO message
+                                   ///< ends it (docs/lcm_interface.md).
+  int queue_capacity = 30;         ///< Daemon: LCM's receive queue per subscription (messages
+                            ///< received, not yet handled; lcm_subscription_set_queue_capacity).
 };
 
 /// Largest particle count a config file or flag may ask for (filter.particles,
@@ -59,17 +65,18 @@ inline constexpr int kMaxParticleCount = 1000000;
 struct LocalizerConfig {
   std::string map_file;            ///< Mesh of the building (relative paths: to the config file).
   MeshLoadOptions mesh;            ///< Scale and up axis of the mesh file.
-  Intrinsics intrinsics;           ///< Full-resolution depth camera (SPEC default Kinect-class).
+  Intrinsics intrinsics;           ///< Full-resolution depth camera (Kinect-class default);
+                                   ///< frames of another size with the same aspect ratio scale it.
   DecimationOptions decimation;    ///< Likelihood image W×H and median window.
   Pose3d T_body_cam = Pose3d::Identity();  ///< Camera optical frame in the body frame; default:
                                            ///< at the body origin looking along body +X.
-  FilterConfig filter;             ///< The particle filter (SPEC §3).
+  FilterConfig filter;                     ///< The particle filter (docs/filter.md).
   FreeSpaceOptions free_space;     ///< Free-space scan for global init and recovery.
   InitConfig init;                 ///< Start-up initialisation.
   DecodeLimits decode;             ///< Caps on incoming depth images.
   OdometryAccumulatorConfig odometry;  ///< VO bookkeeping.
   ChannelConfig channels;          ///< LCM channel names.
-  PublishConfig publish;           ///< Output throttling.
+  PublishConfig publish;           ///< Output throttling and the daemon's input timing.
   std::string lcm_url;             ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
   std::string lcm_out_url;         ///< Output LCM URL ("" = same as input).
 

@@ -94,7 +94,7 @@ class OdometryAccumulator {
     Odometry delta;
   };
 
-  OdometryAddResult reject(const char* reason, std::string message, Rejection* why);
+  OdometryAddResult reject(Reason reason, std::string message, Rejection* why);
   bool links(std::int64_t a, std::int64_t b) const;
 
   OdometryAccumulatorConfig config_;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "raymcl/service/localizer.hpp"
+#include "raymcl/service/service_stats.hpp"
 
 namespace raymcl::service {
 

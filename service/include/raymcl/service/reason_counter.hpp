@@ -1,49 +1,50 @@
 #pragma once
 /// \file reason_counter.hpp
-/// Counts of rejections by machine-stable reason, reported by raymcl.status_t
-/// (reason[], reason_count[]; SPEC §4).
-#include <cstddef>
+/// Counts of refusals and drops by reason (reason.hpp), reported by raymcl.status_t as
+/// reason[] / reason_count[] (docs/lcm_interface.md). The reasons are a closed table, so the
+/// counter is a fixed array: the status message stays bounded by construction.
+#include <array>
 #include <cstdint>
-#include <functional>
-#include <map>
-#include <string>
-#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "raymcl/service/reason.hpp"
 
 namespace raymcl::service {
 
-/// A small map reason → count. Reasons come from this code (short constants), but the number of
-/// distinct keys is capped anyway so that the status message stays bounded; further new reasons
-/// are counted under "other". Not thread-safe (the daemon updates it from the LCM thread).
+/// Not thread-safe.
 class ReasonCounter {
  public:
-  static constexpr std::size_t kDefaultMaxReasons = 64;  ///< Distinct reasons kept.
-
-  explicit ReasonCounter(std::size_t max_reasons = kDefaultMaxReasons);
-
-  /// Adds `n` (≥ 0) occurrences of `reason` (an empty reason counts as "unknown").
-  void add(std::string_view reason, std::int64_t n = 1);
-
+  /// Adds `n` (≥ 0) occurrences of `reason`; kNone is not counted.
+  void add(Reason reason, std::int64_t n = 1);
   /// Adds every count of `other`.
   void merge(const ReasonCounter& other);
-
-  /// Occurrences of `reason` so far (0 if never seen).
-  std::int64_t count(std::string_view reason) const;
-
+  /// Occurrences of `reason` so far.
+  std::int64_t count(Reason reason) const { return counts_[static_cast<std::size_t>(reason)]; }
   /// Sum over all reasons.
   std::int64_t total() const { return total_; }
-
-  /// Number of distinct reasons.
-  std::size_t size() const { return counts_.size(); }
-  bool empty() const { return counts_.empty(); }
-
-  /// All counts, sorted by reason (stable order for the status message).
-  const std::map<std::string, std::int64_t, std::less<>>& counts() const { return counts_; }
-
+  /// Number of distinct reasons counted.
+  std::size_t size() const;
+  bool empty() const { return total_ == 0; }
+  /// The reasons counted so far with their counts, in table order (stable for the status
+  /// message).
+  std::vector<std::pair<Reason, std::int64_t>> counts() const;
+  /// The reason with the largest count among those `select` accepts (the first in table order
+  /// on a tie), or kNone.
+  template <class Select>
+  Reason most_frequent(Select select) const {
+    Reason best = Reason::kNone;
+    for (std::size_t i = 0; i < counts_.size(); ++i) {
+      const auto r = static_cast<Reason>(i);
+      if (counts_[i] > 0 && select(r) && (best == Reason::kNone || counts_[i] > count(best)))
+        best = r;
+    }
+    return best;
+  }
   void clear();
 
  private:
-  std::size_t max_reasons_;
-  std::map<std::string, std::int64_t, std::less<>> counts_;
+  std::array<std::int64_t, kReasonCount> counts_{};
   std::int64_t total_ = 0;
 };
 

@@ -26,7 +26,7 @@ using JpegDecoder = std::function<bool(const std::uint8_t* data, std::size_t siz
 /// Decodes the image half of a kinect.frame_msg_t. Accepts image_data_format VIDEO_RGB
 /// (3·width·height bytes) and, when `jpeg` is set, VIDEO_RGB_JPEG (the decoded size must match
 /// the message's width and height). On failure returns false and fills `why` with a reason among
-/// "no_image" (VIDEO_NONE or an empty payload), "bad_size", "too_large" (limits.max_width,
+/// "no_image" (VIDEO_NONE or an empty payload), "bad_size", "oversized" (limits.max_width,
 /// max_height), "bad_format" (another format, or JPEG without a decoder), "jpeg" (undecodable),
 /// "internal", and a message naming `channel` and the field.
 bool decode_rgb(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why,

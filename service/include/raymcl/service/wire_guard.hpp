@@ -1,6 +1,7 @@
 #pragma once
 /// \file wire_guard.hpp
-/// Pre-decode validation of raw LCM buffers (SPEC §5: the daemon never dies of a message).
+/// Pre-decode validation of raw LCM buffers: the daemon never dies of a message
+/// (docs/lcm_interface.md).
 ///
 /// lcm-gen's C++ `_decodeNoHash()` resizes each variable-length array to the length the message
 /// *claims* before it checks that the buffer holds that many bytes (e.g. `data.resize(size)` in
@@ -38,9 +39,9 @@ struct WireLimits {
 };
 
 /// Validates the encoded message in buf[0, len) as type T. On failure returns false and sets
-/// `why.reason` to one of "truncated" (ends inside a fixed field), "bad_hash" (fingerprint is not
-/// T's), "claimed_size" (a length is negative or longer than the rest of the buffer),
-/// "too_large" (over a WireLimits cap) and `why.message` to e.g.
+/// `why.reason` to one of kTruncated (ends inside a fixed field), kBadHash (fingerprint is not
+/// T's), kClaimedSize (a length is negative or longer than the rest of the buffer), kTooLarge
+/// (over a WireLimits cap) and `why.message` to e.g.
 /// "bot_core.images_t.images[0].size claims 2147483647 bytes, 60 left".
 /// Trailing bytes after the message are allowed (LCM ignores them).
 /// Defined for kinect.frame_msg_t, bot_core.images_t, bot_core.pose_t, fovis.update_t and the
@@ -67,7 +68,7 @@ template <>
 bool check_wire<raymcl::status_t>(const void*, std::size_t, const WireLimits&, Rejection&);
 
 /// check_wire<T>() then T::decode(), with every exception caught. On failure `out` is
-/// unspecified; an LCM decode failure after a passed check (should not happen) is "decode".
+/// unspecified; an LCM decode failure after a passed check (should not happen) is kDecode.
 template <class T>
 bool safe_decode(const void* buf, std::size_t len, T& out, Rejection& why,
                  const WireLimits& limits = {}) noexcept {
@@ -75,34 +76,29 @@ bool safe_decode(const void* buf, std::size_t len, T& out, Rejection& why,
     if (!check_wire<T>(buf, len, limits, why)) return false;
     // check_wire caps len at max_message_bytes; LCM's decode takes an int.
     if (len > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-      why = {"too_large", "message of " + std::to_string(len) + " bytes"};
+      why = {Reason::kTooLarge, "message of " + std::to_string(len) + " bytes"};
       return false;
     }
     if (out.decode(buf, 0, static_cast<int>(len)) < 0) {
-      why = {"decode", std::string("LCM decode of ") + T::getTypeName() + " failed"};
+      why = {Reason::kDecode, std::string("LCM decode of ") + T::getTypeName() + " failed"};
       return false;
     }
     return true;
   } catch (const std::exception& e) {
-    why.reason = "decode";
+    why.reason = Reason::kDecode;
     why.message = e.what();
   } catch (...) {
-    why.reason = "decode";
+    why.reason = Reason::kDecode;
   }
   return false;
 }
 
-/// The same, reporting only the machine-stable reason.
+/// The same, reporting only the reason.
 template <class T>
-bool safe_decode(const void* buf, std::size_t len, T& out, std::string& reason) noexcept {
+bool safe_decode(const void* buf, std::size_t len, T& out, Reason& reason) noexcept {
   Rejection why;
   const bool ok = safe_decode(buf, len, out, why);
-  if (!ok) {
-    try {
-      reason = why.reason;
-    } catch (...) {
-    }
-  }
+  reason = why.reason;
   return ok;
 }
 

@@ -1,0 +1,99 @@
+#include "filter_worker.hpp"
+
+#include <exception>
+#include <string>
+
+namespace raymcl::service {
+
+FilterWorker::FilterWorker(Localizer& localizer, Publish publish, Clock clock)
+    : localizer_(localizer),
+      publish_(std::move(publish)),
+      clock_(std::move(clock)) {}
+
+void FilterWorker::fault(const char* where, const char* what,
+                         std::optional<std::int64_t> frame_utime) {
+  std::string message = std::string("filter thread: unexpected exception ") + where + ": " + what;
+  if (frame_utime) {
+    message += " (frame at " + std::to_string(*frame_utime) + " us skipped)";
+    localizer_.drop_frame(Reason::kFilterException, frame_utime, message);
+  } else {
+    localizer_.count({Reason::kFilterException, message});
+  }
+}
+
+void FilterWorker::apply(Inbox::Batch&& batch) {
+  for (const Overflow& o : batch.overflow) {
+    if (input_kind(localizer_.config().channels, o.channel) == InputKind::kFrame)
+      localizer_.drop_frame(o.reason, std::nullopt, {}, o.count);
+    else
+      localizer_.refuse(o.channel,
+                        {Reason::kInboxOverflow, o.channel + ": dropped, the filter thread's "
+                                                             "inbox was full"},
+                        o.count);
+  }
+  for (Posted& item : batch.items) {
+    if (item.superseded_utime) {
+      localizer_.drop_frame(Reason::kSuperseded, item.superseded_utime);
+      continue;
+    }
+    try {
+      auto frame = localizer_.accept(item.channel, std::move(item.input), item.recv_utime);
+      if (!frame) continue;
+      // The newest frame is the one to process: a frame still waiting for its VO is stale.
+      if (pending_)
+        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(pending_->input).utime);
+      item.input = std::move(*frame);
+      pending_ = std::move(item);
+    } catch (const std::exception& e) {
+      fault(("handling " + item.channel).c_str(), e.what(), std::nullopt);
+    } catch (...) {
+      fault(("handling " + item.channel).c_str(), "unknown", std::nullopt);
+    }
+  }
+  if (batch.closed) input_closed_ = true;
+}
+
+std::optional<std::int64_t> FilterWorker::step(std::int64_t now_utime) {
+  if (!pending_) return std::nullopt;
+  const auto& image = std::get<DepthImage>(pending_->input);
+  const std::int64_t due =
+      pending_->recv_utime +
+      static_cast<std::int64_t>(localizer_.config().publish.odometry_wait_s * 1e6);
+  if (input_closed_ || now_utime >= due || localizer_.ready_to_process(image, now_utime)) {
+    process_pending();
+    return std::nullopt;
+  }
+  return due;
+}
+
+void FilterWorker::process_pending() {
+  Posted frame = std::move(*pending_);
+  pending_.reset();
+  const auto& image = std::get<DepthImage>(frame.input);
+  // Every outcome of process_frame counts the frame as received: a fault after that must not
+  // count it again.
+  const std::int64_t received_before = localizer_.stats().frames_received;
+  try {
+    const auto out = localizer_.process_frame(image);
+    if (!out) return;
+    // Reception to publication: the wait for VO and the step itself.
+    const std::int64_t now_utime = clock_();
+    last_latency_us_ = now_utime - frame.recv_utime;
+    publish_(*out, static_cast<double>(last_latency_us_) * 1e-3, now_utime);
+  } catch (const std::exception& e) {
+    // A frame the Localizer had counted (processed or refused) is not counted again.
+    const bool counted = localizer_.stats().frames_received != received_before;
+    fault("in a filter step", e.what(), counted ? std::nullopt : std::optional(image.utime));
+  } catch (...) {
+    const bool counted = localizer_.stats().frames_received != received_before;
+    fault("in a filter step", "unknown", counted ? std::nullopt : std::optional(image.utime));
+  }
+}
+
+void FilterWorker::shutdown() {
+  if (!pending_) return;
+  localizer_.drop_frame(Reason::kShutdown, std::get<DepthImage>(pending_->input).utime);
+  pending_.reset();
+}
+
+}  // namespace raymcl::service
