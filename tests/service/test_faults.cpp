@@ -236,8 +236,11 @@ TEST(Faults, BadInputsAreCountedReportedAndSkipped) {
   EXPECT_EQ(s.reasons.at("time_backwards"), 8);
   EXPECT_EQ(s.reasons.at("duplicate_frame"), 8);
   EXPECT_EQ(s.reasons.at("duplicate"), 8);
-  EXPECT_EQ(s.reasons.at("out_of_order"), swapped);
-  EXPECT_EQ(s.reasons.count("stale"), 0u);
+  // A swapped pair: the next frame's VO reaches past this frame, so this frame goes at once
+  // (its VO can no longer be composed: it starts before the newest update ends), and its own VO,
+  // coming after that, is stale. No VO in order is ever stale.
+  EXPECT_EQ(s.reasons.at("stale"), swapped);
+  EXPECT_EQ(s.reasons.count("out_of_order"), 0u);
   EXPECT_EQ(s.msg.odometry_received, (kFrames - 1) + 8 + 8 + 16);  // + duplicates, backwards, NaN/inf
   EXPECT_EQ(s.msg.odometry_rejected, 8 + 8 + 16 + swapped);
   const auto errors = errors_over_time(dir + "/est.txt", dir + "/gt.txt");
