@@ -95,3 +95,8 @@ lcm:
   odometry_wait_s: 0.05   # how long a frame waits for its VO before constant velocity
   odometry_absent_s: 1.0  # no VO for this long: VO is absent, frames go at once (the next VO ends it)
   queue_capacity: 30      # daemon: LCM's receive queue per channel (messages not yet handled)
+budget:                   # daemon: the particle ceiling, so that a step fits the frame period
+  enabled: true
+  margin: 0.7             # share of the frame period a filter step may take
+  window: 16              # recent steps whose median cost per particle is used
+  rise: 0.25              # share of the way to a higher ceiling taken per step

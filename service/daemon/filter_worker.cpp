@@ -8,7 +8,9 @@ namespace raymcl::service {
 FilterWorker::FilterWorker(Localizer& localizer, Publish publish, Clock clock)
     : localizer_(localizer),
       publish_(std::move(publish)),
-      clock_(std::move(clock)) {}
+      clock_(std::move(clock)),
+      budget_(localizer.config().budget, localizer.config().filter.resampling.kld.n_min,
+              localizer.config().filter.resampling.kld.n_max) {}
 
 void FilterWorker::fault(const char* where, const char* what,
                          std::optional<std::int64_t> frame_utime) {
@@ -79,6 +81,10 @@ void FilterWorker::process_pending() {
     // Reception to publication: the wait for VO and the step itself.
     const std::int64_t now_utime = clock_();
     last_latency_us_ = now_utime - frame.recv_utime;
+    if (localizer_.config().budget.enabled)
+      localizer_.set_particle_ceiling(
+          budget_.add_step(out->timings.total_ms(), out->estimate.particle_count,
+                           localizer_.stats().frame_period_ms.median()));
     publish_(*out, static_cast<double>(last_latency_us_) * 1e-3, now_utime);
   } catch (const std::exception& e) {
     // A frame the Localizer had counted (processed or refused) is not counted again.

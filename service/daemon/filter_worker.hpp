@@ -3,7 +3,7 @@
 /// The daemon's filter thread, without threads or LCM: applies what the LCM thread posted (in
 /// arrival order, through the Localizer, which counts everything), keeps the newest frame
 /// waiting for its VO at most lcm.odometry_wait_s (not at all while VO is absent), processes it,
-/// publishes. Anything a step
+/// publishes, and sets the particle ceiling from the step time (ParticleBudget). Anything a step
 /// throws is caught, counted (filter_exception), reported on RAYMCL_STATUS, and the daemon goes
 /// on. Time is passed in, so that tests drive it with their own clock.
 #include <cstdint>
@@ -12,6 +12,7 @@
 
 #include "inbox.hpp"
 #include "raymcl/service/localizer.hpp"
+#include "raymcl/service/particle_budget.hpp"
 
 namespace raymcl::service {
 
@@ -35,6 +36,7 @@ class FilterWorker {
   void shutdown();
 
   bool frame_waiting() const { return pending_.has_value(); }
+  const ParticleBudget& budget() const { return budget_; }
   /// Reception to publication of the last processed frame (µs).
   std::int64_t last_latency_us() const { return last_latency_us_; }
 
@@ -45,6 +47,7 @@ class FilterWorker {
   Localizer& localizer_;
   Publish publish_;
   Clock clock_;
+  ParticleBudget budget_;
   std::optional<Posted> pending_;  ///< The newest good frame, waiting for its VO.
   bool input_closed_ = false;
   std::int64_t last_latency_us_ = 0;

@@ -384,6 +384,17 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
       s.fail("lcm.queue_capacity", "must be in [1, 100000]");
     if (c.publish.particles_max < 0) s.fail("lcm.particles_max", "must be non-negative");
   }
+  {
+    Section s = top.child("budget");
+    ParticleBudgetParams& b = c.budget;
+    s.get("enabled", b.enabled);
+    s.get_fraction("margin", b.margin);
+    if (!(b.margin > 0.0)) s.fail("budget.margin", "must be in (0, 1]");
+    s.get_positive("window", b.window);
+    if (b.window > 1024) s.fail("budget.window", "at most 1024");
+    s.get_fraction("rise", b.rise);
+    if (!(b.rise > 0.0)) s.fail("budget.rise", "must be in (0, 1]");
+  }
 }
 
 LocalizerConfig load_localizer_config(const std::string& path) {

@@ -1,7 +1,7 @@
 // The daemon's filter thread without threads or LCM (service/daemon/filter_worker.hpp), on a
 // clock the test drives: a frame waits for its VO at most lcm.odometry_wait_s, not at all while
 // VO is absent; an exception in a step is caught, counted and reported, and the next frame is
-// processed.
+// processed; the particle ceiling follows the step time.
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -132,6 +132,32 @@ TEST(FilterWorker, AnExceptionInAStepIsCountedReportedAndTheNextFrameIsProcessed
   // The frame whose publication failed was processed (and counted once).
   EXPECT_EQ(s.frames_processed, 3);
   expect_frames_balance(s);
+}
+
+TEST(FilterWorker, TheParticleCeilingFollowsTheStepTime) {
+  // Frames 0.1 ms apart: no step of 200 particles fits 70 % of that, so the ceiling falls to
+  // the KLD minimum at once.
+  LocalizerConfig config = room_config();
+  Harness h(config);
+  EXPECT_EQ(h.localizer.filter().particle_ceiling(), config.filter.resampling.kld.n_max);
+  std::int64_t t = kT0;
+  for (int i = 0; i < 4; ++i, t += 100) {
+    h.frame(t, t);
+    h.round(t + 50000);
+  }
+  EXPECT_EQ(h.worker.budget().ceiling(), config.filter.resampling.kld.n_min);
+  EXPECT_EQ(h.localizer.filter().particle_ceiling(), config.filter.resampling.kld.n_min);
+  EXPECT_GT(h.worker.budget().ms_per_particle(), 0.0);
+
+  // Switched off: the ceiling stays at n_max.
+  config.budget.enabled = false;
+  Harness off(config);
+  t = kT0;
+  for (int i = 0; i < 4; ++i, t += 100) {
+    off.frame(t, t);
+    off.round(t + 50000);
+  }
+  EXPECT_EQ(off.localizer.filter().particle_ceiling(), config.filter.resampling.kld.n_max);
 }
 
 }  // namespace

@@ -54,22 +54,33 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_NEAR(c.init.sigma[5], 5.0 * M_PI / 180.0, 1e-12);
     EXPECT_EQ(c.publish.odometry_absent_s, d.publish.odometry_absent_s);
     EXPECT_EQ(c.publish.queue_capacity, d.publish.queue_capacity);
+    EXPECT_EQ(c.budget.enabled, d.budget.enabled);
+    EXPECT_EQ(c.budget.margin, d.budget.margin);
+    EXPECT_EQ(c.budget.window, d.budget.window);
+    EXPECT_EQ(c.budget.rise, d.budget.rise);
   }
 }
 
 TEST(LocalizerConfig, DaemonTimingKeys) {
   LocalizerConfig c;
   apply_localizer_yaml(
-      "lcm:\n  odometry_absent_s: 2.5\n  queue_capacity: 60\n",
+      "lcm:\n  odometry_absent_s: 2.5\n  queue_capacity: 60\nbudget:\n  enabled: false\n"
+      "  margin: 0.5\n  window: 8\n  rise: 0.5\n",
       "t.yaml", "/base", c);
   EXPECT_EQ(c.publish.odometry_absent_s, 2.5);
   EXPECT_EQ(c.publish.queue_capacity, 60);
+  EXPECT_FALSE(c.budget.enabled);
+  EXPECT_EQ(c.budget.margin, 0.5);
+  EXPECT_EQ(c.budget.window, 8);
+  EXPECT_EQ(c.budget.rise, 0.5);
   EXPECT_EQ(error_of("lcm:\n  queue_capacity: 0\n"),
             "test.yaml: lcm.queue_capacity: must be in [1, 100000]");
   EXPECT_EQ(error_of("lcm:\n  odometry_wait_s: -1\n"),
             "test.yaml: lcm.odometry_wait_s: must be in [0, 10]");
   EXPECT_NE(error_of("lcm:\n  odometry_absent_s: 0\n").find("lcm.odometry_absent_s"),
             std::string::npos);
+  EXPECT_NE(error_of("budget:\n  margin: 0\n").find("budget.margin"), std::string::npos);
+  EXPECT_EQ(error_of("budget:\n  marginn: 0.5\n"), "test.yaml: budget.marginn: unknown key");
 }
 
 TEST(LocalizerConfig, ErrorsNameFileAndKey) {

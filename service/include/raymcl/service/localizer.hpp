@@ -115,6 +115,8 @@ class Localizer {
 
   /// Initialises as the config's `init` section says (done by the constructor).
   void initialize_from_config();
+  /// Caps the particle count the filter's KLD may reach (the daemon's time budget; ≤ 0: none).
+  void set_particle_ceiling(int particles) { filter_->set_particle_ceiling(particles); }
   /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled
   /// to the frames' resolution).
   const Intrinsics& frame_intrinsics() const { return decimator_->full(); }

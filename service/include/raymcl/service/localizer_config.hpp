@@ -13,6 +13,7 @@
 #include "raymcl/particle_filter.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
+#include "raymcl/service/particle_budget.hpp"
 
 namespace raymcl::service {
 
@@ -77,6 +78,7 @@ struct LocalizerConfig {
   OdometryAccumulatorConfig odometry;  ///< VO bookkeeping.
   ChannelConfig channels;          ///< LCM channel names.
   PublishConfig publish;           ///< Output throttling and the daemon's input timing.
+  ParticleBudgetParams budget;     ///< Daemon: particle ceiling from the step time.
   std::string lcm_url;             ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
   std::string lcm_out_url;         ///< Output LCM URL ("" = same as input).
 
