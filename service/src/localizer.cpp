@@ -36,10 +36,7 @@ Localizer::Localizer(const LocalizerConfig& config)
     : config_(config), odometry_(config.odometry) {
   if (config_.map_file.empty()) throw std::runtime_error("no map given (--map or map.file)");
   map_ = std::make_unique<Map>(load_mesh(config_.map_file, config_.mesh));
-  FreeSpaceOptions free_options = config_.free_space;
-  free_options.min_height = std::min(free_options.min_height, config_.init.height_min);
-  free_options.max_height = std::max(free_options.max_height, config_.init.height_max);
-  free_space_ = std::make_unique<FreeSpace>(*map_, free_options);
+  free_space_ = std::make_unique<FreeSpace>(*map_, localizer_free_space_options(config_));
   FilterConfig filter_config = config_.filter;
   filter_config.global_prior = {config_.init.height_min, config_.init.height_max};
   const CameraSensorParams camera{config_.intrinsics, config_.decimation, config_.T_body_cam};
