@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (json && json->is_number())
     fuzz::require(std::isfinite(json->as_number()), "non-finite number");
 
-  service::Rejection why;
+  web::Refusal why;
   const auto command = web::parse_client_command(text, why);
   if (!command) {
     fuzz::require(

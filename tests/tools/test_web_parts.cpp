@@ -41,7 +41,7 @@ http::request<http::empty_body> request(http::verb verb, const std::string& targ
 }  // namespace
 
 TEST(ClientCommand, ParsesEachRequest) {
-  service::Rejection why;
+  web::Refusal why;
   auto c =
       parse_client_command(R"({"type":"init_pose","x":2.5,"y":-1,"yaw":1.57,"token":"t"})", why);
   ASSERT_TRUE(c) << why.message;
@@ -66,7 +66,7 @@ TEST(ClientCommand, ParsesEachRequest) {
 
 TEST(ClientCommand, RefusesWithAReason) {
   const auto reason = [](const std::string& text) {
-    service::Rejection why;
+    web::Refusal why;
     EXPECT_FALSE(parse_client_command(text, why)) << text;
     EXPECT_FALSE(why.message.empty()) << text;
     return why.reason;
@@ -84,7 +84,7 @@ TEST(ClientCommand, RefusesWithAReason) {
   EXPECT_EQ(reason(R"({"type":"speed","speed":0})"), "bad_field");
   EXPECT_EQ(reason(R"({"type":"seek","t":-1})"), "bad_field");
   EXPECT_EQ(reason(R"({"type":"rates","estimate":-3})"), "bad_field");
-  service::Rejection why;
+  web::Refusal why;
   parse_client_command(R"({"type":"init_pose","x":1,"y":2,"yaw":0,"\u0001evil\u0000":1})", why);
   for (const char ch : why.message) EXPECT_TRUE(ch >= ' ' && ch < 127) << "printable message";
 }
@@ -166,7 +166,7 @@ TEST(WirePose, EstimateIsTheBodyAndInitCarriesTheCamera) {
   e.orientation[3] = q.z();
   e.covariance[0][0] = 0.04;
   e.covariance[5][5] = 0.01;
-  service::Rejection why;
+  web::Refusal why;
   const auto s = estimate_sample(e, why);
   ASSERT_TRUE(s);
   EXPECT_NEAR(s->heading, -2.0, 1e-12);

@@ -19,7 +19,7 @@ BusListener::BusListener(const service::LocalizerConfig& config, const DepthComp
       settings_(settings),
       sink_(std::move(sink)),
       lcm_(config.lcm_url),
-      frame_decoder_(config.channels, config.decode, settings.wire) {
+      frame_decoder_(config.channels, config.decode, service::FrameSizeRule{}, settings.wire) {
   if (!lcm_.good())
     throw std::runtime_error("cannot open LCM '" +
                              (config.lcm_url.empty() ? std::string("(default)") : config.lcm_url) +
@@ -74,6 +74,11 @@ void BusListener::reject(const service::Rejection& why) {
   counters_.rejected.add(why.reason);
 }
 
+void BusListener::reject(const Refusal& why) {
+  std::lock_guard<std::mutex> lock(counters_mutex_);
+  counters_.rejected.add(why.reason);
+}
+
 void BusListener::on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* self) {
   static_cast<BusListener*>(self)->on_message(channel, rbuf->data, rbuf->data_size,
                                               rbuf->recv_utime);
@@ -124,7 +129,7 @@ void BusListener::on_frame(const std::string& channel, const void* data, std::si
   if (auto* why = std::get_if<service::Rejection>(&input)) return reject(*why);
   auto* image = std::get_if<service::DepthImage>(&input);
   if (image == nullptr) return;
-  service::Rejection why;
+  Refusal why;
   std::optional<std::vector<float>> measured = depth_.measure(*image, why);
   if (!measured) return reject(why);
   last_frame_decoded_utime_ = received_utime;
@@ -133,7 +138,7 @@ void BusListener::on_frame(const std::string& channel, const void* data, std::si
 }
 
 void BusListener::on_estimate(const raymcl::estimate_t& msg) {
-  service::Rejection why;
+  Refusal why;
   std::optional<EstimateSample> sample = estimate_sample(msg, why);
   if (!sample) return reject(why);
   const auto match = std::find_if(pending_.begin(), pending_.end(),

@@ -79,6 +79,7 @@ class BusListener {
   void on_estimate(const raymcl::estimate_t& msg);
   void flush_unpaired(std::int64_t received_utime);
   void reject(const service::Rejection& why);
+  void reject(const Refusal& why);
   void run();
 
   service::LocalizerConfig config_;

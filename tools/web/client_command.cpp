@@ -15,7 +15,7 @@ using tools::JsonValue;
 /// Reads the fields of one message object, remembering the first problem.
 class Fields {
  public:
-  Fields(const JsonValue& object, service::Rejection& why) : object_(object), why_(why) {}
+  Fields(const JsonValue& object, Refusal& why) : object_(object), why_(why) {}
 
   /// Every key is one of `known` (always including "type").
   bool only(std::initializer_list<std::string_view> known) {
@@ -68,12 +68,12 @@ class Fields {
 
  private:
   const JsonValue& object_;
-  service::Rejection& why_;
+  Refusal& why_;
 };
 
 }  // namespace
 
-std::optional<ClientCommand> parse_client_command(std::string_view text, service::Rejection& why) {
+std::optional<ClientCommand> parse_client_command(std::string_view text, Refusal& why) {
   // Flat objects only: a depth limit of one refuses nesting before any of it is built.
   tools::JsonLimits limits;
   limits.max_depth = 1;

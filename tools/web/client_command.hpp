@@ -9,7 +9,7 @@
 #include <string_view>
 #include <variant>
 
-#include "raymcl/service/rejection.hpp"
+#include "refusal.hpp"
 
 namespace raymcl::web {
 
@@ -54,6 +54,6 @@ inline constexpr double kMaxCommandCoordinate = 1e5;
 /// Parses one client message. On failure returns nothing and sets `why`: reason
 /// "malformed_json" (not JSON), "bad_message" (not an object, no or unknown "type"), or
 /// "bad_field" (unknown key, wrong type, out of range), with a message naming the key.
-std::optional<ClientCommand> parse_client_command(std::string_view text, service::Rejection& why);
+std::optional<ClientCommand> parse_client_command(std::string_view text, Refusal& why);
 
 }  // namespace raymcl::web

@@ -24,7 +24,7 @@ DepthComparison::DepthComparison(const Map& map, const Intrinsics& intrinsics,
       T_body_cam_(T_body_cam) {}
 
 std::optional<std::vector<float>> DepthComparison::measure(const service::DepthImage& frame,
-                                                           service::Rejection& why) const {
+                                                           Refusal& why) const {
   const Intrinsics& full = camera_.full();
   if (frame.width != full.width || frame.height != full.height ||
       frame.depth_mm.size() != static_cast<std::size_t>(full.width) * full.height) {

@@ -12,7 +12,7 @@
 #include "raymcl/pose.hpp"
 #include "raymcl/ray_caster.hpp"
 #include "raymcl/service/depth_image.hpp"
-#include "raymcl/service/rejection.hpp"
+#include "refusal.hpp"
 
 namespace raymcl::web {
 
@@ -33,8 +33,7 @@ class DepthComparison {
 
   /// The decimated measured image of a full-resolution frame; nothing (reason "wrong_size") when
   /// the frame is not the configured intrinsics' size.
-  std::optional<std::vector<float>> measure(const service::DepthImage& frame,
-                                            service::Rejection& why) const;
+  std::optional<std::vector<float>> measure(const service::DepthImage& frame, Refusal& why) const;
   /// The W×H image ray-cast from the camera of body pose T_map_body.
   std::vector<float> simulate(const Pose3d& T_map_body) const;
 

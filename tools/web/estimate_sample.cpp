@@ -6,8 +6,7 @@
 
 namespace raymcl::web {
 
-std::optional<EstimateSample> estimate_sample(const raymcl::estimate_t& msg,
-                                              service::Rejection& why) {
+std::optional<EstimateSample> estimate_sample(const raymcl::estimate_t& msg, Refusal& why) {
   const Eigen::Vector4d q(msg.orientation[0], msg.orientation[1], msg.orientation[2],
                           msg.orientation[3]);
   const Eigen::Vector3d p(msg.pos[0], msg.pos[1], msg.pos[2]);

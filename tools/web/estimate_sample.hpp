@@ -8,7 +8,7 @@
 
 #include "raymcl/estimate_t.hpp"
 #include "raymcl/pose.hpp"
-#include "raymcl/service/rejection.hpp"
+#include "refusal.hpp"
 
 namespace raymcl::web {
 
@@ -34,7 +34,6 @@ struct EstimateSample {
 
 /// The sample of an estimate message; nothing (and `why`, reason "bad_estimate") when its pose
 /// or covariance is not finite or its quaternion is zero: a message from the bus is input.
-std::optional<EstimateSample> estimate_sample(const raymcl::estimate_t& msg,
-                                              service::Rejection& why);
+std::optional<EstimateSample> estimate_sample(const raymcl::estimate_t& msg, Refusal& why);
 
 }  // namespace raymcl::web

@@ -105,7 +105,7 @@ void LogPlayback::send_at_head(double now_s) {
   if (depth_ != nullptr && f >= 0 && f != frame_i_ && depth_bucket_.take(now_s)) {
     frame_i_ = f;
     if (auto frame = run_.read_frame(static_cast<std::size_t>(f))) {
-      service::Rejection why;
+      Refusal why;
       if (auto measured = depth_->measure(*frame, why)) {
         DepthPair pair;
         pair.utime = frame->utime;

@@ -17,7 +17,8 @@ RecordedRun::RecordedRun(const std::string& path, const service::LocalizerConfig
     throw std::runtime_error(path + ": no such log file");
   file_ = std::make_unique<lcm::LogFile>(path, "r");
   if (!file_->good()) throw std::runtime_error(path + ": cannot open LCM log");
-  frame_decoder_ = std::make_unique<service::BusDecoder>(config.channels, config.decode, wire);
+  frame_decoder_ = std::make_unique<service::BusDecoder>(config.channels, config.decode,
+                                                         service::FrameSizeRule{}, wire);
 
   const service::ChannelConfig& c = config.channels;
   bool first = true;
@@ -36,9 +37,13 @@ RecordedRun::RecordedRun(const std::string& path, const service::LocalizerConfig
     if (e->channel == c.estimate) {
       ++counters_.messages;
       raymcl::estimate_t msg;
-      service::Rejection why;
+      service::Rejection wire_why;
+      Refusal why;
       std::optional<EstimateSample> sample;
-      if (service::safe_decode(e->data, size, msg, why, wire_)) sample = estimate_sample(msg, why);
+      if (!service::safe_decode(e->data, size, msg, wire_why, wire_))
+        why.reason = service::name(wire_why.reason);
+      else
+        sample = estimate_sample(msg, why);
       if (!sample) {
         counters_.rejected.add(why.reason);
         continue;

@@ -7,7 +7,7 @@
 namespace raymcl::web {
 
 namespace {
-std::string reasons_json(const service::ReasonCounter& counter) {
+std::string reasons_json(const NamedReasonCounter& counter) {
   std::string out = "{";
   bool first = true;
   for (const auto& [reason, count] : counter.counts()) {

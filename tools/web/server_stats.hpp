@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "raymcl/service/reason_counter.hpp"
+#include "refusal.hpp"
 
 namespace raymcl::web {
 
@@ -17,7 +17,7 @@ struct BusCounters {
   std::int64_t frames_skipped = 0;   ///< Depth frames not decoded (over the depth rate).
   std::int64_t events_dropped = 0;   ///< Bus events the server was too busy to take.
   std::int64_t inits_published = 0;  ///< RAYMCL_INIT messages sent.
-  service::ReasonCounter rejected;   ///< Bad messages, by reason ("bad_hash", "wrong_size"...).
+  NamedReasonCounter rejected;       ///< Bad messages, by reason ("bad_hash", "wrong_size"...).
 };
 
 struct ServerStats {
@@ -30,7 +30,7 @@ struct ServerStats {
   std::int64_t messages_sent = 0;      ///< Messages written to clients.
   std::int64_t bytes_sent = 0;         ///< Payload bytes written to clients.
   std::int64_t messages_dropped = 0;   ///< Not sent: over a client's rate, or superseded.
-  service::ReasonCounter rejected;     ///< Refused connections, requests and client messages.
+  NamedReasonCounter rejected;         ///< Refused connections, requests and client messages.
 };
 
 /// Resident memory of this process (kB, from /proc/self/status), 0 when unknown.

@@ -78,7 +78,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
     if (++flood_drops_ > ctx_.options.limits.flood_close_after) return disconnect("flood_closed");
     return read();
   }
-  service::Rejection why;
+  Refusal why;
   if (!is_text) {
     reply_error({"binary_message", "the server takes JSON text messages only"});
   } else if (auto command = parse_client_command(text, why)) {
@@ -89,7 +89,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
   if (!closed_) read();
 }
 
-void WebSocketSession::reply_error(const service::Rejection& why) {
+void WebSocketSession::reply_error(const Refusal& why) {
   ctx_.stats.rejected.add(why.reason);
   send(make_message(Stream::kControl, reply_json("error", false, why.reason + ": " + why.message)));
 }

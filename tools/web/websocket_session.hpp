@@ -38,7 +38,7 @@ class WebSocketSession : public ClientSession,
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   void write_next();
   void on_write(boost::beast::error_code ec, std::size_t bytes);
-  void reply_error(const service::Rejection& why);
+  void reply_error(const Refusal& why);
 
   ServerContext& ctx_;
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
