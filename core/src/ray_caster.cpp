@@ -218,7 +218,7 @@ void RayCaster::render(const Pose3d& T_map_cam, float* depth) const {
 void RayCaster::trace(const Pose3d& T_map_cam, const unsigned* groups, std::size_t count,
                       float* depth) const {
   if (count == 0) return;
-  set_flush_denormals();
+  const FlushDenormalsScope flush_denormals;
   if (mode_ == RayCastMode::kSingleRays)
     return trace_single(T_map_cam, groups, count, depth, nullptr);
   switch (packet_width_) {
@@ -316,7 +316,7 @@ void RayCaster::trace_single(const Pose3d& T_map_cam, const unsigned* groups, st
 }
 
 void RayCaster::render_scalar(const Pose3d& T_map_cam, float* depth) const {
-  set_flush_denormals();
+  const FlushDenormalsScope flush_denormals;
   const Eigen::Matrix3f R = T_map_cam.linear().cast<float>();
   const Eigen::Vector3f o = T_map_cam.translation().cast<float>();
   RTCIntersectContext context;

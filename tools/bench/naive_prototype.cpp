@@ -24,7 +24,7 @@ void NaivePrototype::cast(const std::vector<Pose3d>& T_map_cam, std::vector<floa
   const std::size_t n = rays_cam_.size();
   depth.resize(T_map_cam.size() * n);
   parallel_for(T_map_cam.size(), 1, [&](std::size_t begin, std::size_t end) {
-    set_flush_denormals();
+    const FlushDenormalsScope flush_denormals;
     for (std::size_t i = begin; i < end; ++i) {
       float* out = depth.data() + i * n;
       if (mode_ == PrototypeMode::kSingleRays) {
