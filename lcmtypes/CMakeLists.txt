@@ -1,4 +1,4 @@
-# LCM message types (SPEC §4): the ecosystem's wire-compatible copies (kinect, bot_core, fovis)
+# LCM message types (docs/lcm_interface.md): the ecosystem's wire-compatible copies (kinect, bot_core, fovis)
 # and raymcl's own. C++ and Python bindings are generated at build time by lcm-gen into
 # ${CMAKE_BINARY_DIR}/lcmtypes/{cpp,python}; nothing generated is kept in the source tree.
 #
@@ -11,7 +11,7 @@
 # --- Find LCM ------------------------------------------------------------------------------
 # A newer LCM (>= 1.4) installs a CMake config with lcm::lcm and lcm::lcm-gen; Debian 12's 1.3.1
 # ships only lcm.pc, which requires glib headers that the C++ API does not need, so fall back to
-# a plain library/header search (SPEC §4 "LCM facts").
+# a plain library/header search (docs/lcm_interface.md "LCM facts").
 find_package(lcm CONFIG QUIET)
 if(TARGET lcm::lcm)
   get_target_property(_raymcl_lcm_imported lcm::lcm IMPORTED)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages raymcl needs (SPEC §6) when any is missing.
+# Installs the Debian 12 packages raymcl needs when any is missing.
 # Idempotent: does nothing when everything is present.
 set -euo pipefail
 PKGS=(

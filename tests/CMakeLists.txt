@@ -52,7 +52,7 @@ if(RAYMCL_BUILD_TOOLS)
   endif()
 endif()
 
-# Generated Python LCM bindings (SPEC §4): byte-compile, import without the lcm package, and
+# Generated Python LCM bindings (docs/lcm_interface.md): byte-compile, import without the lcm package, and
 # compare raymcl.* encodings byte for byte with the C++ bindings. Exit 77 = skipped.
 if(TARGET raymcl::service)
   find_package(Python3 COMPONENTS Interpreter)

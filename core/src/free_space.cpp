@@ -104,7 +104,7 @@ class CellScanner {
 
   /// Floor height of a free cell centred at (x, y), or NaN when the cell is not free.
   float scan(float x, float y) const {
-    // Walk down the column from above the map, recording every surface (SPEC: a floor has
+    // Walk down the column from above the map, recording every surface (docs/filter.md §2: a floor has
     // something or nothing above it, but no surface between it and the camera's top).
     struct ColumnHit {
       float z;

@@ -77,7 +77,7 @@ double log_truncation_normaliser(double z_hat, double sigma, double z_max) {
   if (!(sigma > 0.0) || !(z_max > 0.0)) {
     throw std::invalid_argument("truncation_normaliser: sigma and z_max must be > 0");
   }
-  // SPEC §2: c_r = 1 / (Φ((z_max − ẑ)/σ) − Φ(−ẑ/σ)).
+  // docs/measurement_model.md: c_r = 1 / (Φ((z_max − ẑ)/σ) − Φ(−ẑ/σ)).
   return -log_normal_mass(-z_hat / sigma, (z_max - z_hat) / sigma);
 }
 
@@ -135,7 +135,7 @@ InverseDepthLikelihood::InverseDepthLikelihood(const LikelihoodParams& params) :
 }
 
 double InverseDepthLikelihood::simulated_inverse_depth(double depth_m) const {
-  // SPEC §2: a ray that hits nothing within d_max reads 1/d_max. NaN and +inf fail the test;
+  // docs/measurement_model.md: a ray that hits nothing within d_max reads 1/d_max. NaN and +inf fail the test;
   // a non-positive depth is no valid hit either.
   return (depth_m > 0.0 && depth_m <= params_.d_max) ? 1.0 / depth_m : z_hat_miss_;
 }
@@ -145,7 +145,7 @@ double InverseDepthLikelihood::log_gain_exact(double z_hat) const {
 }
 
 double InverseDepthLikelihood::pixel_log_likelihood(double z, double z_hat) const {
-  // SPEC §2: log(β c_r N + (1 − β) U) as a log-sum-exp of the two terms' logs.
+  // docs/measurement_model.md: log(β c_r N + (1 − β) U) as a log-sum-exp of the two terms' logs.
   const double d = z - z_hat;
   const double log_normal_term =
       log_normal_peak_ + log_truncation_normaliser(z_hat, sigma_, z_max_) - d * d * inv_two_sigma2_;
@@ -266,7 +266,7 @@ double InverseDepthLikelihood::log_likelihood(const float* measured_depth_m,
     CompensatedSum total;
     for (int i = 0; i < n; ++i) {
       const double measured = measured_depth_m[i];
-      if (!(measured >= d_min && measured <= d_max)) continue;  // SPEC §2: no return
+      if (!(measured >= d_min && measured <= d_max)) continue;  // docs/measurement_model.md: no return
       total.add(pixel_log_likelihood(1.0 / measured, simulated_inverse_depth(simulated_depth_m[i])));
     }
     const double sum = total.value();
@@ -279,7 +279,7 @@ double InverseDepthLikelihood::log_likelihood(const float* measured_depth_m,
   int m = 0;
   for (int i = 0; i < n; ++i) {
     const double measured = measured_depth_m[i];
-    // SPEC §2: no return (0, NaN, outside [d_min, d_max]) contributes nothing.
+    // docs/measurement_model.md: no return (0, NaN, outside [d_min, d_max]) contributes nothing.
     if (!(measured >= d_min && measured <= d_max)) continue;
     z[m] = 1.0 / measured;
     s[m] = simulated_depth_m[i];

@@ -62,7 +62,7 @@ Map::Map(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   scene_ = rtcNewScene(device_);
   if (scene_ == nullptr) fail("cannot create Embree scene");
   // Robust traversal: rays with an exactly zero direction component can otherwise slip past
-  // axis-aligned walls (SPEC §6). HIGH quality: the map is built once and traced billions of times.
+  // axis-aligned walls (docs/references.md "Embree"). HIGH quality: the map is built once and traced billions of times.
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 

@@ -47,7 +47,7 @@ kinect::frame_msg_t encode_kinect_frame(std::int64_t utime, int width, int heigh
   msg.image.image_data_format = colour.format;
   msg.image.image_data_nbytes = static_cast<std::int32_t>(msg.image.image_data.size());
 
-  // SPEC §1: uint16 little-endian, whatever the host.
+  // docs/frames.md: uint16 little-endian, whatever the host.
   std::vector<std::uint8_t> raw(2 * pixels);
   for (std::size_t i = 0; i < pixels; ++i) {
     raw[2 * i] = static_cast<std::uint8_t>(depth_mm[i] & 0xff);

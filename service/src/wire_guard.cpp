@@ -77,7 +77,7 @@ class Walker {
     return array(n, 1, limits_.max_string_bytes, field);
   }
 
-  /// The 8-byte fingerprint of T (the value of T::getHash(), SPEC §4).
+  /// The 8-byte fingerprint of T (the value of T::getHash(), docs/lcm_interface.md).
   bool hash(std::int64_t expected, const char* type) {
     std::uint64_t h = 0;
     if (!read_u64(h, std::string(type) + " fingerprint")) return false;
@@ -118,7 +118,7 @@ class Walker {
   Rejection& why_;
 };
 
-// Layout walks, one per type, in the field order of lcmtypes/*.lcm (SPEC §4).
+// Layout walks, one per type, in the field order of lcmtypes/*.lcm (docs/lcm_interface.md).
 
 bool walk_image_msg(Walker& w, const std::string& f) {
   std::int32_t n = 0;

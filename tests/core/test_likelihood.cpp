@@ -18,7 +18,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// SPEC §2 written out directly in long double, independently of the library:
+/// docs/measurement_model.md written out directly in long double, independently of the library:
 /// log(β c_r N + (1 − β)/z_max) with c_r = 1/(Φ((z_max − ẑ)/σ) − Φ(−ẑ/σ)).
 long double reference_log_p(long double z, long double z_hat, const LikelihoodParams& p) {
   const long double sigma = std::sqrt(static_cast<long double>(p.sigma2));
@@ -57,9 +57,9 @@ double one_pixel(const InverseDepthLikelihood& model, double measured_m, double 
 
 }  // namespace
 
-// Values computed offline with mpmath at 40 digits from the SPEC §2 formula, defaults
+// Values computed offline with mpmath at 40 digits from the docs/measurement_model.md formula, defaults
 // σ² = 0.1, β = 0.01, z_max = 2 (d_min = 0.5), for a few (z, ẑ) pairs.
-/// The seed's parameters (σ² = 0.1, β = 0.01), which the reference values below were computed for.
+/// Fallon et al.'s parameters (σ² = 0.1, β = 0.01), which the reference values below were computed for.
 LikelihoodParams seed_params() {
   LikelihoodParams p;
   p.sigma2 = 0.1;
@@ -140,7 +140,7 @@ TEST(Likelihood, NormaliserEqualsNumericIntegration) {
 }
 
 // The hot path's cubic table for log c_r must agree with the exact reference within 1e-9
-// relative in log p (SPEC §2 hot-path requirement); measured across ẑ densely.
+// relative in log p (docs/measurement_model.md hot-path requirement); measured across ẑ densely.
 TEST(Likelihood, FastPathEqualsExactReference) {
   struct Setting {
     double sigma2, beta, d_min, d_max;

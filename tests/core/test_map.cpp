@@ -60,7 +60,7 @@ TEST(Map, MissesAreInfinite) {
 }
 
 TEST(Map, AxisAlignedRaysHitWallsEvenOnTriangleEdges) {
-  // SPEC §6: in non-robust mode rays with exactly zero direction components can slip through.
+  // docs/references.md "Embree": in non-robust mode rays with exactly zero direction components can slip through.
   // A cube room: every wall's diagonal edge lies where x, y or z coordinates are equal.
   const Map map(test::box_room(3, 3, 3));
   int checked = 0;

@@ -1,4 +1,4 @@
-// Depth payload decoding (SPEC §4 "Depth payloads"): formats, sizes, zlib and its bombs.
+// Depth payload decoding (docs/lcm_interface.md "Depth payloads"): formats, sizes, zlib and its bombs.
 #include <gtest/gtest.h>
 #include <zlib.h>
 

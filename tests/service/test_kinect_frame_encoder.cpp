@@ -1,4 +1,4 @@
-// kinect.frame_msg_t encoding (SPEC §4), shared by raymcl-sim and raymcl-openni2: every
+// kinect.frame_msg_t encoding (docs/lcm_interface.md), shared by raymcl-sim and raymcl-openni2: every
 // encoding decodes back to the same depth and colour through the service decoders and the wire
 // guard, and bad colour payloads are refused.
 #include <gtest/gtest.h>

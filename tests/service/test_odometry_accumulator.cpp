@@ -1,4 +1,4 @@
-// VO accumulation between processed depth frames (SPEC §3 "Prediction", §4 fovis.update_t).
+// VO accumulation between processed depth frames (docs/filter.md "Prediction", §4 fovis.update_t).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks the generated Python LCM bindings (SPEC §4): every module byte-compiles and imports
+"""Checks the generated Python LCM bindings (docs/lcm_interface.md): every module byte-compiles and imports
 without the `lcm` package (lcm-gen's Python types need only struct/io), and encodes raymcl's own
 types to exactly the bytes the C++ bindings produce, and decodes them back.
 

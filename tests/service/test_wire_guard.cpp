@@ -1,4 +1,4 @@
-// Pre-decode guards on raw LCM buffers (SPEC §5: the daemon never dies of a message).
+// Pre-decode guards on raw LCM buffers (README.md "Programs": the daemon never dies of a message).
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-# raymcl-bench: per-stage timing of whole filter steps (SPEC §5, seed figs 1.9/1.10).
+# raymcl-bench: per-stage timing of whole filter steps (README.md "Programs", seed figs 1.9/1.10).
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(raymcl-bench main.cpp bench.cpp naive_prototype.cpp report.cpp chart.cpp)

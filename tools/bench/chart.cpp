@@ -1,4 +1,4 @@
-// The --png chart: one stacked bar per configuration (seed fig. 1.9 style), drawn with OpenCV.
+// The --png chart: one stacked bar per configuration (Fallon et al. fig. 1.9 style), drawn with OpenCV.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -184,7 +184,7 @@ void write_chart(const std::vector<ConfigResult>& results, const std::string& pa
     cv::putText(canvas, label, {plot.x - 6 - tw, y + 4}, kFont, 0.4, black, 1, cv::LINE_AA);
   }
   put_vertical_text(canvas, "ms", {16, plot.y + plot.height / 2}, false, 0.5, black);
-  // The 10 Hz budget of the seed's fig 1.9: a step under this line keeps up with the camera.
+  // The 10 Hz budget of Fallon et al.'s fig 1.9: a step under this line keeps up with the camera.
   if (y_max > 100.0) {
     const int y = y_of(100.0);
     for (int xd = plot.x; xd < plot.x + plot.width; xd += 12)

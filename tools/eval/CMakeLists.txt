@@ -1,4 +1,4 @@
-# raymcl-eval: Monte Carlo evaluation over particle counts and seeds (SPEC §5, seed §1.4).
+# raymcl-eval: Monte Carlo evaluation over particle counts and seeds (README.md "Programs", seed §1.4).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(raymcl-eval
   main.cpp

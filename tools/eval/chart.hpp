@@ -2,7 +2,7 @@
 /// \file chart.hpp
 /// A small x–y chart drawn with OpenCV into a region of an image: axes with ticks (linear or
 /// log x), series of lines and markers, dashed reference lines, a legend. Enough for the
-/// seed's figs. 1.5 and 1.6; no plotting library is needed.
+/// Fallon et al.'s figs. 1.5 and 1.6; no plotting library is needed.
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <string>

@@ -46,7 +46,7 @@ std::optional<EvalOptions> parse_eval_options(int argc, const char* const* argv,
       ("jobs,j", po::value<int>()->default_value(0), "runs in parallel, one process each (0 = one per core)")
       ("adaptive", "keep KLD adaptation on (a count is then only the initial size)")
       ("json", po::value<std::string>(), "write one JSON object per run to this file")
-      ("plot-dir", po::value<std::string>(), "write accuracy.png (seed fig. 1.5) and timing.png (fig. 1.6) here")
+      ("plot-dir", po::value<std::string>(), "write accuracy.png (Fallon et al. fig. 1.5) and timing.png (fig. 1.6) here")
       ("plot-size", po::value<std::string>()->default_value("1000,600"), "W,H of each plot (pixels)")
       ("lost-error", po::value<double>()->default_value(o.metrics.lost_error_m),
        "a run is lost when its error stays above this (m) ...")
@@ -115,7 +115,7 @@ std::optional<EvalOptions> parse_eval_options(int argc, const char* const* argv,
     throw UsageError(e.what());
   }
   // Without an initial pose the filter would wait for RAYMCL_INIT; a Monte Carlo evaluation of
-  // tracking starts where the ground truth starts (as the seed's runs were aligned to LIDAR).
+  // tracking starts where the ground truth starts (as Fallon et al.'s runs were aligned to LIDAR).
   if (o.config.init.mode == service::InitMode::kNone) {
     o.config.init.mode = service::InitMode::kPose;
     o.config.init.tum_file = o.gt_path;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file eval_options.hpp
 /// raymcl-eval's command line: the Monte Carlo design (particle counts × runs), outputs, and
-/// every localizer flag of SPEC §5 except --particles, which here is the list of counts.
+/// every localizer flag of README.md "Programs" except --particles, which here is the list of counts.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -20,8 +20,8 @@ struct EvalOptions {
   std::string log_path;                 ///< --log: LCM log with depth frames and VO.
   std::string gt_path;                  ///< --gt: ground-truth camera poses (TUM).
   std::vector<int> particle_counts{12, 25, 50, 100, 200, 400, 1000};  ///< --particles: counts
-                                        ///< evaluated (the seed's fig. 1.5 used 12 … 400).
-  int runs = 20;                        ///< --runs: seeds per count (seed §1.4: 20 runs).
+                                        ///< evaluated (Fallon et al.'s fig. 1.5 used 12 … 400).
+  int runs = 20;                        ///< --runs: seeds per count (Fallon et al. §1.4: 20 runs).
   int jobs = 0;                         ///< --jobs: runs in parallel (0 = one per core).
   bool adaptive = false;                ///< --adaptive: keep KLD adaptation on (then a count is
                                         ///< only the initial size). Off by default so each run

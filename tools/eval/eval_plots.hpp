@@ -1,6 +1,6 @@
 #pragma once
 /// \file eval_plots.hpp
-/// The seed's evaluation figures as PNGs: accuracy.png (fig. 1.5: median error and share of
+/// Fallon et al.'s evaluation figures (docs/references.md) as PNGs: accuracy.png (fig. 1.5: median error and share of
 /// estimates within 3σ against the particle count, log x) and timing.png (fig. 1.6: filter
 /// milliseconds per frame against the particle count). Every run is a faint dot; the line is
 /// the per-count summary of the table.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file eval_report.hpp
-/// Summaries of the Monte Carlo runs per particle count (the seed's fig. 1.5 averages 20 runs)
+/// Summaries of the Monte Carlo runs per particle count (Fallon et al.'s fig. 1.5 averages 20 runs)
 /// and their text forms: a markdown table and per-run JSON.
 #include <iosfwd>
 #include <string>

@@ -1,6 +1,6 @@
-// raymcl-eval: Monte Carlo evaluation (SPEC §5, seed §1.4): the localizer over one log for
+// raymcl-eval: Monte Carlo evaluation (README.md "Programs", Fallon et al. §1.4): the localizer over one log for
 // particle counts × seeds, each run in its own process, scored against ground truth; a markdown
-// table on stdout, per-run JSON, and the seed's figs. 1.5/1.6 as PNGs.
+// table on stdout, per-run JSON, and Fallon et al.'s figs. 1.5/1.6 as PNGs.
 #include <lcm/lcm-cpp.hpp>
 #include <sys/stat.h>
 #include <sys/wait.h>

@@ -1,5 +1,5 @@
 # raymcl-map: mesh info, conversion, occupancy-grid extrusion, TSDF fusion of RGB-D recordings,
-# simplification and pose-file transforms (SPEC §5; tools/map/README.md).
+# simplification and pose-file transforms (README.md "Programs"; tools/map/README.md).
 find_package(yaml-cpp REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

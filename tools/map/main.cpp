@@ -1,4 +1,4 @@
-// raymcl-map: map tools (SPEC §5): info, convert, extrude here; fuse, simplify and
+// raymcl-map: map tools (README.md "Programs"): info, convert, extrude here; fuse, simplify and
 // transform-poses in their own files (map_commands.hpp).
 // Exit codes: 0 success, 1 a bad or unreadable file, 2 bad arguments.
 #include <boost/program_options.hpp>

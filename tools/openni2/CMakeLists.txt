@@ -1,4 +1,4 @@
-# raymcl-openni2: OpenNI2 camera or .oni recording -> KINECT_FRAME (SPEC §5). Debian 12 ships
+# raymcl-openni2: OpenNI2 camera or .oni recording -> KINECT_FRAME (README.md "Programs"). Debian 12 ships
 # OpenNI2 (libopenni2-dev) without a CMake config or pkg-config file: headers in
 # /usr/include/openni2, library libOpenNI2.so.
 find_path(OPENNI2_INCLUDE_DIR NAMES OpenNI.h PATH_SUFFIXES openni2)

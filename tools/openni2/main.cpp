@@ -1,5 +1,5 @@
 // raymcl-openni2: an OpenNI2 camera (or .oni recording, or OpenNI2's Dummy test device) →
-// kinect.frame_msg_t on KINECT_FRAME (SPEC §5): depth in millimetres, registered to colour when
+// kinect.frame_msg_t on KINECT_FRAME (README.md "Programs"): depth in millimetres, registered to colour when
 // the device can, RGB raw or JPEG, published live or written to an LCM log.
 #include <csignal>
 #include <chrono>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file timestamp_mapper.hpp
 /// Device timestamps (OpenNI2: microseconds since the stream or recording started) → bus utimes
-/// (SPEC §1: int64 microseconds): the first frame gets a base time (the wall clock when it
+/// (docs/frames.md: int64 microseconds): the first frame gets a base time (the wall clock when it
 /// arrived), later frames that base plus the device time elapsed, so frame spacing is the
 /// device's own. A device clock that steps back or jumps (a recording looping, a device reset)
 /// advances by one nominal period instead, so utimes always increase.

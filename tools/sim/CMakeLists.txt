@@ -1,4 +1,4 @@
-# raymcl-sim: RGB-D simulator (SPEC §5): depth + colour with Kinect noise, VO and ground truth
+# raymcl-sim: RGB-D simulator (README.md "Programs"): depth + colour with Kinect noise, VO and ground truth
 # from a mesh, to an LCM log, the live bus, a TUM RGB-D folder or PCD clouds. The parts are the
 # raymcl_sim_tool library (unit-tested in tests/tools/sim/); main.cpp only parses and reports.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)

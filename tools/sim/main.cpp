@@ -1,4 +1,4 @@
-// raymcl-sim: RGB-D simulator (SPEC §5, seed §1.5). From a mesh and a trajectory (a TUM file or
+// raymcl-sim: RGB-D simulator (README.md "Programs", Fallon et al. §1.5). From a mesh and a trajectory (a TUM file or
 // a path generated through free space) renders 640×480 depth and colour with a Kinect noise
 // model, simulates visual odometry, and writes an LCM log, publishes live, or writes a TUM RGB-D
 // folder, ground truth and point clouds. The work is in the raymcl_sim_tool library.

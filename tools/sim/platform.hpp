@@ -1,6 +1,6 @@
 #pragma once
 /// \file platform.hpp
-/// What carries the camera (SPEC §1, §3: the filter's particles are body poses; a camera is
+/// What carries the camera (docs/frames.md, §3: the filter's particles are body poses; a camera is
 /// mounted on the body with T_body_cam). Hand-held: the camera moves as a person carries it and
 /// the body follows it, T_map_body = T_map_cam · T_body_cam⁻¹. Robot: the body is level at a
 /// constant height and moves smoothly in the plane; the camera rides on it,

@@ -1,6 +1,6 @@
 #pragma once
 /// \file vo_simulator.hpp
-/// Simulated visual odometry (fovis.update_t, SPEC §4): the camera motion between consecutive
+/// Simulated visual odometry (fovis.update_t, docs/lcm_interface.md): the camera motion between consecutive
 /// frames, T_prev_curr in the optical frame, with random-walk noise, a slow systematic bias
 /// (scale error and heading drift, as VO typically drifts), random dropouts and dropout bursts.
 ///

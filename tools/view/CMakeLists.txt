@@ -1,4 +1,4 @@
-# raymcl-view: pictures of a localization run (SPEC §5): measured vs simulated depth of a frame,
+# raymcl-view: pictures of a localization run (README.md "Programs"): measured vs simulated depth of a frame,
 # and a top-down map slice with trajectories and the particle cloud.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(raymcl-view

@@ -1,6 +1,6 @@
 #pragma once
 /// \file depth_view.hpp
-/// The picture of seed fig. 1.3: a frame's measured depth beside the depth simulated (ray-cast)
+/// The picture of Fallon et al. fig. 1.3: a frame's measured depth beside the depth simulated (ray-cast)
 /// from the filter's pose, at the full camera resolution and at the decimated W×H the
 /// likelihood uses, colour-mapped with a colour bar.
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
-// raymcl-view: pictures of a localization run (SPEC §5): measured vs simulated depth of one
-// frame (seed fig. 1.3), and the particle cloud and trajectories over a top-down map slice.
+// raymcl-view: pictures of a localization run (README.md "Programs"): measured vs simulated depth of one
+// frame (Fallon et al. fig. 1.3), and the particle cloud and trajectories over a top-down map slice.
 #include "canvas.hpp"
 #include "command_line.hpp"
 #include "depth_view.hpp"

@@ -16,7 +16,7 @@ const char* const kUsage =
     "usage: raymcl-view depth --log IN.lcm [--frame K] [localizer flags] --out FILE.png [--size PX]\n"
     "       raymcl-view map --map MESH [--tum EST.txt] [--gt GT.txt] [--particles-log OUT.lcm] [--frame K]\n"
     "                   --out FILE.png [--height H] [--size PX]\n"
-    "Pictures of a localization run (SPEC §5). Exit codes: 0 success, 1 bad or unwritable file, 2 bad arguments.\n";
+    "Pictures of a localization run (README.md, Programs). Exit codes: 0 success, 1 bad or unwritable file, 2 bad arguments.\n";
 
 void add_common(po::options_description& options) {
   options.add_options()("help,h", "show this help")

@@ -1,5 +1,5 @@
 # raymcl-vo: visual odometry with OpenCV's RGB-D odometry (opencv_contrib rgbd, Debian
-# libopencv-contrib-dev) -> fovis.update_t (SPEC §5).
+# libopencv-contrib-dev) -> fovis.update_t (README.md "Programs").
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs rgbd)
 if(NOT OpenCV_FOUND)
   message(STATUS "raymcl-vo: OpenCV with the contrib rgbd module not found (install libopencv-contrib-dev); skipping")

@@ -1,4 +1,4 @@
-// raymcl-vo: visual odometry for users without fovis (SPEC §5). Subscribes kinect.frame_msg_t on
+// raymcl-vo: visual odometry for users without fovis (README.md "Programs"). Subscribes kinect.frame_msg_t on
 // KINECT_FRAME, aligns each frame to the previous one with OpenCV's RGB-D odometry (opencv_contrib
 // rgbd) and publishes fovis.update_t on KINECT_REL_ODOMETRY; or, with --log IN --out-log OUT,
 // copies a log adding the VO events, for raymcl-replay.

@@ -8,7 +8,7 @@
 /// (velocity_filter.hpp). The colour methods add grey-level terms (photometric_alignment.hpp)
 /// to the refinement, choose between starts by grey-level RMS, try turns in place when no start
 /// aligns the colour, and call a delta whose colour still disagrees REPROJECTION_ERROR. The
-/// result is the frame-to-frame delta T_prev_curr of fovis.update_t (SPEC §4): it maps points of
+/// result is the frame-to-frame delta T_prev_curr of fovis.update_t (docs/lcm_interface.md): it maps points of
 /// the current camera (optical) frame into the previous one.
 ///
 /// Why keyframes: a Kinect quantises depth in steps of z²/(8·f·b), 5 cm at 4 m; a camera walking

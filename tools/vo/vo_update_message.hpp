@@ -1,6 +1,6 @@
 #pragma once
 /// \file vo_update_message.hpp
-/// An odometry result as fovis.update_t (SPEC §4).
+/// An odometry result as fovis.update_t (docs/lcm_interface.md).
 #include "fovis/update_t.hpp"
 #include "visual_odometry.hpp"
 

@@ -1,4 +1,4 @@
-# raymcl-web: the live view of the localizer in a browser (SPEC §5; tools/web/README.md).
+# raymcl-web: the live view of the localizer in a browser (README.md "Programs"; tools/web/README.md).
 # HTTP and WebSocket with Boost.Beast (header-only, Debian's libboost-dev); the page's files in
 # www/ are compiled into the binary (embed_assets.cmake), so build/bin/raymcl-web needs nothing
 # beside it. raymcl_web holds everything but main() so that tests link the parts.

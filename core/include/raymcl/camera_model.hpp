@@ -1,6 +1,6 @@
 #pragma once
 /// \file camera_model.hpp
-/// Pinhole depth camera and its decimation to the W×H likelihood image (SPEC §2).
+/// Pinhole depth camera and its decimation to the W×H likelihood image (docs/measurement_model.md).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>

@@ -46,7 +46,7 @@ struct ClusterParams {
 int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& params,
                       std::vector<int>& cluster_of);
 
-/// The estimate of SPEC §3: mean and covariance of the heaviest cluster (the whole cloud when
+/// The estimate of docs/filter.md: mean and covariance of the heaviest cluster (the whole cloud when
 /// it is one cluster). Also returns that cluster's share of the total weight via `mass`.
 /// Ties go to the lower cluster number. Preconditions as weighted_mean.
 PoseEstimate heaviest_cluster_estimate(const std::vector<Pose3d>& poses,

@@ -1,6 +1,6 @@
 #pragma once
 /// \file likelihood.hpp
-/// The per-pixel inverse-depth measurement model of SPEC §2 (seed eq. 1.1, 1.2):
+/// The per-pixel inverse-depth measurement model of docs/measurement_model.md (Fallon et al. eq. 1.1, 1.2):
 ///   p(z | ẑ) = β · c_r(ẑ) · N(z; ẑ, σ²) + (1 − β) · U(z; 0, z_max),   z_max = 1 / d_min.
 #include <cstddef>
 #include <vector>
@@ -35,7 +35,7 @@ class InverseDepthLikelihood {
   double z_max() const { return z_max_; }
 
   /// Simulated inverse depth from a ray-cast optical depth: 1/d, or 1/d_max when d is +inf,
-  /// NaN, ≤ 0 or beyond d_max (SPEC §2: a miss within range reads 1/d_max). A hit nearer than
+  /// NaN, ≤ 0 or beyond d_max (docs/measurement_model.md: a miss within range reads 1/d_max). A hit nearer than
   /// d_min is kept (ẑ > z_max): the truncated normal then piles up at z_max, as the formula says.
   double simulated_inverse_depth(double depth_m) const;
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file pose.hpp
 /// Rigid-body types and the few SE(3) helpers every module shares.
-/// Frames follow SPEC §1: map Z up; camera optical X right, Y down, Z forward.
+/// Frames follow docs/frames.md: map Z up; camera optical X right, Y down, Z forward.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file random.hpp
 /// Counter-based random streams: the numbers a particle draws in a frame depend only on
-/// (seed, frame, particle, purpose), never on which thread runs it (SPEC §3 determinism).
+/// (seed, frame, particle, purpose), never on which thread runs it (docs/filter.md determinism).
 #include <cstdint>
 #include <cmath>
 

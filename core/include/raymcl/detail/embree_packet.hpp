@@ -48,7 +48,7 @@ inline int choose_packet_width(RTCDevice device, int requested) {
 }
 
 /// Sets the lane fields Embree never writes (origin, tnear, time, mask, id, flags) for every lane
-/// of a packet, so a packet can be re-used with only directions, tfar and hit IDs reset (SPEC §6:
+/// of a packet, so a packet can be re-used with only directions, tfar and hit IDs reset (docs/references.md "Embree":
 /// mask −1, flags 0).
 template <int K>
 void init_packet_lanes(typename EmbreePacket<K>::RayHit& rh, float org_x, float org_y, float org_z,

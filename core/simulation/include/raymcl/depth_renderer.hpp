@@ -1,6 +1,6 @@
 #pragma once
 /// \file depth_renderer.hpp
-/// Full-resolution RGB-D rendering of the map for the simulator (seed §1.5): optical depth,
+/// Full-resolution RGB-D rendering of the map for the simulator (Fallon et al. §1.5): optical depth,
 /// surface normal, incidence angle and colour of every pixel of a pinhole camera, traced with
 /// Embree ray packets over image tiles in parallel. I/O-free; noise is kinect_noise.hpp's job.
 #include <cstdint>

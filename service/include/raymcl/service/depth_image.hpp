@@ -1,6 +1,6 @@
 #pragma once
 /// \file depth_image.hpp
-/// A decoded depth frame in the project's canonical form (SPEC §1: uint16 millimetres,
+/// A decoded depth frame in the project's canonical form (docs/frames.md: uint16 millimetres,
 /// 0 = no return), independent of the wire type it came from.
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file kinect_frame_encoder.hpp
-/// An RGB-D frame as kinect.frame_msg_t (SPEC §4): depth DEPTH_MM (uint16 mm, little-endian),
+/// An RGB-D frame as kinect.frame_msg_t (docs/lcm_interface.md): depth DEPTH_MM (uint16 mm, little-endian),
 /// zlib-compressed (COMPRESSION_ZLIB, uncompressed_size = w·h·2) or raw (COMPRESSION_NONE);
 /// colour VIDEO_RGB raw, VIDEO_RGB_JPEG, or VIDEO_NONE when there is none. Used by the
 /// simulator and the OpenNI2 driver.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file localizer_cli.hpp
-/// The flags every localizing program accepts (SPEC §5), each overriding the config file.
+/// The flags every localizing program accepts (README.md "Programs"), each overriding the config file.
 #include <boost/program_options.hpp>
 #include <optional>
 #include <string>

@@ -1,11 +1,11 @@
 #pragma once
 /// \file odometry_accumulator.hpp
-/// Collects visual-odometry increments (fovis.update_t on KINECT_REL_ODOMETRY, SPEC §4) and
-/// hands the filter the delta between two depth frames it processes (SPEC §3 "Prediction").
+/// Collects visual-odometry increments (fovis.update_t on KINECT_REL_ODOMETRY, docs/lcm_interface.md) and
+/// hands the filter the delta between two depth frames it processes (docs/filter.md "Prediction").
 ///
 /// A fovis update is the motion T_prev_curr (optical frame: it maps points of the camera at
 /// `timestamp` into the camera at `prev_timestamp`) between two of the VO's own frames. The
-/// localizer may skip frames (it processes only the newest, SPEC §5), so the delta from depth
+/// localizer may skip frames (it processes only the newest, README.md "Programs"), so the delta from depth
 /// frame t_prev to t_curr is the product of the chain of updates
 /// (t_prev, t1] (t1, t2] … (tk, t_curr]. If any link is missing or not ESTIMATE_VALID there is
 /// no delta and the filter falls back to constant velocity.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file trajectory_metrics.hpp
-/// Accuracy of an estimated trajectory against ground truth, as in the seed's Monte Carlo
+/// Accuracy of an estimated trajectory against ground truth, as in Fallon et al.'s Monte Carlo
 /// evaluation (§1.4, fig. 1.5): median and RMS position error, median rotation error, the share
 /// of estimates whose published covariance covers the true position ("within 3σ"), whether the
 /// run got lost, and the filter's time per frame (fig. 1.6). I/O-free; raymcl-eval prints it.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file tum_trajectory.hpp
-/// TUM trajectory files (SPEC §1): one line per pose, `t tx ty tz qx qy qz qw`, t in seconds,
+/// TUM trajectory files (docs/frames.md): one line per pose, `t tx ty tz qx qy qz qw`, t in seconds,
 /// the camera optical frame in the map frame; '#' starts a comment.
 #include <cstdint>
 #include <iosfwd>
