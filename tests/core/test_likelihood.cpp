@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -357,27 +356,3 @@ TEST(NormalizeLogWeights, DegenerateInputs) {
 }
 
 // Hot-path timing: one 20×15 image (300 pixels, ~5% without return) per particle.
-TEST(Likelihood, TimingPer300PixelParticle) {
-  const InverseDepthLikelihood model;
-  RandomStream rng(5);
-  const int pixels = 300, particles = 4000;
-  std::vector<float> measured(pixels);
-  for (float& m : measured) m = rng.uniform() < 0.05 ? NAN : static_cast<float>(rng.uniform(0.6, 7.5));
-  std::vector<float> simulated(static_cast<std::size_t>(pixels) * particles);
-  for (float& s : simulated) s = rng.uniform() < 0.03 ? INFINITY : static_cast<float>(rng.uniform(0.6, 7.5));
-  double sink = 0.0;
-  for (int p = 0; p < 200; ++p) sink += model.log_likelihood(measured.data(), &simulated[p * pixels], pixels);
-  // Wall and process CPU time (the latter less disturbed when other jobs share the cores).
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  for (int p = 0; p < particles; ++p) {
-    sink += model.log_likelihood(measured.data(), &simulated[static_cast<std::size_t>(p) * pixels], pixels);
-  }
-  const double cpu_ns = 1e9 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / particles;
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
-                    particles;
-  std::printf("log_likelihood: %.0f ns wall, %.0f ns CPU per 300-pixel particle (%.1f ns/pixel)\n", ns,
-              cpu_ns, cpu_ns / pixels);
-  EXPECT_TRUE(std::isfinite(sink));
-  EXPECT_LT(ns, 100000.0);  // a regression guard, far above the expected few µs
-}

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -368,35 +367,4 @@ TEST(RayCaster, ThreadSafeRendering) {
     for (std::size_t i = b; i < e; ++i) caster.render(poses[i], &parallel[i * 300]);
   });
   for (std::size_t i = 0; i < serial.size(); ++i) ASSERT_EQ(serial[i], parallel[i]);
-}
-
-TEST(RayCaster, ReportsSpeed) {
-  // Informational: single-thread rays/s at 20×15 (the likelihood image) for the log.
-  const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
-  const auto measure = [&](const Map& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                           const char* name) {
-    RandomStream rng(11, 0, 0, StreamPurpose::kTest);
-    std::vector<Pose3d> poses;
-    for (int i = 0; i < 2000; ++i)
-      poses.push_back(camera_pose(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
-                                  rng.uniform(lo.z(), hi.z()), rng.normal(0, 0.05),
-                                  rng.normal(0, 0.05), rng.uniform(-M_PI, M_PI)));
-    std::vector<float> depth(cam.pixel_count());
-    for (int width : {0, 4, 8, 16}) {
-      const RayCaster caster(map, cam.rays(), {8.f, 0.f, width, RayCastMode::kPackets});
-      const auto t0 = std::chrono::steady_clock::now();
-      for (const auto& T : poses) caster.render(T, depth.data());
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%s: packet width %2d%s: %.1f Mrays/s\n", name, caster.packet_width(),
-                  width == 0 ? " (auto)" : "", poses.size() * depth.size() / s / 1e6);
-    }
-    const RayCaster caster(map, cam.rays(), {});
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const auto& T : poses) caster.render_scalar(T, depth.data());
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s: scalar: %.1f Mrays/s\n", name, poses.size() * depth.size() / s / 1e6);
-  };
-  measure(Map(test::box_room(4, 3, 2.5)), {0.5, 0.5, 1.0}, {3.5, 2.5, 1.8}, "box room");
-  if (!willow_path().empty())
-    measure(Map(load_mesh(willow_path())), {5, 5, 1.2}, {50, 40, 1.6}, "Willow Garage");
 }
