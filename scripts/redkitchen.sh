@@ -47,9 +47,10 @@ camera:
   intrinsics: [640, 480, 585.0, 585.0, 320.0, 240.0]
 YAML
 
-replay() {  # replay NAME CONFIG LOG: one localization run; its error line goes to $OUT/NAME.txt
-  "$BIN/raymcl-replay" --config "$2" --map "$OUT/map.ply" --log "$3" \
-    --init-tum "$OUT/ground_truth.txt" --gt "$OUT/ground_truth.txt" \
+replay() {  # replay NAME CONFIG LOG [PREFIX]: one localization run in the map $OUT/PREFIXmap.ply
+  # with the truth $OUT/PREFIXground_truth.txt; its error line goes to $OUT/NAME.txt
+  "$BIN/raymcl-replay" --config "$2" --map "$OUT/${4:-}map.ply" --log "$3" \
+    --init-tum "$OUT/${4:-}ground_truth.txt" --gt "$OUT/${4:-}ground_truth.txt" \
     --tum-out "$OUT/$1_estimate.txt" --quiet | tee "$OUT/$1.txt"
 }
 echo "== localizing the log in the map: default configuration"
@@ -92,13 +93,8 @@ done
   --transform "$OUT/ends_map.transform.txt" --vo synthetic --vo-noise-trans 0.027 \
   --vo-noise-rot 1.1 --gt-tum "$OUT/ends_ground_truth.txt" --check-map "$OUT/ends_map.ply" \
   --out-log "$OUT/ends.lcm" --quiet | tee "$OUT/ends_import.txt"
-replay_ends() {  # replay_ends NAME CONFIG
-  "$BIN/raymcl-replay" --config "$2" --map "$OUT/ends_map.ply" --log "$OUT/ends.lcm" \
-    --init-tum "$OUT/ends_ground_truth.txt" --gt "$OUT/ends_ground_truth.txt" \
-    --tum-out "$OUT/$1_estimate.txt" --quiet | tee "$OUT/$1.txt"
-}
-replay_ends ends_default "$OUT/default.yaml"
-replay_ends ends_real "$CONFIG"
+replay ends_default "$OUT/default.yaml" "$OUT/ends.lcm" ends_
+replay ends_real "$CONFIG" "$OUT/ends.lcm" ends_
 
 triangles=$(sed -n 's/^[^ ]*: \([0-9]*\) triangles.*/\1/p' "$OUT/fuse.txt" | head -1)
 echo
