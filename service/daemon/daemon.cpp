@@ -63,9 +63,9 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
   if (!options_.quiet)
     localizer_.set_note_sink(
         [](const std::string& note) { std::fprintf(stderr, "raymcl-daemon: %s\n", note.c_str()); });
-  for (const std::string& channel :
-       {config.channels.kinect_frame, config.channels.openni_frame, config.channels.odometry,
-        config.channels.init}) {
+  std::vector<std::string> inputs = frame_channels(config);
+  inputs.insert(inputs.end(), {config.channels.odometry, config.channels.init});
+  for (const std::string& channel : inputs) {
     // The C API with a static callback: lcm-cpp's member-function subscription casts its
     // void* back to a polymorphic wrapper, which UBSan's vptr check (make test-sanitize) takes
     // for a bad object in liblcm 1.3.1 and crashes on; behaviour is the same.

@@ -1,5 +1,6 @@
 #include "filter_worker.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <string>
 
@@ -25,7 +26,7 @@ void FilterWorker::fault(const char* where, const char* what,
 
 void FilterWorker::apply(Inbox::Batch&& batch) {
   for (const Overflow& o : batch.overflow) {
-    if (input_kind(localizer_.config().channels, o.channel) == InputKind::kFrame)
+    if (input_kind(localizer_.config(), o.channel) == InputKind::kFrame)
       localizer_.drop_frame(o.reason, std::nullopt, {}, o.count);
     else
       localizer_.refuse(o.channel,
@@ -41,11 +42,21 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
     try {
       auto frame = localizer_.accept(item.channel, std::move(item.input), item.recv_utime);
       if (!frame) continue;
-      // The newest frame is the one to process: a frame still waiting for its VO is stale.
-      if (pending_)
-        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(pending_->input).utime);
+      // The newest frame is the one to process: a frame of its camera still waiting for its VO
+      // is stale.
+      const auto same_camera = std::find_if(pending_.begin(), pending_.end(), [&](const Posted& p) {
+        return std::get<DepthImage>(p.input).camera == frame->camera;
+      });
+      if (same_camera != pending_.end()) {
+        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(same_camera->input).utime);
+        pending_.erase(same_camera);
+      }
+      const std::int64_t utime = frame->utime;
       item.input = std::move(*frame);
-      pending_ = std::move(item);
+      const auto at = std::find_if(pending_.begin(), pending_.end(), [&](const Posted& p) {
+        return std::get<DepthImage>(p.input).utime > utime;
+      });
+      pending_.insert(at, std::move(item));
     } catch (const std::exception& e) {
       fault(("handling " + item.channel).c_str(), e.what(), std::nullopt);
     } catch (...) {
@@ -56,21 +67,21 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
 }
 
 std::optional<std::int64_t> FilterWorker::step(std::int64_t now_utime) {
-  if (!pending_) return std::nullopt;
-  const auto& image = std::get<DepthImage>(pending_->input);
-  const std::int64_t due =
-      pending_->recv_utime +
-      static_cast<std::int64_t>(localizer_.config().publish.odometry_wait_s * 1e6);
-  if (input_closed_ || now_utime >= due || localizer_.ready_to_process(image, now_utime)) {
+  const auto wait_us = static_cast<std::int64_t>(localizer_.config().publish.odometry_wait_s * 1e6);
+  while (!pending_.empty()) {
+    const auto& image = std::get<DepthImage>(pending_.front().input);
+    std::int64_t due = pending_.front().recv_utime + wait_us;
+    for (const Posted& p : pending_) due = std::min(due, p.recv_utime + wait_us);
+    if (!(input_closed_ || now_utime >= due || localizer_.ready_to_process(image, now_utime)))
+      return due;
     process_pending();
-    return std::nullopt;
   }
-  return due;
+  return std::nullopt;
 }
 
 void FilterWorker::process_pending() {
-  Posted frame = std::move(*pending_);
-  pending_.reset();
+  Posted frame = std::move(pending_.front());
+  pending_.erase(pending_.begin());
   const auto& image = std::get<DepthImage>(frame.input);
   // Every outcome of process_frame counts the frame as received: a fault after that must not
   // count it again.
@@ -97,9 +108,9 @@ void FilterWorker::process_pending() {
 }
 
 void FilterWorker::shutdown() {
-  if (!pending_) return;
-  localizer_.drop_frame(Reason::kShutdown, std::get<DepthImage>(pending_->input).utime);
-  pending_.reset();
+  for (const Posted& p : pending_)
+    localizer_.drop_frame(Reason::kShutdown, std::get<DepthImage>(p.input).utime);
+  pending_.clear();
 }
 
 }  // namespace raymcl::service

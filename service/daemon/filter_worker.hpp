@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "inbox.hpp"
 #include "raymcl/service/localizer.hpp"
@@ -30,12 +31,13 @@ class FilterWorker {
   void apply(Inbox::Batch&& batch);
   /// Processes the waiting frame if it is due at `now_utime`: its VO is in, VO is absent, its
   /// wait is over, or no more input will come. Returns when the waiting frame falls due (µs),
-  /// or nothing when no frame waits.
+  /// or nothing when no frame waits. With several cameras the oldest waiting frame goes first,
+  /// when it is due or any later one is.
   std::optional<std::int64_t> step(std::int64_t now_utime);
   /// The daemon stops: a frame still waiting is dropped (shutdown).
   void shutdown();
 
-  bool frame_waiting() const { return pending_.has_value(); }
+  bool frame_waiting() const { return !pending_.empty(); }
   const ParticleBudget& budget() const { return budget_; }
   /// Reception to publication of the last processed frame (µs).
   std::int64_t last_latency_us() const { return last_latency_us_; }
@@ -48,7 +50,9 @@ class FilterWorker {
   Publish publish_;
   Clock clock_;
   ParticleBudget budget_;
-  std::optional<Posted> pending_;  ///< The newest good frame, waiting for its VO.
+  /// The newest good frame of each camera, waiting for its VO, sorted by frame time: a frame
+  /// supersedes only its own camera's (docs/filter.md "Several cameras").
+  std::vector<Posted> pending_;
   bool input_closed_ = false;
   std::int64_t last_latency_us_ = 0;
 };

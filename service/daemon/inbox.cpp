@@ -11,11 +11,17 @@ void Inbox::post(Posted&& item) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto* image = std::get_if<DepthImage>(&item.input);
-    if (image != nullptr && live_frame_) {
-      Posted& older = items_[live_frame_at_];
-      older.superseded_utime = std::get<DepthImage>(older.input).utime;
-      older.input = Ignored{};
-      live_frame_ = false;
+    const auto live = [&](int camera) {
+      return std::find_if(live_frames_.begin(), live_frames_.end(),
+                          [&](const auto& l) { return l.first == camera; });
+    };
+    if (image != nullptr) {
+      if (auto it = live(image->camera); it != live_frames_.end()) {
+        Posted& older = items_[it->second];
+        older.superseded_utime = std::get<DepthImage>(older.input).utime;
+        older.input = Ignored{};
+        live_frames_.erase(it);
+      }
     }
     if (items_.size() >= capacity_) {
       Posted& oldest = items_.front();
@@ -27,17 +33,10 @@ void Inbox::post(Posted&& item) {
         it = overflow_.insert(overflow_.end(), {oldest.channel, reason, 0});
       ++it->count;
       items_.pop_front();
-      if (live_frame_) {
-        if (live_frame_at_ == 0)
-          live_frame_ = false;
-        else
-          --live_frame_at_;
-      }
+      std::erase_if(live_frames_, [](const auto& l) { return l.second == 0; });
+      for (auto& l : live_frames_) --l.second;
     }
-    if (image != nullptr) {
-      live_frame_ = true;
-      live_frame_at_ = items_.size();
-    }
+    if (image != nullptr) live_frames_.emplace_back(image->camera, items_.size());
     items_.push_back(std::move(item));
   }
   wake_.notify_one();
@@ -59,7 +58,7 @@ Inbox::Batch Inbox::take() {
   items_.clear();
   batch.overflow.swap(overflow_);
   batch.closed = closed_;
-  live_frame_ = false;
+  live_frames_.clear();
   return batch;
 }
 

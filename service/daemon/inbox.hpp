@@ -2,7 +2,7 @@
 /// \file inbox.hpp
 /// The daemon's hand-over from the LCM thread to the filter thread: decoded inputs in arrival
 /// order, of which at most one is a live depth frame (a newer frame supersedes the one still
-/// waiting, which leaves a marker with its time), bounded (beyond the capacity the oldest input
+/// waiting, which leaves a marker with its time; per camera), bounded (beyond the capacity the oldest input
 /// is dropped and tallied). The one mutex between the threads is private to this class and held
 /// only to move items in or out: the filter thread applies what it takes without it, so the LCM
 /// thread never waits for a filter step, a RAYMCL_INIT or a status message.
@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "raymcl/service/bus_decoder.hpp"
@@ -67,8 +68,9 @@ class Inbox {
   std::deque<Posted> items_;
   std::vector<Overflow> overflow_;
   bool closed_ = false;
-  bool live_frame_ = false;        ///< items_ holds a frame that is not superseded.
-  std::size_t live_frame_at_ = 0;  ///< Its index in items_ (valid when live_frame_).
+  /// Per camera (DepthImage::camera) with a frame in items_ that is not superseded: its index.
+  /// A newer frame supersedes only a frame of its own camera (docs/filter.md "Several cameras").
+  std::vector<std::pair<int, std::size_t>> live_frames_;
 };
 
 }  // namespace raymcl::service

@@ -1,5 +1,7 @@
 #include "raymcl/service/bus_decoder.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include "bot_core/images_t.hpp"
@@ -15,6 +17,12 @@ InputKind input_kind(const ChannelConfig& channels, const std::string& channel) 
   return InputKind::kOther;
 }
 
+InputKind input_kind(const LocalizerConfig& config, const std::string& channel) {
+  if (frame_camera(config, channel)) return InputKind::kFrame;
+  const InputKind kind = input_kind(config.channels, channel);
+  return kind == InputKind::kFrame ? InputKind::kOther : kind;
+}
+
 BusDecoder::BusDecoder(const ChannelConfig& channels, const DecodeLimits& decode_limits,
                        const FrameSizeRule& frame_size, const WireLimits& wire_limits)
     : channels_(channels),
@@ -24,9 +32,19 @@ BusDecoder::BusDecoder(const ChannelConfig& channels, const DecodeLimits& decode
 
 BusDecoder::BusDecoder(const LocalizerConfig& config)
     : BusDecoder(config.channels, config.decode,
-                 FrameSizeRule::of(config.intrinsics, config.decimation)) {}
+                 FrameSizeRule::of(config.intrinsics, config.decimation)) {
+  for (const CameraConfig& camera : config.cameras)
+    rig_.push_back({camera.channel, FrameSizeRule::of(camera.intrinsics, camera.decimation),
+                    static_cast<std::int64_t>(std::llround(camera.time_offset_s * 1e6))});
+}
 
 bool BusDecoder::subscribed(const std::string& channel) const {
+  if (!rig_.empty()) {
+    for (const RigChannel& rig : rig_)
+      if (rig.channel == channel) return true;
+    const InputKind kind = input_kind(channels_, channel);
+    return kind == InputKind::kOdometry || kind == InputKind::kInit;
+  }
   return input_kind(channels_, channel) != InputKind::kOther;
 }
 
@@ -52,11 +70,41 @@ BusInput decode_as(const std::string& channel, const void* data, std::size_t siz
     return msg;
   }
 }
+
+/// A frame of a rig camera: a kinect.frame_msg_t or a bot_core.images_t by its fingerprint (the
+/// first 8 bytes of an LCM message), stamped with the camera and its clock offset.
+BusInput decode_rig_frame(const std::string& channel, const void* data, std::size_t size,
+                          int camera, std::int64_t time_offset_us, const WireLimits& wire_limits,
+                          const DecodeLimits& decode_limits, const FrameSizeRule& frame_size) {
+  std::uint64_t fingerprint = 0;
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  for (std::size_t i = 0; i < 8 && i < size; ++i) fingerprint = (fingerprint << 8) | bytes[i];
+  BusInput input =
+      fingerprint == static_cast<std::uint64_t>(bot_core::images_t::getHash())
+          ? decode_as<bot_core::images_t>(channel, data, size, wire_limits, decode_limits,
+                                          frame_size)
+          : decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits, decode_limits,
+                                           frame_size);
+  if (auto* image = std::get_if<DepthImage>(&input)) {
+    image->camera = camera;
+    image->utime += time_offset_us;
+  }
+  return input;
+}
 }  // namespace
 
 BusInput BusDecoder::decode(const std::string& channel, const void* data,
                             std::size_t size) const noexcept {
   try {
+    if (!rig_.empty()) {
+      for (std::size_t i = 0; i < rig_.size(); ++i)
+        if (rig_[i].channel == channel)
+          return decode_rig_frame(channel, data, size, static_cast<int>(i),
+                                  rig_[i].time_offset_us, wire_limits_, decode_limits_,
+                                  rig_[i].frame_size);
+      if (channel == channels_.kinect_frame || channel == channels_.openni_frame)
+        return Ignored{};
+    }
     if (channel == channels_.kinect_frame)
       return decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits_, decode_limits_,
                                             frame_size_);

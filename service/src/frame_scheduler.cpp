@@ -1,5 +1,7 @@
 #include "raymcl/service/frame_scheduler.hpp"
 
+#include <algorithm>
+
 namespace raymcl::service {
 
 FrameScheduler::FrameScheduler(Localizer& localizer, OutputHandler on_output)
@@ -14,20 +16,34 @@ void FrameScheduler::on_message(const std::string& channel, const void* data, st
 void FrameScheduler::on_input(const std::string& channel, BusInput&& input,
                               std::int64_t event_utime) {
   if (auto frame = localizer_.accept(channel, std::move(input), event_utime)) {
-    process_pending();  // The next frame came: the waiting one goes without its VO.
-    pending_ = std::move(*frame);
-    pending_event_utime_ = event_utime;
+    // The next frame of its camera came: the waiting one goes without its VO, after any frame
+    // of another camera older than it.
+    const auto same_camera = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) {
+      return p.image.camera == frame->camera;
+    });
+    if (same_camera != pending_.end()) {
+      const std::int64_t until = same_camera->image.utime;
+      while (!pending_.empty() && pending_.front().image.utime <= until) process_front();
+    }
+    const auto at = std::upper_bound(
+        pending_.begin(), pending_.end(), frame->utime,
+        [](std::int64_t utime, const Pending& p) { return utime < p.image.utime; });
+    pending_.insert(at, Pending{std::move(*frame), event_utime});
   }
-  if (pending_ && localizer_.ready_to_process(*pending_, event_utime)) process_pending();
+  while (!pending_.empty() && localizer_.ready_to_process(pending_.front().image, event_utime))
+    process_front();
 }
 
 void FrameScheduler::finish() { process_pending(); }
 
 void FrameScheduler::process_pending() {
-  if (!pending_) return;
-  const DepthImage image = std::move(*pending_);
-  pending_.reset();
-  if (auto out = localizer_.process_frame(image)) on_output_(*out, pending_event_utime_);
+  while (!pending_.empty()) process_front();
+}
+
+void FrameScheduler::process_front() {
+  Pending front = std::move(pending_.front());
+  pending_.erase(pending_.begin());
+  if (auto out = localizer_.process_frame(front.image)) on_output_(*out, front.event_utime);
 }
 
 }  // namespace raymcl::service

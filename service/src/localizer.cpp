@@ -32,17 +32,35 @@ std::string seconds_text(double s) {
 }
 }  // namespace
 
+/// The accumulator of a rig: with several cameras, frames fall inside the VO's intervals (VO
+/// runs on camera 0's frames), so deltas are interpolated there (docs/filter.md "Several
+/// cameras").
+namespace {
+OdometryAccumulatorConfig rig_odometry(const LocalizerConfig& config) {
+  OdometryAccumulatorConfig odometry = config.odometry;
+  if (config.cameras.size() > 1) odometry.interpolate_within_updates = true;
+  return odometry;
+}
+}  // namespace
+
 Localizer::Localizer(const LocalizerConfig& config)
-    : config_(config), odometry_(config.odometry) {
+    : config_(config), odometry_(rig_odometry(config)) {
   if (config_.map_file.empty()) throw std::runtime_error("no map given (--map or map.file)");
   map_ = std::make_unique<Map>(load_mesh(config_.map_file, config_.mesh));
   free_space_ = std::make_unique<FreeSpace>(*map_, localizer_free_space_options(config_));
   FilterConfig filter_config = config_.filter;
   filter_config.global_prior = {config_.init.height_min, config_.init.height_max};
-  const CameraSensorParams camera{config_.intrinsics, config_.decimation, config_.T_body_cam};
-  filter_ = std::make_unique<ParticleFilter>(
-      *map_, free_space_.get(), std::vector<CameraSensorParams>{camera}, filter_config);
-  decimator_ = std::make_unique<DecimatedCamera>(config_.intrinsics, config_.decimation);
+  cameras_ = rig_cameras(config_);
+  // Camera 0 is what the single-camera keys mean elsewhere (the init pose's camera frame).
+  config_.intrinsics = cameras_.front().intrinsics;
+  config_.T_body_cam = cameras_.front().T_body_cam;
+  std::vector<CameraSensorParams> sensors;
+  for (const CameraConfig& camera : cameras_) {
+    sensors.push_back({camera.intrinsics, camera.decimation, camera.T_body_cam});
+    decimators_.push_back(std::make_unique<DecimatedCamera>(camera.intrinsics, camera.decimation));
+  }
+  last_camera_frame_utime_.resize(cameras_.size());
+  filter_ = std::make_unique<ParticleFilter>(*map_, free_space_.get(), sensors, filter_config);
   initialize_from_config();
 }
 
@@ -54,6 +72,7 @@ void Localizer::note(const std::string& text) const {
 
 void Localizer::reset_stream() {
   last_frame_utime_.reset();
+  std::fill(last_camera_frame_utime_.begin(), last_camera_frame_utime_.end(), std::nullopt);
   odometry_heard_until_.reset();
   odometry_.reset();
 }
@@ -87,7 +106,7 @@ void Localizer::refuse(const std::string& channel, const Rejection& why, std::in
   const ReasonInfo& row = info(why.reason);
   const bool wire = row.layer == Layer::kWire;
   if (wire) stats_.messages_undecodable += n;
-  switch (input_kind(config_.channels, channel)) {
+  switch (input_kind(config_, channel)) {
     case InputKind::kFrame:
       if (row.frame_outcome == FrameOutcome::kDropped) {
         stats_.frames_received += n;
@@ -154,6 +173,8 @@ std::optional<DepthImage> Localizer::accept(const std::string& channel, BusInput
                                             std::int64_t clock_utime) {
   saw_input(clock_utime);
   if (auto* image = std::get_if<DepthImage>(&input)) {
+    // Attributed by its channel, whoever decoded it.
+    if (const auto camera = frame_camera(config_, channel)) image->camera = *camera;
     if (auto problem = frame_problem(*image, channel)) {
       refuse(channel, *problem);
       return std::nullopt;
@@ -270,7 +291,12 @@ bool Localizer::accept_init(const raymcl::init_t& msg) {
 
 std::optional<Rejection> Localizer::frame_problem(const DepthImage& image,
                                                   std::string_view channel) const {
-  const FrameSizeRule rule = FrameSizeRule::of(config_.intrinsics, config_.decimation);
+  if (image.camera < 0 || image.camera >= static_cast<int>(cameras_.size()))
+    return Rejection{Reason::kInternal, std::string(channel) + ": frame of camera " +
+                                           std::to_string(image.camera) + ", the rig has " +
+                                           std::to_string(cameras_.size())};
+  const CameraConfig& camera = cameras_[static_cast<std::size_t>(image.camera)];
+  const FrameSizeRule rule = FrameSizeRule::of(camera.intrinsics, camera.decimation);
   if (auto problem = rule.check(image.width, image.height, channel)) return problem;
   if (image.width < 1 || image.height < 1 ||
       image.depth_mm.size() != static_cast<std::size_t>(image.width) * image.height)
@@ -304,7 +330,10 @@ bool Localizer::odometry_absent(std::int64_t clock_utime) const {
 
 std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {
   // Frames from accept() passed this check; the check is for direct callers (tests, tools).
-  const std::string& channel = config_.channels.kinect_frame;
+  const bool known_camera = image.camera >= 0 && image.camera < static_cast<int>(cameras_.size());
+  const std::string& channel =
+      known_camera ? cameras_[static_cast<std::size_t>(image.camera)].channel
+                   : config_.channels.kinect_frame;
   if (auto problem = frame_problem(image, channel)) {
     refuse(channel, *problem);
     return std::nullopt;
@@ -316,40 +345,49 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
                    config_.channels.init);
     return std::nullopt;
   }
-  if (last_frame_utime_ && image.utime <= *last_frame_utime_) {
+  const std::size_t cam = static_cast<std::size_t>(image.camera);
+  const std::optional<std::int64_t>& last_of_camera = last_camera_frame_utime_[cam];
+  // A frame of another camera at the same time (a synchronised rig) is no duplicate.
+  const bool same_time_other_camera = last_frame_utime_ && image.utime == *last_frame_utime_ &&
+                                      (!last_of_camera || *last_of_camera != image.utime);
+  if (last_frame_utime_ && image.utime <= *last_frame_utime_ && !same_time_other_camera) {
     refuse(channel,
            {image.utime == *last_frame_utime_ ? Reason::kDuplicateFrame : Reason::kTimeBackwards,
             "depth frame at " + std::to_string(image.utime) + " us is not after " +
                 std::to_string(*last_frame_utime_) + " us"});
     return std::nullopt;
   }
-  if (image.width != decimator_->full().width || image.height != decimator_->full().height) {
+  std::unique_ptr<DecimatedCamera>& decimator = decimators_[cam];
+  const CameraConfig& rig_camera = cameras_[cam];
+  if (image.width != decimator->full().width || image.height != decimator->full().height) {
     // Another resolution of the configured camera (FrameSizeRule): the decimated rays are the
     // same, only the full-resolution pixels each one takes change.
-    const Intrinsics k = intrinsics_for_frame(config_.intrinsics, image.width, image.height);
-    decimator_ = std::make_unique<DecimatedCamera>(k, config_.decimation);
+    const Intrinsics k = intrinsics_for_frame(rig_camera.intrinsics, image.width, image.height);
+    decimator = std::make_unique<DecimatedCamera>(k, rig_camera.decimation);
     char text[160];
     std::snprintf(
         text, sizeof text,
         "depth frames are %dx%d: intrinsics %dx%d scaled to fx %.2f fy %.2f cx %.2f cy %.2f",
-        k.width, k.height, config_.intrinsics.width, config_.intrinsics.height, k.fx, k.fy, k.cx,
-        k.cy);
-    note(text);
+        k.width, k.height, rig_camera.intrinsics.width, rig_camera.intrinsics.height, k.fx, k.fy,
+        k.cx, k.cy);
+    note(cameras_.size() > 1 ? rig_camera.channel + ": " + text : std::string(text));
   }
 
-  decimator_->decimate(image.depth_mm.data(), config_.filter.likelihood.d_min,
-                       config_.filter.likelihood.d_max, measured_depth_m_);
-  if (last_frame_utime_) {
+  decimator->decimate(image.depth_mm.data(), config_.filter.likelihood.d_min,
+                      config_.filter.likelihood.d_max, measured_depth_m_);
+  if (same_time_other_camera) {
+    // No time has passed: the same state, weighed by another camera.
+  } else if (last_frame_utime_) {
     const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
     // VO measures the camera's motion: the filter moves bodies (docs/frames.md).
     std::optional<Odometry> odometry = odometry_.take(*last_frame_utime_, image.utime);
-    if (odometry) odometry = camera_to_body_odometry(*odometry, config_.T_body_cam);
+    if (odometry) odometry = camera_to_body_odometry(*odometry, filter_->sensor(0).T_body_cam());
     filter_->predict(odometry, dt);
   } else {
     odometry_.consume(image.utime);
   }
   LocalizerOutput out;
-  out.estimate = filter_->update(measured_depth_m_);
+  out.estimate = filter_->update(measured_depth_m_, image.camera);
   out.timings = filter_->timings();
   out.utime = image.utime;
   out.frame_index = frames_processed_++;
@@ -365,6 +403,7 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
            config_.channels.odometry + ": VO delta beyond max_speed/max_turn_rate ignored"});
   }
   last_frame_utime_ = image.utime;
+  last_camera_frame_utime_[cam] = image.utime;
   count_input_frame(image.utime);
   ++stats_.frames_processed;
   return out;

@@ -84,6 +84,9 @@ LocalizerConfig localizer_config_from(const po::variables_map& vm) {
   if (vm.count("config")) c = load_localizer_config(vm["config"].as<std::string>());
   if (vm.count("map")) c.map_file = vm["map"].as<std::string>();
   if (vm.count("intrinsics")) {
+    if (!c.cameras.empty())
+      throw std::invalid_argument(
+          "--intrinsics: the config has a cameras: list; give each camera's intrinsics there");
     try {
       c.intrinsics = Intrinsics::parse(vm["intrinsics"].as<std::string>());
     } catch (const std::exception& e) {

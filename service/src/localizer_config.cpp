@@ -80,6 +80,13 @@ class Section {
       if (!std::isfinite(x)) fail(join(key), "non-finite number");
     return v;
   }
+  /// The list under `key` (marked used), or an undefined node when absent.
+  YAML::Node sequence(const std::string& key) {
+    used_.insert(key);
+    if (!has(key)) return YAML::Node(YAML::NodeType::Undefined);
+    if (!lookup(key).IsSequence()) fail(join(key), "expected a list");
+    return lookup(key);
+  }
   Section child(const std::string& key) {
     used_.insert(key);
     return Section(has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined), join(key), origin_);
@@ -129,6 +136,70 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
     T.linear() = q.normalized().toRotationMatrix();
   }
   return T;
+}
+
+/// camera.intrinsics or cameras[i].intrinsics: W,H,FX,FY,CX,CY over `k`.
+void read_intrinsics(Section& s, Intrinsics& intrinsics) {
+  const auto k = s.get_list("intrinsics", 6, 6);
+  if (k.empty()) return;
+  // Sizes as Intrinsics::parse takes them: whole numbers in [1, 10^6] (an int cast of a
+  // larger value is undefined; found by tests/fuzz/fuzz_config).
+  if (!(k[0] >= 1 && k[0] <= 1e6 && k[1] >= 1 && k[1] <= 1e6) || k[0] != std::floor(k[0]) ||
+      k[1] != std::floor(k[1]))
+    s.fail(s.join("intrinsics"), "width and height must be whole numbers in [1, 1000000]");
+  if (k[2] <= 0 || k[3] <= 0) s.fail(s.join("intrinsics"), "fx, fy must be positive");
+  intrinsics = Intrinsics{static_cast<int>(k[0]), static_cast<int>(k[1]), k[2], k[3], k[4], k[5]};
+}
+
+/// likelihood width/height/window, or a camera's decimation {width, height, window}.
+void read_decimation(Section& s, DecimationOptions& d) {
+  s.get_positive("width", d.width);
+  s.get_positive("height", d.height);
+  s.get_positive("window", d.window);
+  if (d.window % 2 == 0) s.fail(s.join("window"), "must be odd");
+}
+
+constexpr double kMaxTimeOffsetS = 10.0;
+
+/// `cameras:` (docs/README.md "Configuration"): each entry starts from the single-camera keys.
+void read_cameras(Section& top, const std::string& origin, LocalizerConfig& c) {
+  const YAML::Node list = top.sequence("cameras");
+  if (!present(list)) return;
+  if (list.size() == 0) top.fail("cameras", "empty list (leave it out for one camera)");
+  std::vector<CameraConfig> cameras;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Section s(list[i], "cameras[" + std::to_string(i) + "]", origin);
+    CameraConfig camera;
+    camera.intrinsics = c.intrinsics;
+    camera.decimation = c.decimation;
+    camera.T_body_cam = c.T_body_cam;
+    s.get("channel", camera.channel);
+    if (camera.channel.empty()) s.fail(s.join("channel"), "required (the camera's LCM channel)");
+    for (const CameraConfig& other : cameras)
+      if (other.channel == camera.channel)
+        s.fail(s.join("channel"), "'" + camera.channel + "' is another camera's channel");
+    read_intrinsics(s, camera.intrinsics);
+    {
+      Section t = s.child("T_body_cam");
+      camera.T_body_cam = read_pose_xyz_rpy(t, camera.T_body_cam);
+    }
+    s.get("time_offset_s", camera.time_offset_s);
+    if (!(std::abs(camera.time_offset_s) <= kMaxTimeOffsetS))
+      s.fail(s.join("time_offset_s"), "must be in [-10, 10] s");
+    {
+      Section d = s.child("decimation");
+      read_decimation(d, camera.decimation);
+      if (camera.decimation.width > camera.intrinsics.width ||
+          camera.decimation.height > camera.intrinsics.height)
+        s.fail(s.join("decimation"), "larger than the camera's intrinsics");
+    }
+    cameras.push_back(std::move(camera));
+  }
+  c.cameras = std::move(cameras);
+  // Camera 0 is what the single-camera keys stand for elsewhere (the init pose's camera frame,
+  // TUM output, viewers).
+  c.intrinsics = c.cameras.front().intrinsics;
+  c.T_body_cam = c.cameras.front().T_body_cam;
 }
 
 }  // namespace
@@ -190,25 +261,13 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
   }
   {
     Section s = top.child("camera");
-    const auto k = s.get_list("intrinsics", 6, 6);
-    if (!k.empty()) {
-      // Sizes as Intrinsics::parse takes them: whole numbers in [1, 10^6] (an int cast of a
-      // larger value is undefined; found by tests/fuzz/fuzz_config).
-      if (!(k[0] >= 1 && k[0] <= 1e6 && k[1] >= 1 && k[1] <= 1e6) || k[0] != std::floor(k[0]) ||
-          k[1] != std::floor(k[1]))
-        s.fail("camera.intrinsics", "width and height must be whole numbers in [1, 1000000]");
-      if (k[2] <= 0 || k[3] <= 0) s.fail("camera.intrinsics", "fx, fy must be positive");
-      c.intrinsics = Intrinsics{static_cast<int>(k[0]), static_cast<int>(k[1]), k[2], k[3], k[4], k[5]};
-    }
+    read_intrinsics(s, c.intrinsics);
     Section t = s.child("T_body_cam");
     c.T_body_cam = read_pose_xyz_rpy(t, c.T_body_cam);
   }
   {
     Section s = top.child("likelihood");
-    s.get_positive("width", c.decimation.width);
-    s.get_positive("height", c.decimation.height);
-    s.get_positive("window", c.decimation.window);
-    if (c.decimation.window % 2 == 0) s.fail("likelihood.window", "must be odd");
+    read_decimation(s, c.decimation);
     LikelihoodParams& l = c.filter.likelihood;
     s.get_positive("sigma2", l.sigma2);
     s.get_fraction("beta", l.beta);
@@ -218,6 +277,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("tempering", l.tempering);
     if (!(l.tempering >= 0)) s.fail("likelihood.tempering", "must be non-negative");
   }
+  read_cameras(top, origin, c);
   {
     Section s = top.child("filter");
     FilterConfig& f = c.filter;
@@ -385,12 +445,18 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
       Section ch = s.child("channels");
       ch.get("kinect_frame", c.channels.kinect_frame);
       ch.get("openni_frame", c.channels.openni_frame);
+      if (!c.cameras.empty() && (ch.has("kinect_frame") || ch.has("openni_frame")))
+        ch.fail(ch.join(ch.has("kinect_frame") ? "kinect_frame" : "openni_frame"),
+                "not used with a cameras: list (give each camera's channel there)");
       ch.get("odometry", c.channels.odometry);
       ch.get("init", c.channels.init);
       ch.get("pose", c.channels.pose);
       ch.get("estimate", c.channels.estimate);
       ch.get("particles", c.channels.particles);
       ch.get("status", c.channels.status);
+      for (const std::string& in : {c.channels.odometry, c.channels.init})
+        if (frame_camera(c, in) && !c.cameras.empty())
+          top.fail("cameras", "channel '" + in + "' is also the VO or init channel");
     }
     s.get("particles_rate_hz", c.publish.particles_rate_hz);
     s.get("particles_max", c.publish.particles_max);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -152,6 +153,7 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
 std::optional<Odometry> OdometryAccumulator::compose(std::int64_t t_prev,
                                                      std::int64_t t_curr) const {
   if (t_curr <= t_prev) return std::nullopt;
+  if (config_.interpolate_within_updates) return compose_interpolated(t_prev, t_curr);
   std::size_t i = 0;
   while (i < updates_.size() && !links(updates_[i].prev_timestamp, t_prev)) {
     if (updates_[i].prev_timestamp > t_prev) return std::nullopt;  // sorted: no start link
@@ -181,6 +183,60 @@ std::optional<Odometry> OdometryAccumulator::compose(std::int64_t t_prev,
     }
     if (links(u.timestamp, t_curr)) break;
     expected_prev = u.timestamp;
+  }
+  if (have_cov) total.covariance = cov;
+  return total;
+}
+
+std::optional<Odometry> OdometryAccumulator::compose_interpolated(std::int64_t t_prev,
+                                                                  std::int64_t t_curr) const {
+  // The update covering t_prev: the first one ending after it (sorted, non-overlapping).
+  std::size_t i = 0;
+  while (i < updates_.size() && updates_[i].timestamp <= t_prev &&
+         !links(updates_[i].timestamp, t_prev) )
+    ++i;
+  if (i < updates_.size() && links(updates_[i].timestamp, t_prev)) ++i;  // ends at t_prev
+  if (i == updates_.size()) return std::nullopt;
+  if (updates_[i].prev_timestamp > t_prev && !links(updates_[i].prev_timestamp, t_prev))
+    return std::nullopt;  // a gap before the first link
+
+  Odometry total;
+  total.T_prev_curr = Pose3d::Identity();
+  bool have_cov = true;
+  Matrix6d cov = Matrix6d::Zero();
+  std::int64_t from = t_prev;
+  for (;; ++i) {
+    if (i == updates_.size()) return std::nullopt;  // chain ends before t_curr
+    const Update& u = updates_[i];
+    if (from != t_prev && !links(u.prev_timestamp, from)) return std::nullopt;  // gap
+    // The part (a, b] of the update, as fractions of its interval, at constant velocity within
+    // it: T(s) = (slerp(I, R, s), s·t), the part T(a)⁻¹·T(b); its covariance scales with b − a.
+    const double span = static_cast<double>(u.timestamp - u.prev_timestamp);
+    const auto fraction = [&](std::int64_t t) {
+      return std::clamp(static_cast<double>(t - u.prev_timestamp) / span, 0.0, 1.0);
+    };
+    const bool last = u.timestamp >= t_curr || links(u.timestamp, t_curr);
+    const double a = links(u.prev_timestamp, from) ? 0.0 : fraction(from);
+    const double b = last && !links(u.timestamp, t_curr) ? fraction(t_curr) : 1.0;
+    const auto at = [&](double f) {
+      if (f >= 1.0) return u.delta.T_prev_curr;
+      Pose3d T = Pose3d::Identity();
+      if (f <= 0.0) return T;
+      const Eigen::Quaterniond q(u.delta.T_prev_curr.rotation());
+      T.linear() = Eigen::Quaterniond::Identity().slerp(f, q).toRotationMatrix();
+      T.translation() = f * u.delta.T_prev_curr.translation();
+      return T;
+    };
+    const Pose3d part = at(a).inverse() * at(b);
+    total.T_prev_curr = total.T_prev_curr * part;
+    if (have_cov && u.delta.covariance) {
+      const Matrix6d A = adjoint(part.inverse());
+      cov = A * cov * A.transpose() + (b - a) * *u.delta.covariance;
+    } else {
+      have_cov = false;
+    }
+    if (last) break;
+    from = u.timestamp;
   }
   if (have_cov) total.covariance = cov;
   return total;

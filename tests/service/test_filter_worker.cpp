@@ -161,3 +161,34 @@ TEST(FilterWorker, TheParticleCeilingFollowsTheStepTime) {
 }
 
 }  // namespace
+
+TEST(FilterWorker, EachCameraKeepsItsOwnFrameWaitingForVo) {
+  // A rig: FRONT (camera 0, the VO's) and BACK (camera 1) frames, VO at FRONT's times only.
+  LocalizerConfig config = room_config();
+  config.cameras = {{"FRONT", config.intrinsics, config.decimation, config.T_body_cam, 0.0},
+                    {"BACK", config.intrinsics, config.decimation, config.T_body_cam, 0.0}};
+  Harness h(config);
+  const auto frame = [&](const std::string& channel, std::int64_t t, std::int64_t at) {
+    h.post({channel, BusInput{flat_frame(t, 64, 48, 1500)}, at, {}});
+    return h.round(at);
+  };
+  EXPECT_FALSE(frame("FRONT", kT0, kT0));  // the first frame needs no VO
+  ASSERT_TRUE(frame("FRONT", kT0 + kPeriod, kT0 + kPeriod));
+  // BACK's frame does not push out FRONT's, which waits for its VO.
+  ASSERT_TRUE(frame("BACK", kT0 + kPeriod + 10000, kT0 + kPeriod + 10000));
+  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 0);
+  EXPECT_EQ(h.published.size(), 1u);
+  // The VO (kT0, kT0 + kPeriod] covers FRONT's frame; BACK's, 10 ms later, waits for the next.
+  ASSERT_TRUE(h.vo(kT0, kT0 + kPeriod, kT0 + kPeriod + 12000));
+  ASSERT_EQ(h.published.size(), 2u);
+  EXPECT_EQ(h.published[1], kT0 + kPeriod);
+  // A newer BACK frame supersedes only BACK's waiting frame.
+  ASSERT_TRUE(frame("BACK", kT0 + 2 * kPeriod + 10000, kT0 + 2 * kPeriod + 10000));
+  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 1);
+  // Its wait over, it is processed.
+  EXPECT_FALSE(h.round(kT0 + 2 * kPeriod + 60000));
+  ASSERT_EQ(h.published.size(), 3u);
+  EXPECT_EQ(h.published[2], kT0 + 2 * kPeriod + 10000);
+  EXPECT_EQ(h.localizer.stats().frames_processed, 3);
+  expect_frames_balance(h.localizer.stats());
+}

@@ -99,3 +99,24 @@ TEST(Inbox, WaitEndsWhenSomethingIsPostedOrTheInboxCloses) {
 }
 
 }  // namespace
+
+TEST(Inbox, AFrameSupersedesOnlyAFrameOfItsOwnCamera) {
+  // A rig (docs/filter.md "Several cameras"): camera 1's frame leaves camera 0's waiting.
+  const auto of_camera = [](std::int64_t t, int camera) {
+    DepthImage image = flat_frame(t, 8, 6, 1500);
+    image.camera = camera;
+    return Posted{camera == 0 ? "FRONT" : "BACK", BusInput{std::move(image)}, t, {}};
+  };
+  Inbox inbox(16);
+  inbox.post(of_camera(100, 0));
+  inbox.post(of_camera(150, 1));
+  inbox.post(of_camera(200, 0));  // supersedes 100, not 150
+  inbox.post(of_camera(250, 1));  // supersedes 150
+  const Inbox::Batch batch = inbox.take();
+  ASSERT_EQ(batch.items.size(), 4u);
+  EXPECT_EQ(batch.items[0].superseded_utime, 100);
+  EXPECT_EQ(batch.items[1].superseded_utime, 150);
+  EXPECT_FALSE(batch.items[2].superseded_utime);
+  EXPECT_FALSE(batch.items[3].superseded_utime);
+  EXPECT_EQ(std::get<DepthImage>(batch.items[3].input).camera, 1);
+}

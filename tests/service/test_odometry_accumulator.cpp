@@ -229,3 +229,45 @@ TEST(ValidCovariance, Cases) {
 }
 
 }  // namespace
+
+TEST(OdometryAccumulator, InterpolatesInsideUpdatesForARigsOtherCameras) {
+  // VO at camera 0's frames (0, 100] (100, 200]; camera 1's frames at 50 and 150 fall inside.
+  raymcl::service::OdometryAccumulatorConfig config;
+  config.interpolate_within_updates = true;
+  OdometryAccumulator acc(config);
+  const Pose3d step = raymcl::make_pose_rpy(0.10, 0.02, 0.0, 0.0, 0.0, 0.2);  // 10 cm, 0.2 rad
+  ASSERT_EQ(acc.add(update(0, 100, step)), OdometryAddResult::kAccepted);
+  ASSERT_EQ(acc.add(update(100, 200, step)), OdometryAddResult::kAccepted);
+  // Whole updates compose exactly as without interpolation.
+  const auto whole = acc.compose(0, 200);
+  ASSERT_TRUE(whole);
+  EXPECT_TRUE(whole->T_prev_curr.isApprox(step * step, 1e-12));
+  // Half of one update: half the rotation angle and half the translation.
+  const auto half = acc.compose(0, 50);
+  ASSERT_TRUE(half);
+  EXPECT_NEAR(Eigen::AngleAxisd(half->T_prev_curr.rotation()).angle(), 0.1, 1e-9);
+  EXPECT_TRUE(half->T_prev_curr.translation().isApprox(0.5 * step.translation(), 1e-12));
+  ASSERT_TRUE(half->covariance);
+  EXPECT_NEAR((*half->covariance)(0, 0), 0.5e-4, 1e-12);
+  // Across the boundary: (50, 150] is the second half of one and the first of the next, and
+  // the pieces chain back to the whole: (0, 50] · (50, 150] · (150, 200] = (0, 200].
+  const auto middle = acc.compose(50, 150);
+  const auto tail = acc.compose(150, 200);
+  ASSERT_TRUE(middle && tail);
+  EXPECT_TRUE((half->T_prev_curr * middle->T_prev_curr * tail->T_prev_curr)
+                  .isApprox(step * step, 1e-9));
+  EXPECT_NEAR(Eigen::AngleAxisd(middle->T_prev_curr.rotation()).angle(), 0.2, 1e-9);
+  // Inside one update, and after consuming camera 1's frame at 50 the rest is still there.
+  ASSERT_TRUE(acc.compose(20, 70));
+  acc.consume(50);
+  ASSERT_TRUE(acc.compose(50, 100));
+  // Not covered: beyond the newest update, or a gap.
+  EXPECT_FALSE(acc.compose(150, 250));
+  ASSERT_EQ(acc.add(update(300, 400, step)), OdometryAddResult::kAccepted);
+  EXPECT_FALSE(acc.compose(150, 350));
+  // Off (the default), ends must be update stamps.
+  OdometryAccumulator exact;
+  ASSERT_EQ(exact.add(update(0, 100, step)), OdometryAddResult::kAccepted);
+  EXPECT_FALSE(exact.compose(0, 50));
+  EXPECT_TRUE(exact.compose(0, 100));
+}

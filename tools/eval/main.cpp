@@ -37,14 +37,14 @@ constexpr const char* kProgram = "raymcl-eval";
 int fail(const std::string& what, int code) { return tools::report_error(kProgram, what, code); }
 
 /// Depth frames in the log on the configured channels; throws naming the file when unreadable.
-std::int64_t count_frames(const std::string& path, const service::ChannelConfig& channels) {
+std::int64_t count_frames(const std::string& path, const service::LocalizerConfig& config) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) throw std::runtime_error(path + ": no such log file");
   lcm::LogFile log(path, "r");
   if (!log.good()) throw std::runtime_error(path + ": cannot open LCM log");
   std::int64_t frames = 0;
   while (const lcm::LogEvent* event = log.readNextEvent())
-    if (event->channel == channels.kinect_frame || event->channel == channels.openni_frame) ++frames;
+    if (service::frame_camera(config, event->channel)) ++frames;
   return frames;
 }
 
@@ -71,10 +71,12 @@ int main(int argc, char** argv) {
     truth = service::read_tum(options.gt_path);
     std::sort(truth.begin(), truth.end(), [](const auto& a, const auto& b) { return a.utime < b.utime; });
     if (!base.init.tum_file.empty()) service::read_tum(base.init.tum_file);
-    log_frames = count_frames(options.log_path, base.channels);
-    if (log_frames == 0)
-      throw std::runtime_error(options.log_path + ": no depth frames on " + base.channels.kinect_frame + " or " +
-                               base.channels.openni_frame);
+    log_frames = count_frames(options.log_path, base);
+    if (log_frames == 0) {
+      std::string channels;
+      for (const std::string& c : service::frame_channels(base)) channels += (channels.empty() ? "" : " or ") + c;
+      throw std::runtime_error(options.log_path + ": no depth frames on " + channels);
+    }
     load_mesh(base.map_file, base.mesh);
   } catch (const std::exception& e) {
     return fail(e.what(), 1);

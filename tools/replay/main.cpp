@@ -138,8 +138,10 @@ int main(int argc, char** argv) {
                   100.0 * m.within_3sigma, m.lost ? "LOST" : "not lost", m.ms_per_frame);
     }
     if (s.frames_received == 0) {
-      std::cerr << "raymcl-replay: " << log_path << ": no depth frames on "
-                << config.channels.kinect_frame << " or " << config.channels.openni_frame << "\n";
+      std::string channels;
+      for (const std::string& c : raymcl::service::frame_channels(config))
+        channels += (channels.empty() ? "" : " or ") + c;
+      std::cerr << "raymcl-replay: " << log_path << ": no depth frames on " << channels << "\n";
       return 1;
     }
     // A first run whose every frame is refused fails, saying why (the most frequent reason).

@@ -13,6 +13,7 @@ struct DepthImage {
   int width = 0;                     ///< Columns.
   int height = 0;                    ///< Rows.
   std::vector<std::uint16_t> depth_mm;  ///< Row-major, width × height, millimetres, 0 = no return.
+  int camera = 0;  ///< Index of the camera it came from (by its channel, camera_rig.hpp).
 
   std::uint16_t at(int u, int v) const { return depth_mm[static_cast<std::size_t>(v) * width + u]; }
 };

@@ -6,10 +6,15 @@
 /// the next frame comes, then it is processed. While no VO is on the input
 /// (Localizer::odometry_absent, on the log's event times) a frame is processed at once: the
 /// same rule as the daemon's, so that both behave alike without VO.
+///
+/// With several cameras (camera_rig.hpp) each camera has its own waiting frame: a frame waits for
+/// the next frame of its own camera, not of another one, and waiting frames are processed in
+/// the order of their times (the filter takes no frame older than the last one).
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/localizer.hpp"
@@ -38,8 +43,13 @@ class FrameScheduler {
   Localizer& localizer_;
   BusDecoder decoder_;
   OutputHandler on_output_;
-  std::optional<DepthImage> pending_;
-  std::int64_t pending_event_utime_ = 0;
+  void process_front();
+
+  struct Pending {
+    DepthImage image;
+    std::int64_t event_utime = 0;
+  };
+  std::vector<Pending> pending_;  ///< At most one per camera, sorted by frame time.
 };
 
 }  // namespace raymcl::service

@@ -17,6 +17,7 @@
 
 #include "raymcl/particle_filter.hpp"
 #include "raymcl/service/bus_decoder.hpp"
+#include "raymcl/service/camera_rig.hpp"
 #include "raymcl/service/depth_image.hpp"
 #include "raymcl/service/localizer_config.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
@@ -106,8 +107,10 @@ class Localizer {
     return odometry_ready(image.utime) || odometry_absent(clock_utime);
   }
 
-  /// One filter step on a depth frame: decimate, predict with the VO since the last frame (or
-  /// constant velocity), update, estimate. Nothing (and the frame counted as rejected or
+  /// One filter step on a depth frame of camera image.camera: decimate with that camera, predict
+  /// with the VO since the last frame of any camera (or constant velocity), update with that
+  /// camera, estimate. A frame at the same time as the last one of another camera (a synchronised
+  /// rig) updates without a prediction. Nothing (and the frame counted as rejected or
   /// dropped with its reason) when the frame cannot be used, goes back in time, or the filter
   /// is not initialised. Frames of another resolution with the intrinsics' aspect ratio are
   /// decimated with the intrinsics scaled to them (a note says so when the size changes).
@@ -119,7 +122,9 @@ class Localizer {
   void set_particle_ceiling(int particles) { filter_->set_particle_ceiling(particles); }
   /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled
   /// to the frames' resolution).
-  const Intrinsics& frame_intrinsics() const { return decimator_->full(); }
+  const Intrinsics& frame_intrinsics() const { return decimators_.front()->full(); }
+  /// The cameras in use (camera_rig.hpp), camera 0 first.
+  const std::vector<CameraConfig>& cameras() const { return cameras_; }
 
  private:
   void note(const std::string& text) const;
@@ -133,7 +138,11 @@ class Localizer {
   std::unique_ptr<Map> map_;
   std::unique_ptr<FreeSpace> free_space_;
   std::unique_ptr<ParticleFilter> filter_;
-  std::unique_ptr<DecimatedCamera> decimator_;  ///< Decimates frames of the current resolution.
+  std::vector<CameraConfig> cameras_;  ///< rig_cameras(config_).
+  /// Per camera: decimates frames of its current resolution.
+  std::vector<std::unique_ptr<DecimatedCamera>> decimators_;
+  /// Per camera: its last processed frame (since (re)init).
+  std::vector<std::optional<std::int64_t>> last_camera_frame_utime_;
   OdometryAccumulator odometry_;
   ServiceStats stats_;
   NoteSink note_sink_;

@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "raymcl/camera_model.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/mesh_io.hpp"
 #include "raymcl/particle_filter.hpp"
+#include "raymcl/service/camera_rig.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
 #include "raymcl/service/particle_budget.hpp"
@@ -71,6 +73,9 @@ struct LocalizerConfig {
   DecimationOptions decimation;    ///< Likelihood image W×H and median window.
   Pose3d T_body_cam = Pose3d::Identity();  ///< Camera optical frame in the body frame; default:
                                            ///< at the body origin looking along body +X.
+  std::vector<CameraConfig> cameras;       ///< `cameras:` the depth cameras, camera 0 (the VO's)
+                                           ///< first; empty (default): one camera made of
+                                           ///< intrinsics, decimation, T_body_cam (camera_rig.hpp).
   FilterConfig filter;                     ///< The particle filter (docs/filter.md).
   FreeSpaceOptions free_space;     ///< Free-space scan for global init and recovery.
   InitConfig init;                 ///< Start-up initialisation.

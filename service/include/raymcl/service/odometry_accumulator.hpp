@@ -39,6 +39,11 @@ struct OdometryAccumulatorConfig {
   double max_covariance = 1e4;  ///< Largest |Σij| accepted (m², rad²; σ = 100 m or rad per VO
                                 ///< step): a larger, still finite one would throw the particles
                                 ///< beyond float range (found by tests/fuzz/fuzz_bus_pipeline).
+  bool interpolate_within_updates = false;  ///< compose() may start or end inside an update,
+                                           ///< taking the fraction of its motion at constant
+                                           ///< velocity (a rig: frames between VO stamps;
+                                           ///< docs/filter.md "Several cameras"). Off: ends
+                                           ///< must be update stamps.
 };
 
 /// Outcome of add().
@@ -96,6 +101,7 @@ class OdometryAccumulator {
 
   OdometryAddResult reject(Reason reason, std::string message, Rejection* why);
   bool links(std::int64_t a, std::int64_t b) const;
+  std::optional<Odometry> compose_interpolated(std::int64_t t_prev, std::int64_t t_curr) const;
 
   OdometryAccumulatorConfig config_;
   std::deque<Update> updates_;  ///< Sorted by timestamp, non-overlapping.
