@@ -29,6 +29,7 @@ add_library(raymcl_sim_tool STATIC
   lcm_output.cpp
   tum_dataset_writer.cpp
   pcd_writer.cpp
+  sensor_rig.cpp
   simulation.cpp)
 add_library(raymcl::sim_tool ALIAS raymcl_sim_tool)
 # The box-list reader of raymcl-map (--move-furniture reads the same files it extrudes).

@@ -352,7 +352,7 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   vo.add_options()("no-vo", "no visual odometry at all (a camera alone)");
   add_output_flags(outputs, o);
   po::options_description all;
-  all.add(scene).add(platform).add(world).add(sensor).add(vo).add(outputs);
+  all.add(scene).add(platform).add(world).add(sensor).add(rig_flags()).add(vo).add(outputs);
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
@@ -380,6 +380,7 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   o.vo.enabled = vm.count("no-vo") == 0;
   o.vo.seed = o.seed;
   read_outputs(vm, o);
+  o.rig = parse_rig_flags(vm, o.platform.T_body_cam, o.output.channel_frame);
   return o;
 }
 

@@ -14,6 +14,7 @@
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/mesh_io.hpp"
 #include "raymcl/surface_texture.hpp"
+#include "sensor_rig.hpp"
 #include "usage_error.hpp"
 #include "vo_simulator.hpp"
 #include "world_builder.hpp"
@@ -49,6 +50,8 @@ struct SimOptions {
   WorldOptions world;           ///< What the world has that the map has not (--clutter,
                                 ///< --furniture, --obstacle-clearance, --move-furniture ...).
   CameraOptions camera;         ///< The depth and colour camera.
+  RigOptions rig;               ///< More depth cameras on the body (--rig, --camera, --rig-sync,
+                                ///< --rig-config; sensor_rig.hpp).
   VoNoiseOptions vo;            ///< Simulated VO (--vo-*).
   OutputOptions output;         ///< Where frames, VO and ground truth go.
   std::uint64_t seed = 1;       ///< --seed: keys every random stream (the parser hands it to

@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -84,6 +85,43 @@ std::vector<std::unique_ptr<LcmOutput>> open_lcm_outputs(const OutputOptions& ou
   return outputs;
 }
 
+/// The rig's frames after primary frame k (sensor_rig.hpp): each extra camera at its time,
+/// from the body interpolated there; none after the last frame or across a kidnap.
+void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
+                      const DepthRenderer& renderer, const KinectNoise& noise,
+                      std::vector<std::unique_ptr<LcmOutput>>& outputs) {
+  const auto next = static_cast<std::size_t>(k) + 1;
+  if (o.rig.extra.empty()) return;
+  const bool kidnap_next = std::any_of(trajectory.kidnaps.begin(), trajectory.kidnaps.end(),
+                                       [&](const KidnapEvent& e) {
+                                         return static_cast<std::size_t>(e.frame) == next;
+                                       });
+  if (!o.rig.synchronised && (next >= trajectory.utimes.size() || kidnap_next)) return;
+  const std::int64_t utime = trajectory.utimes[static_cast<std::size_t>(k)];
+  const std::int64_t period_us =
+      next < trajectory.utimes.size() ? trajectory.utimes[next] - utime : 0;
+  RenderedImage image;
+  std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
+                                      o.camera.intrinsics.height);
+  for (std::size_t j = 0; j < o.rig.extra.size(); ++j) {
+    const std::int64_t t = rig_frame_utime(o.rig, j, utime, period_us);
+    const Pose3d& body = trajectory.T_map_body[static_cast<std::size_t>(k)];
+    const Pose3d T_map_body =
+        t == utime ? body
+                   : interpolate_pose(body, trajectory.T_map_body[next],
+                                      static_cast<double>(t - utime) / period_us);
+    renderer.render(T_map_body * o.rig.extra[j].T_body_cam, image);
+    // Its own noise stream: frame k of camera j + 1.
+    noise.apply(image.depth_m.data(), image.incidence_cos.data(), image.width, image.height,
+                static_cast<std::uint64_t>(k) + ((static_cast<std::uint64_t>(j) + 1) << 32),
+                depth_mm.data());
+    const std::uint8_t* rgb = o.camera.rgb ? image.rgb.data() : nullptr;
+    const auto bytes = encode_message(
+        service::encode_kinect_frame(t, image.width, image.height, depth_mm.data(), rgb));
+    for (auto& output : outputs) output->write(o.rig.extra[j].channel, t, bytes);
+  }
+}
+
 }  // namespace
 
 void run_simulation(const SimOptions& o) {
@@ -112,6 +150,12 @@ void run_simulation(const SimOptions& o) {
     std::error_code error;
     fs::create_directories(out.cloud_dir, error);
     if (error) throw std::runtime_error(out.cloud_dir + ": cannot create: " + error.message());
+  }
+  if (!o.rig.config_out.empty()) {
+    std::ofstream rig_config(o.rig.config_out);
+    rig_config << rig_config_yaml(o.rig, out.channel_frame, o.platform.T_body_cam,
+                                  o.camera.intrinsics);
+    if (!rig_config.flush()) throw std::runtime_error(o.rig.config_out + ": cannot write");
   }
   if (!out.gt_tum.empty()) check_writable(out.gt_tum);
   if (!out.info_json.empty()) check_writable(out.info_json);
@@ -165,6 +209,7 @@ void run_simulation(const SimOptions& o) {
         if (!vo_bytes.empty()) output->write(out.channel_vo, utime, vo_bytes);
         output->write(out.channel_gt, utime, gt_bytes);
       }
+      write_rig_frames(o, trajectory, k, renderer, noise, lcm_outputs);
     }
     if (tum) tum->write(utime, depth_mm.data(), rgb, trajectory.T_map_cam[k]);
     if (!out.cloud_dir.empty())
