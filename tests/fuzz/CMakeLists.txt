@@ -36,6 +36,12 @@ foreach(name IN LISTS RAYMCL_FUZZ_SERVICE_TARGETS RAYMCL_FUZZ_CORE_TARGETS)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name})
     list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name})
   endif()
+  if(name STREQUAL "config")
+    # The bundled maps' configs are seeds as they are (no copies to go stale when keys are
+    # added): every documented key is in them.
+    file(GLOB _map_configs ${CMAKE_SOURCE_DIR}/maps/*/raymcl.yaml)
+    list(APPEND inputs ${_map_configs})
+  endif()
   add_test(NAME fuzz_corpus_${name} COMMAND fuzz_replay_${name} ${inputs})
   set_tests_properties(fuzz_corpus_${name} PROPERTIES TIMEOUT 300)
 endforeach()

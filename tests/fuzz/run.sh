@@ -39,6 +39,15 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$work" "$art" "$(dirname "$log")"
   seeds=("$HERE/corpus/$t")
   [ -d "$HERE/regression/$t" ] && seeds+=("$HERE/regression/$t")
+  if [ "$t" = config ]; then
+    # The bundled maps' configs seed the config target as they are (every documented key).
+    maps_seeds="$BUILD_DIR/fuzz-seeds/config-maps"
+    mkdir -p "$maps_seeds"
+    for f in "$HERE"/../../maps/*/raymcl.yaml; do
+      cp "$f" "$maps_seeds/$(basename "$(dirname "$f")").yaml"
+    done
+    seeds+=("$maps_seeds")
+  fi
   echo "fuzz: $t for ${SECONDS_EACH}s (log $log)"
   "$bin" "$work" "${seeds[@]}" -max_total_time="$SECONDS_EACH" -max_len="${MAX_LEN[$t]:-4096}" \
     ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} ${EXTRA[$t]:-} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1

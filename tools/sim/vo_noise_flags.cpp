@@ -1,6 +1,8 @@
 #include "vo_noise_flags.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include "number_list.hpp"
@@ -18,6 +20,14 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw tools::UsageError(message);
 }
 
+/// The default shown by --help: degrees to 3 significant digits, not the radian value's
+/// binary expansion converted back (0.63 would print as 0.63000000000000012).
+std::string degrees_text(double radians) {
+  std::ostringstream text;
+  text << std::setprecision(3) << radians / kDeg;
+  return text.str();
+}
+
 }  // namespace
 
 po::options_description vo_noise_flags(const VoNoiseOptions& defaults) {
@@ -26,7 +36,9 @@ po::options_description vo_noise_flags(const VoNoiseOptions& defaults) {
   d.add_options()(
       "vo-noise-trans", po::value<double>()->default_value(defaults.sigma_trans_m),
       "σ per axis over one second, a random walk (m/sqrt(s)): a step of dt s gets σ·sqrt(dt)")(
-      "vo-noise-rot", po::value<double>()->default_value(0.63, "0.63"),
+      "vo-noise-rot",
+      po::value<double>()->default_value(defaults.sigma_rot_rad / kDeg,
+                                         degrees_text(defaults.sigma_rot_rad)),
       "σ per axis over one second (deg/sqrt(s))")(
       "vo-drift", po::value<std::string>()->default_value("0"),
       "slow bias S[,Y]: translation scale error S (0.01 = 1 % long), heading drift Y (deg per "
