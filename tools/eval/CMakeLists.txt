@@ -1,4 +1,4 @@
-# raymcl-eval: Monte Carlo evaluation over particle counts and seeds (README.md "Programs", seed §1.4).
+# raymcl-eval: Monte Carlo evaluation over particle counts and seeds (README.md "Programs"; Fallon et al. §1.4).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(raymcl-eval
   main.cpp
@@ -6,7 +6,6 @@ add_executable(raymcl-eval
   eval_run.cpp
   run_pool.cpp
   eval_report.cpp
-  chart.cpp
   eval_plots.cpp)
 target_include_directories(raymcl-eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(raymcl-eval PRIVATE raymcl::service raymcl::tools_common lcm::lcm ${OpenCV_LIBS})
+target_link_libraries(raymcl-eval PRIVATE raymcl::service raymcl::tools_common raymcl::chart lcm::lcm ${OpenCV_LIBS})

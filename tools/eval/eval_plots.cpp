@@ -6,10 +6,16 @@
 #include <map>
 #include <stdexcept>
 
-#include "chart.hpp"
+#include "line_chart.hpp"
 #include "png_file.hpp"
 
 namespace raymcl::eval {
+
+using chart::ChartAxes;
+using chart::ChartReference;
+using chart::ChartSeries;
+using chart::draw_line_chart;
+using chart::nice_ticks;
 
 namespace {
 
@@ -98,7 +104,7 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
         if (std::isfinite(v)) top = std::max(top, v);
     error_axes.y_min = 0.0;
     error_axes.y_max = 1.6 * top;
-    draw_chart(image, cv::Rect(0, 0, half, options.height), error_axes,
+    draw_line_chart(image, cv::Rect(0, 0, half, options.height), error_axes,
                {dots(p.x, p.median, kLightBlue, "median error, each run"),
                 line(rows, &CountSummary::median_error_m, 1.0, kBlue, "median over runs"),
                 line(rows, &CountSummary::rms_error_m, 1.0, kOrange, "RMS error, median over runs")});
@@ -111,7 +117,7 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
     within_axes.x_ticks = counts;
     within_axes.y_min = 0.0;
     within_axes.y_max = 105.0;
-    draw_chart(image, cv::Rect(half, 0, options.width - half, options.height), within_axes,
+    draw_line_chart(image, cv::Rect(half, 0, options.width - half, options.height), within_axes,
                {dots(p.x, p.within, kLightGreen, "each run"),
                 line(rows, &CountSummary::within_3sigma, 100.0, kGreen, "mean over runs")},
                {{99.73, "consistent covariance: 99.7 %", kGrey}});
@@ -137,7 +143,7 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
     if (budget <= 2.0 * top)  // only when it is in the picture's range
       refs.push_back({budget, "real time at " + std::to_string(static_cast<int>(options.frame_rate_hz)) + " Hz",
                       kRed});
-    draw_chart(image, cv::Rect(0, 0, options.width, options.height), axes,
+    draw_line_chart(image, cv::Rect(0, 0, options.width, options.height), axes,
                {dots(p.x, p.ms, kLightBlue, "each run"),
                 line(rows, &CountSummary::ms_per_frame, 1.0, kBlue, "filter step, mean over runs"),
                 line(rows, &CountSummary::wall_ms_per_frame, 1.0, kGrey, "wall clock incl. decoding")},

@@ -1,5 +1,5 @@
 #pragma once
-/// \file chart.hpp
+/// \file line_chart.hpp
 /// A small x–y chart drawn with OpenCV into a region of an image: axes with ticks (linear or
 /// log x), series of lines and markers, dashed reference lines, a legend. Enough for the
 /// Fallon et al.'s figs. 1.5 and 1.6; no plotting library is needed.
@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace raymcl::eval {
+#include "chart_primitives.hpp"
+
+namespace raymcl::chart {
 
 struct ChartSeries {
   std::string label;                ///< Legend text ("" = not in the legend).
@@ -39,10 +41,8 @@ struct ChartAxes {
 
 /// Draws the chart into `area` of `image` (CV_8UC3). Points above y_max (or below y_min) are
 /// pinned to the edge as hollow triangles, so outliers (lost runs) stay visible.
-void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
-                const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references = {});
+void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
+                     const std::vector<ChartSeries>& series,
+                     const std::vector<ChartReference>& references = {});
 
-/// "Nice" tick values (1, 2, 2.5, 5 × 10^k steps) covering [lo, hi], about `target` of them.
-std::vector<double> nice_ticks(double lo, double hi, int target = 6);
-
-}  // namespace raymcl::eval
+}  // namespace raymcl::chart

@@ -1,51 +1,16 @@
-#include "chart.hpp"
+#include "line_chart.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-namespace raymcl::eval {
+namespace raymcl::chart {
 
 namespace {
 
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kGrid(225, 225, 225);
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-
-std::string tick_text(double v) {
-  char buf[32];
-  if (v == 0.0) return "0";
-  const double a = std::abs(v);
-  if (a >= 1e5 || a < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.0e", v);
-  else if (a >= 10 || v == std::round(v))
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-  else if (a >= 1)
-    std::snprintf(buf, sizeof buf, "%.1f", v);
-  else
-    std::snprintf(buf, sizeof buf, "%.2g", v);
-  return buf;
-}
-
-void put_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, const cv::Scalar& color,
-              int thickness, double align_x = 0.0, double align_y = 0.0) {
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, kFont, scale, thickness, &baseline);
-  at.x -= static_cast<int>(align_x * size.width);
-  at.y += static_cast<int>(align_y * size.height);
-  cv::putText(img, text, at, kFont, scale, color, thickness, cv::LINE_AA);
-}
-
-void dashed_line(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& color, int thickness, int dash) {
-  const double length = std::hypot(b.x - a.x, b.y - a.y);
-  const int n = std::max(1, static_cast<int>(length / dash));
-  for (int i = 0; i < n; i += 2) {
-    const double s0 = static_cast<double>(i) / n, s1 = std::min(1.0, static_cast<double>(i + 1) / n);
-    cv::line(img, a + (b - a) * s0, a + (b - a) * s1, color, thickness, cv::LINE_AA);
-  }
-}
 
 void triangle_marker(cv::Mat& img, cv::Point at, int r, const cv::Scalar& color, bool up, int thickness) {
   const int s = up ? -1 : 1;
@@ -55,22 +20,7 @@ void triangle_marker(cv::Mat& img, cv::Point at, int r, const cv::Scalar& color,
 
 }  // namespace
 
-std::vector<double> nice_ticks(double lo, double hi, int target) {
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / std::max(1, target);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
-    step = m * mag;
-    if (step >= raw) break;
-  }
-  std::vector<double> ticks;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
-    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
-  return ticks;
-}
-
-void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
+void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
                 const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references) {
   cv::Mat canvas = image(area);
   canvas.setTo(cv::Scalar(255, 255, 255));
@@ -191,17 +141,11 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
   put_text(canvas, axes.x_label, {plot.x + plot.width / 2, area.height - static_cast<int>(8 * scale)}, font, kInk,
            thin, 0.5);
   {
-    // Rotated y label: draw horizontally into a strip, rotate it, paste it.
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(axes.y_label, kFont, font, thin, &baseline);
-    cv::Mat strip(size.height + baseline + 4, size.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(strip, axes.y_label, {2, size.height + 2}, kFont, font, kInk, thin, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int x0 = std::max(0, static_cast<int>(4 * scale));
-    const int y0 = std::clamp(plot.y + plot.height / 2 - rotated.rows / 2, 0, std::max(0, area.height - rotated.rows));
-    const int w = std::min(rotated.cols, area.width - x0), h = std::min(rotated.rows, area.height - y0);
-    if (w > 0 && h > 0) rotated(cv::Rect(0, 0, w, h)).copyTo(canvas(cv::Rect(x0, y0, w, h)));
+    // The y label reads bottom to top, centred on the plot's height, at the left edge.
+    const int label_w = cv::getTextSize(axes.y_label, kFont, font, thin, nullptr).width;
+    const int bottom_end = std::min(area.height, plot.y + plot.height / 2 + label_w / 2);
+    put_vertical_text(canvas, axes.y_label, {static_cast<int>(4 * scale) + text_h, bottom_end}, false,
+                      font, kInk, thin);
   }
 
   // Legend, top right inside the plot.
@@ -242,4 +186,4 @@ void draw_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
   }
 }
 
-}  // namespace raymcl::eval
+}  // namespace raymcl::chart
