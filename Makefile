@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 CTEST_FLAGS ?=
 
-.PHONY: all deps configure build test bench demo redkitchen clean format test-sanitize fuzz
+.PHONY: all deps configure build test bench demo redkitchen clean format format-check test-sanitize fuzz
 
 all: build
 
@@ -60,8 +60,12 @@ fuzz: deps
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
 	FUZZ_RUNS=$(FUZZ_RUNS) bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-format:
-	find core service tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+# Every tracked C++ file through clang-format (.clang-format); format-check fails on a diff.
+format: deps
+	git ls-files -- '*.cpp' '*.hpp' '*.h' | xargs clang-format -i
+
+format-check: deps
+	@bash scripts/check_format.sh
 
 clean:
 	rm -rf $(BUILD_DIR)
