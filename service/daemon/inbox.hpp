@@ -2,10 +2,10 @@
 /// \file inbox.hpp
 /// The daemon's hand-over from the LCM thread to the filter thread: decoded inputs in arrival
 /// order, of which at most one is a live depth frame (a newer frame supersedes the one still
-/// waiting, which leaves a marker with its time; per camera), bounded (beyond the capacity the oldest input
-/// is dropped and tallied). The one mutex between the threads is private to this class and held
-/// only to move items in or out: the filter thread applies what it takes without it, so the LCM
-/// thread never waits for a filter step, a RAYMCL_INIT or a status message.
+/// waiting, which leaves a marker with its time; per camera), bounded (beyond the capacity the
+/// oldest input is dropped and tallied). The one mutex between the threads is private to this class
+/// and held only to move items in or out: the filter thread applies what it takes without it, so
+/// the LCM thread never waits for a filter step, a RAYMCL_INIT or a status message.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>

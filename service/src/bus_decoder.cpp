@@ -79,12 +79,11 @@ BusInput decode_rig_frame(const std::string& channel, const void* data, std::siz
   std::uint64_t fingerprint = 0;
   const auto* bytes = static_cast<const std::uint8_t*>(data);
   for (std::size_t i = 0; i < 8 && i < size; ++i) fingerprint = (fingerprint << 8) | bytes[i];
-  BusInput input =
-      fingerprint == static_cast<std::uint64_t>(bot_core::images_t::getHash())
-          ? decode_as<bot_core::images_t>(channel, data, size, wire_limits, decode_limits,
-                                          frame_size)
-          : decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits, decode_limits,
-                                           frame_size);
+  BusInput input = fingerprint == static_cast<std::uint64_t>(bot_core::images_t::getHash())
+                       ? decode_as<bot_core::images_t>(channel, data, size, wire_limits,
+                                                       decode_limits, frame_size)
+                       : decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits,
+                                                        decode_limits, frame_size);
   if (auto* image = std::get_if<DepthImage>(&input)) {
     image->camera = camera;
     image->utime += time_offset_us;
@@ -99,11 +98,9 @@ BusInput BusDecoder::decode(const std::string& channel, const void* data,
     if (!rig_.empty()) {
       for (std::size_t i = 0; i < rig_.size(); ++i)
         if (rig_[i].channel == channel)
-          return decode_rig_frame(channel, data, size, static_cast<int>(i),
-                                  rig_[i].time_offset_us, wire_limits_, decode_limits_,
-                                  rig_[i].frame_size);
-      if (channel == channels_.kinect_frame || channel == channels_.openni_frame)
-        return Ignored{};
+          return decode_rig_frame(channel, data, size, static_cast<int>(i), rig_[i].time_offset_us,
+                                  wire_limits_, decode_limits_, rig_[i].frame_size);
+      if (channel == channels_.kinect_frame || channel == channels_.openni_frame) return Ignored{};
     }
     if (channel == channels_.kinect_frame)
       return decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits_, decode_limits_,

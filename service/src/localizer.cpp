@@ -293,8 +293,8 @@ std::optional<Rejection> Localizer::frame_problem(const DepthImage& image,
                                                   std::string_view channel) const {
   if (image.camera < 0 || image.camera >= static_cast<int>(cameras_.size()))
     return Rejection{Reason::kInternal, std::string(channel) + ": frame of camera " +
-                                           std::to_string(image.camera) + ", the rig has " +
-                                           std::to_string(cameras_.size())};
+                                            std::to_string(image.camera) + ", the rig has " +
+                                            std::to_string(cameras_.size())};
   const CameraConfig& camera = cameras_[static_cast<std::size_t>(image.camera)];
   const FrameSizeRule rule = FrameSizeRule::of(camera.intrinsics, camera.decimation);
   if (auto problem = rule.check(image.width, image.height, channel)) return problem;
@@ -331,9 +331,9 @@ bool Localizer::odometry_absent(std::int64_t clock_utime) const {
 std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image) {
   // Frames from accept() passed this check; the check is for direct callers (tests, tools).
   const bool known_camera = image.camera >= 0 && image.camera < static_cast<int>(cameras_.size());
-  const std::string& channel =
-      known_camera ? cameras_[static_cast<std::size_t>(image.camera)].channel
-                   : config_.channels.kinect_frame;
+  const std::string& channel = known_camera
+                                   ? cameras_[static_cast<std::size_t>(image.camera)].channel
+                                   : config_.channels.kinect_frame;
   if (auto problem = frame_problem(image, channel)) {
     refuse(channel, *problem);
     return std::nullopt;

@@ -1,7 +1,6 @@
 #include "raymcl/service/odometry_accumulator.hpp"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -193,7 +192,7 @@ std::optional<Odometry> OdometryAccumulator::compose_interpolated(std::int64_t t
   // The update covering t_prev: the first one ending after it (sorted, non-overlapping).
   std::size_t i = 0;
   while (i < updates_.size() && updates_[i].timestamp <= t_prev &&
-         !links(updates_[i].timestamp, t_prev) )
+         !links(updates_[i].timestamp, t_prev))
     ++i;
   if (i < updates_.size() && links(updates_[i].timestamp, t_prev)) ++i;  // ends at t_prev
   if (i == updates_.size()) return std::nullopt;

@@ -54,9 +54,7 @@ LocalizerConfig rig_config(bool swap_mounts = false) {
 }
 
 /// The true body pose of room_config's start (camera 0 at room_camera()).
-Pose3d true_body(double dx = 0.0) {
-  return test::room_camera(dx) * default_T_body_cam().inverse();
-}
+Pose3d true_body(double dx = 0.0) { return test::room_camera(dx) * default_T_body_cam().inverse(); }
 
 DepthImage render(const Map& map, const Intrinsics& k, const Pose3d& T_map_cam, std::int64_t t,
                   int camera) {
@@ -134,8 +132,7 @@ cameras:
 
 TEST(CameraRig, BadCamerasAreOneLineErrorsNamingTheKey) {
   EXPECT_EQ(error_of("cameras: {channel: A}"), "rig.yaml: cameras: expected a list");
-  EXPECT_EQ(error_of("cameras: []"),
-            "rig.yaml: cameras: empty list (leave it out for one camera)");
+  EXPECT_EQ(error_of("cameras: []"), "rig.yaml: cameras: empty list (leave it out for one camera)");
   EXPECT_EQ(error_of("cameras: [{intrinsics: [64, 48, 50, 50, 31.5, 23.5]}]"),
             "rig.yaml: cameras[0].channel: required (the camera's LCM channel)");
   EXPECT_EQ(error_of("cameras: [{channel: A}, {channel: A}]"),
@@ -244,19 +241,19 @@ TEST(CameraRig, BothCamerasTrackAMovingBodyWithVoFromCameraZero) {
   // frames are 50 ms later: every frame is predicted with VO (interpolated for camera 1's).
   Localizer loc(rig_config());
   std::vector<LocalizerOutput> outputs;
-  FrameScheduler scheduler(loc, [&](const LocalizerOutput& out, std::int64_t) {
-    outputs.push_back(out);
-  });
-  const auto body_at = [](std::int64_t t) { return true_body(1e-6 * static_cast<double>(t - 1'000'000)); };
+  FrameScheduler scheduler(
+      loc, [&](const LocalizerOutput& out, std::int64_t) { outputs.push_back(out); });
+  const auto body_at = [](std::int64_t t) {
+    return true_body(1e-6 * static_cast<double>(t - 1'000'000));
+  };
   for (int i = 0; i < 10; ++i) {
     const std::int64_t t0 = 1'000'000 + i * 100'000, t1 = t0 + 50'000;
-    scheduler.on_input("FRONT",
-                       render(loc.map(), loc.config().intrinsics,
-                              body_at(t0) * default_T_body_cam(), t0, 0),
-                       t0);
+    scheduler.on_input(
+        "FRONT",
+        render(loc.map(), loc.config().intrinsics, body_at(t0) * default_T_body_cam(), t0, 0), t0);
     if (i > 0) scheduler.on_input("KINECT_REL_ODOMETRY", vo_update(t0 - 100'000, t0, 0.1), t0);
-    scheduler.on_input("BACK", render(loc.map(), kBackIntrinsics, body_at(t1) * back_mount(), t1, 1),
-                       t1);
+    scheduler.on_input("BACK",
+                       render(loc.map(), kBackIntrinsics, body_at(t1) * back_mount(), t1, 1), t1);
   }
   scheduler.finish();
   ASSERT_EQ(outputs.size(), 20u);
@@ -277,26 +274,26 @@ TEST(CameraRig, SynchronisedFramesOfTwoCamerasAreNoDuplicates) {
   Localizer loc(rig_config());
   const Pose3d T_map_body = true_body();
   const std::int64_t t = 1'000'000;
-  auto a = loc.process_frame(render(loc.map(), loc.config().intrinsics,
-                                    T_map_body * default_T_body_cam(), t, 0));
+  auto a = loc.process_frame(
+      render(loc.map(), loc.config().intrinsics, T_map_body * default_T_body_cam(), t, 0));
   auto b = loc.process_frame(render(loc.map(), kBackIntrinsics, T_map_body * back_mount(), t, 1));
   ASSERT_TRUE(a && b);
   EXPECT_EQ(b->estimate.camera, 1);
   // The same camera twice at one time is a duplicate.
-  EXPECT_FALSE(loc.process_frame(render(loc.map(), kBackIntrinsics, T_map_body * back_mount(), t, 1)));
+  EXPECT_FALSE(
+      loc.process_frame(render(loc.map(), kBackIntrinsics, T_map_body * back_mount(), t, 1)));
   EXPECT_EQ(loc.stats().reasons.count(Reason::kDuplicateFrame), 1);
   // Older than the last frame of any camera: back in time.
-  EXPECT_FALSE(loc.process_frame(render(loc.map(), loc.config().intrinsics,
-                                        T_map_body * default_T_body_cam(), t - 1, 0)));
+  EXPECT_FALSE(loc.process_frame(
+      render(loc.map(), loc.config().intrinsics, T_map_body * default_T_body_cam(), t - 1, 0)));
   EXPECT_EQ(loc.stats().reasons.count(Reason::kTimeBackwards), 1);
 }
 
 TEST(CameraRig, ACameraOneFrameDoesNotPushOutCameraZerosFrameWaitingForVo) {
   Localizer loc(rig_config());
   std::vector<std::int64_t> processed;
-  FrameScheduler scheduler(loc, [&](const LocalizerOutput& out, std::int64_t) {
-    processed.push_back(out.utime);
-  });
+  FrameScheduler scheduler(
+      loc, [&](const LocalizerOutput& out, std::int64_t) { processed.push_back(out.utime); });
   const Pose3d T_map_body = true_body();
   const auto front = [&](std::int64_t t) {
     return render(loc.map(), loc.config().intrinsics, T_map_body * default_T_body_cam(), t, 0);

@@ -254,8 +254,8 @@ TEST(OdometryAccumulator, InterpolatesInsideUpdatesForARigsOtherCameras) {
   const auto middle = acc.compose(50, 150);
   const auto tail = acc.compose(150, 200);
   ASSERT_TRUE(middle && tail);
-  EXPECT_TRUE((half->T_prev_curr * middle->T_prev_curr * tail->T_prev_curr)
-                  .isApprox(step * step, 1e-9));
+  EXPECT_TRUE(
+      (half->T_prev_curr * middle->T_prev_curr * tail->T_prev_curr).isApprox(step * step, 1e-9));
   EXPECT_NEAR(Eigen::AngleAxisd(middle->T_prev_curr.rotation()).angle(), 0.2, 1e-9);
   // Inside one update, and after consuming camera 1's frame at 50 the rest is still there.
   ASSERT_TRUE(acc.compose(20, 70));

@@ -18,7 +18,8 @@ constexpr int kFrames = 60;  // at 10 Hz: 6 s of the office tour
 const std::string& rig_dir() {
   static const std::string dir = [] {
     const std::string d = fresh_dir(unique_test_dir_name("rig_replay_test"));
-    const auto r = simulate_office(d, kFrames, 3, "--rig front-back --rig-config " + d + "/rig.yaml");
+    const auto r =
+        simulate_office(d, kFrames, 3, "--rig front-back --rig-config " + d + "/rig.yaml");
     if (r.exit_code != 0) ADD_FAILURE() << "raymcl-sim failed: " << r.output;
     return d;
   }();
@@ -76,8 +77,10 @@ TEST(RigReplay, BothCamerasTrackTheBodyAndSwappedChannelsDoNot) {
   const auto back_at = swapped.find("channel: KINECT_FRAME_BACK\n");
   ASSERT_NE(front_at, std::string::npos);
   ASSERT_NE(back_at, std::string::npos);
-  swapped.replace(back_at, std::string("channel: KINECT_FRAME_BACK").size(), "channel: KINECT_FRAME");
-  swapped.replace(front_at, std::string("channel: KINECT_FRAME").size(), "channel: KINECT_FRAME_BACK");
+  swapped.replace(back_at, std::string("channel: KINECT_FRAME_BACK").size(),
+                  "channel: KINECT_FRAME");
+  swapped.replace(front_at, std::string("channel: KINECT_FRAME").size(),
+                  "channel: KINECT_FRAME_BACK");
   { std::ofstream(rig_dir() + "/swapped.yaml") << swapped; }
   const auto s = replay(rig_dir() + "/swapped.yaml", rig_dir() + "/swapped.txt");
   ASSERT_EQ(s.exit_code, 0) << s.output;

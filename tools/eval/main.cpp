@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
     log_frames = count_frames(options.log_path, base);
     if (log_frames == 0) {
       std::string channels;
-      for (const std::string& c : service::frame_channels(base)) channels += (channels.empty() ? "" : " or ") + c;
+      for (const std::string& c : service::frame_channels(base))
+        channels += (channels.empty() ? "" : " or ") + c;
       throw std::runtime_error(options.log_path + ": no depth frames on " + channels);
     }
     load_mesh(base.map_file, base.mesh);

@@ -18,7 +18,8 @@ namespace {
 /// `mount` turned about body Z by `yaw_deg`: the same camera, facing another way.
 Pose3d turned(const Pose3d& mount, double yaw_deg) {
   Pose3d R = Pose3d::Identity();
-  R.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  R.linear() =
+      Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return R * mount;
 }
 
@@ -95,7 +96,8 @@ std::int64_t rig_frame_utime(const RigOptions& rig, std::size_t j, std::int64_t 
 
 Pose3d interpolate_pose(const Pose3d& a, const Pose3d& b, double s) {
   Pose3d T = Pose3d::Identity();
-  T.linear() = Eigen::Quaterniond(a.rotation()).slerp(s, Eigen::Quaterniond(b.rotation()))
+  T.linear() = Eigen::Quaterniond(a.rotation())
+                   .slerp(s, Eigen::Quaterniond(b.rotation()))
                    .toRotationMatrix();
   T.translation() = (1.0 - s) * a.translation() + s * b.translation();
   return T;

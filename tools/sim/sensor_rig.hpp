@@ -22,8 +22,8 @@
 namespace raymcl::sim {
 
 struct RigCamera {
-  std::string channel;                       ///< Its frames' LCM channel.
-  Pose3d T_body_cam = Pose3d::Identity();    ///< Its optical frame in the body frame.
+  std::string channel;                     ///< Its frames' LCM channel.
+  Pose3d T_body_cam = Pose3d::Identity();  ///< Its optical frame in the body frame.
 };
 
 struct RigOptions {

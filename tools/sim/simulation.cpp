@@ -92,10 +92,9 @@ void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
                       std::vector<std::unique_ptr<LcmOutput>>& outputs) {
   const auto next = static_cast<std::size_t>(k) + 1;
   if (o.rig.extra.empty()) return;
-  const bool kidnap_next = std::any_of(trajectory.kidnaps.begin(), trajectory.kidnaps.end(),
-                                       [&](const KidnapEvent& e) {
-                                         return static_cast<std::size_t>(e.frame) == next;
-                                       });
+  const bool kidnap_next =
+      std::any_of(trajectory.kidnaps.begin(), trajectory.kidnaps.end(),
+                  [&](const KidnapEvent& e) { return static_cast<std::size_t>(e.frame) == next; });
   if (!o.rig.synchronised && (next >= trajectory.utimes.size() || kidnap_next)) return;
   const std::int64_t utime = trajectory.utimes[static_cast<std::size_t>(k)];
   const std::int64_t period_us =
@@ -106,10 +105,10 @@ void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
   for (std::size_t j = 0; j < o.rig.extra.size(); ++j) {
     const std::int64_t t = rig_frame_utime(o.rig, j, utime, period_us);
     const Pose3d& body = trajectory.T_map_body[static_cast<std::size_t>(k)];
-    const Pose3d T_map_body =
-        t == utime ? body
-                   : interpolate_pose(body, trajectory.T_map_body[next],
-                                      static_cast<double>(t - utime) / period_us);
+    const Pose3d T_map_body = t == utime
+                                  ? body
+                                  : interpolate_pose(body, trajectory.T_map_body[next],
+                                                     static_cast<double>(t - utime) / period_us);
     renderer.render(T_map_body * o.rig.extra[j].T_body_cam, image);
     // Its own noise stream: frame k of camera j + 1.
     noise.apply(image.depth_m.data(), image.incidence_cos.data(), image.width, image.height,

@@ -40,10 +40,10 @@ struct OdometryAccumulatorConfig {
                                 ///< step): a larger, still finite one would throw the particles
                                 ///< beyond float range (found by tests/fuzz/fuzz_bus_pipeline).
   bool interpolate_within_updates = false;  ///< compose() may start or end inside an update,
-                                           ///< taking the fraction of its motion at constant
-                                           ///< velocity (a rig: frames between VO stamps;
-                                           ///< docs/filter.md "Several cameras"). Off: ends
-                                           ///< must be update stamps.
+                                            ///< taking the fraction of its motion at constant
+                                            ///< velocity (a rig: frames between VO stamps;
+                                            ///< docs/filter.md "Several cameras"). Off: ends
+                                            ///< must be update stamps.
 };
 
 /// Outcome of add().
