@@ -5,7 +5,9 @@
 // for every camera's frame.
 #include <gtest/gtest.h>
 
+#include <boost/program_options.hpp>
 #include <cmath>
+#include <fstream>
 #include <memory>
 
 #include "localizer_test_support.hpp"
@@ -13,11 +15,13 @@
 #include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/frame_scheduler.hpp"
 #include "raymcl/service/localizer.hpp"
+#include "raymcl/service/localizer_cli.hpp"
 
 using namespace raymcl;
 using namespace raymcl::service;
 using raymcl::test::room_config;
 using raymcl::test::vo_update;
+namespace po = boost::program_options;
 
 namespace {
 
@@ -316,4 +320,31 @@ TEST(CameraRig, ACameraOneFrameDoesNotPushOutCameraZerosFrameWaitingForVo) {
   EXPECT_EQ(processed.size(), 4u);
   EXPECT_EQ(loc.stats().frames_processed, 4);
   EXPECT_EQ(loc.stats().frames_dropped, 0);
+}
+
+TEST(CameraRig, IntrinsicsFlagWithACamerasListIsAUsageError) {
+  const std::string path = ::testing::TempDir() + "/rig_cli.yaml";
+  std::ofstream(path) << "cameras: [{channel: FRONT}, {channel: BACK}]\n";
+  po::options_description options;
+  add_localizer_options(options);
+  const std::vector<std::string> args = {"prog", "--config", path, "--intrinsics",
+                                         "64,48,52.5,52.5,31.5,23.5"};
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  po::variables_map vm;
+  po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), options), vm);
+  try {
+    localizer_config_from(vm);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "--intrinsics: the config has a cameras: list; give each camera's intrinsics "
+                 "there");
+  }
+  // Without the flag the list loads, camera 0 standing for the single-camera keys.
+  po::variables_map plain;
+  po::store(po::parse_command_line(3, argv.data(), options), plain);
+  const LocalizerConfig c = localizer_config_from(plain);
+  ASSERT_EQ(c.cameras.size(), 2u);
+  EXPECT_EQ(frame_camera(c, "BACK"), 1);
 }
