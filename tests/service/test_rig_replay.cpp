@@ -1,12 +1,16 @@
 // A two-camera rig end to end (docs/filter.md "Several cameras"): raymcl-sim renders a front and
 // a back camera into one log, each on its own channel, and writes the matching cameras: list;
 // raymcl-replay with it tracks the body from both cameras' frames, and with the two channels
-// swapped (each camera's frames processed with the other's T_body_cam) it does not.
+// swapped (each camera's frames processed with the other's T_body_cam) it does not; raymcl-daemon
+// reading the log at its recorded speed processes both cameras' frames, none pushed out by the
+// other camera's.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "pipeline_test_support.hpp"
+#include "raymcl/estimate_t.hpp"
+#include "raymcl/status_t.hpp"
 
 using namespace raymcl;
 using namespace raymcl::test;
@@ -86,4 +90,36 @@ TEST(RigReplay, BothCamerasTrackTheBodyAndSwappedChannelsDoNot) {
   ASSERT_EQ(s.exit_code, 0) << s.output;
   const auto wrong = position_errors(service::read_tum(rig_dir() + "/swapped.txt"), truth);
   EXPECT_GT(median_of(wrong), 0.5) << s.output;
+}
+
+TEST(RigReplay, TheDaemonProcessesEveryCamerasFramesLive) {
+  // A file:// input played at its recorded speed (10 Hz front, 10 Hz back), outputs to a log.
+  const std::string out = rig_dir() + "/daemon_out.lcm";
+  const auto r = run("timeout 60 " + bin("raymcl-daemon") + " --config " + rig_dir() +
+                     "/rig.yaml --map " + source("maps/office/office.ply") + " --init-tum " +
+                     rig_dir() + "/gt.txt --particles 500 --quiet --lcm-url 'file://" + rig_dir() +
+                     "/sim.lcm?speed=1' --lcm-out-url 'file://" + out + "?mode=w'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto events = read_log(out);
+  const auto estimates = decode_channel<raymcl::estimate_t>(events, "RAYMCL_ESTIMATE");
+  const auto status = decode_channel<raymcl::status_t>(events, "RAYMCL_STATUS");
+  int per_camera[2] = {0, 0};
+  std::vector<service::StampedPose> camera0;
+  for (const auto& e : estimates) {
+    ASSERT_TRUE(e.camera_index == 0 || e.camera_index == 1) << int{e.camera_index};
+    ++per_camera[e.camera_index];
+    camera0.push_back(
+        {e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
+                            Eigen::Quaterniond(e.camera_orientation[0], e.camera_orientation[1],
+                                               e.camera_orientation[2], e.camera_orientation[3]))});
+  }
+  // Each camera's frames are processed (nearly all: the daemon keeps up at 20 steps/s).
+  EXPECT_GE(per_camera[0], kFrames * 0.9) << r.output;
+  EXPECT_GE(per_camera[1], (kFrames - 1) * 0.9) << r.output;
+  ASSERT_FALSE(status.empty());
+  const auto& last = status.back();
+  EXPECT_EQ(last.frames_received,
+            last.frames_processed + last.frames_dropped + last.frames_rejected);
+  EXPECT_LE(last.frames_dropped, kFrames / 10);
+  EXPECT_LT(median_of(position_errors(camera0, service::read_tum(rig_dir() + "/gt.txt"))), 0.2);
 }
