@@ -36,7 +36,8 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
   }
   for (Posted& item : batch.items) {
     if (item.superseded_utime) {
-      localizer_.drop_frame(Reason::kSuperseded, item.superseded_utime);
+      localizer_.drop_frame(Reason::kSuperseded, item.superseded_utime, {}, 1,
+                            frame_camera(localizer_.config(), item.channel));
       continue;
     }
     try {
@@ -48,7 +49,8 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
         return std::get<DepthImage>(p.input).camera == frame->camera;
       });
       if (same_camera != pending_.end()) {
-        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(same_camera->input).utime);
+        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(same_camera->input).utime,
+                              {}, 1, frame->camera);
         pending_.erase(same_camera);
       }
       const std::int64_t utime = frame->utime;
@@ -109,7 +111,8 @@ void FilterWorker::process_pending() {
 
 void FilterWorker::shutdown() {
   for (const Posted& p : pending_)
-    localizer_.drop_frame(Reason::kShutdown, std::get<DepthImage>(p.input).utime);
+    localizer_.drop_frame(Reason::kShutdown, std::get<DepthImage>(p.input).utime, {}, 1,
+                          std::get<DepthImage>(p.input).camera);
   pending_.clear();
 }
 

@@ -60,6 +60,7 @@ Localizer::Localizer(const LocalizerConfig& config)
     decimators_.push_back(std::make_unique<DecimatedCamera>(camera.intrinsics, camera.decimation));
   }
   last_camera_frame_utime_.resize(cameras_.size());
+  camera_input_.resize(cameras_.size());
   filter_ = std::make_unique<ParticleFilter>(*map_, free_space_.get(), sensors, filter_config);
   initialize_from_config();
 }
@@ -137,13 +138,25 @@ void Localizer::count(const Rejection& why, std::int64_t n) {
   if (info(why.reason).error) stats_.last_error = text;
 }
 
-void Localizer::count_input_frame(std::optional<std::int64_t> frame_utime) {
+void Localizer::count_input_frame(std::optional<std::int64_t> frame_utime,
+                                  std::optional<int> camera) {
   ++stats_.frames_received;
   if (!frame_utime) return;
-  if (last_input_frame_utime_ && *frame_utime > *last_input_frame_utime_) {
-    const double interval_ms = static_cast<double>(*frame_utime - *last_input_frame_utime_) * 1e-3;
-    RecentSamples& period = stats_.frame_period_ms;
-    if (period.size() >= kGapMinIntervals) {
+  // Several cameras interleave at any phase: the gaps are each camera's (a camera whose frames
+  // are known), the period (the daemon's step budget) is the whole input's.
+  const bool rig = cameras_.size() > 1;
+  if (rig && camera && *camera >= 0 && *camera < static_cast<int>(camera_input_.size())) {
+    CameraInput& input = camera_input_[static_cast<std::size_t>(*camera)];
+    add_interval(input.last_utime, input.period, *frame_utime, true);
+  }
+  add_interval(last_input_frame_utime_, stats_.frame_period_ms, *frame_utime, !rig);
+}
+
+void Localizer::add_interval(std::optional<std::int64_t>& last_utime, RecentSamples& period,
+                             std::int64_t frame_utime, bool count_gaps) {
+  if (last_utime && frame_utime > *last_utime) {
+    const double interval_ms = static_cast<double>(frame_utime - *last_utime) * 1e-3;
+    if (count_gaps && period.size() >= kGapMinIntervals) {
       const double median = period.median();
       if (median > 0.0 && interval_ms > kGapFactor * median && interval_ms <= kGapMaxS * 1e3)
         stats_.reasons.add(Reason::kInputGap,
@@ -151,14 +164,14 @@ void Localizer::count_input_frame(std::optional<std::int64_t> frame_utime) {
     }
     period.add(interval_ms);
   }
-  if (!last_input_frame_utime_ || *frame_utime > *last_input_frame_utime_)
-    last_input_frame_utime_ = frame_utime;
+  if (!last_utime || frame_utime > *last_utime) last_utime = frame_utime;
 }
 
 void Localizer::drop_frame(Reason why, std::optional<std::int64_t> frame_utime,
-                           const std::string& message, std::int64_t n) {
+                           const std::string& message, std::int64_t n, std::optional<int> camera) {
   if (n <= 0) return;
-  for (std::int64_t i = 0; i < n; ++i) count_input_frame(i == 0 ? frame_utime : std::nullopt);
+  for (std::int64_t i = 0; i < n; ++i)
+    count_input_frame(i == 0 ? frame_utime : std::nullopt, camera);
   stats_.frames_dropped += n;
   count({why, message}, n);
 }
@@ -404,7 +417,7 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
   }
   last_frame_utime_ = image.utime;
   last_camera_frame_utime_[cam] = image.utime;
-  count_input_frame(image.utime);
+  count_input_frame(image.utime, image.camera);
   ++stats_.frames_processed;
   return out;
 }

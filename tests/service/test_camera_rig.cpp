@@ -348,3 +348,19 @@ TEST(CameraRig, IntrinsicsFlagWithACamerasListIsAUsageError) {
   ASSERT_EQ(c.cameras.size(), 2u);
   EXPECT_EQ(frame_camera(c, "BACK"), 1);
 }
+
+TEST(CameraRig, GapsAreCountedPerCameraWhateverThePhaseOfTheRig) {
+  // Camera 1's frames 20 ms after camera 0's, both at 10 Hz: intervals alternate 20 and 80 ms,
+  // which is no gap; one missing frame of camera 1 is.
+  Localizer loc(rig_config());
+  for (int i = 0; i < 14; ++i) {
+    const std::int64_t t0 = 1'000'000 + i * 100'000;
+    ASSERT_TRUE(loc.process_frame(test::flat_frame(t0, 64, 48, 1500))) << i;
+    if (i == 11) continue;  // lost
+    DepthImage back = test::flat_frame(t0 + 20'000, 96, 48, 1500);
+    back.camera = 1;
+    ASSERT_TRUE(loc.process_frame(back)) << i;
+  }
+  EXPECT_EQ(loc.stats().reasons.count(Reason::kInputGap), 1);
+  EXPECT_EQ(loc.stats().frames_processed, 27);
+}

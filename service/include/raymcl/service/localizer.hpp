@@ -81,9 +81,11 @@ class Localizer {
   void refuse(const std::string& channel, const Rejection& why, std::int64_t n = 1);
   /// Counts a good frame that will not be processed (superseded, shutdown, inbox overflow, a
   /// fault while processing it). `frame_utime`: its time when known (it then counts as an
-  /// input frame for the period and gap statistics).
+  /// input frame for the period and gap statistics); `camera`: its camera when known (with
+  /// several cameras, gaps are counted per camera).
   void drop_frame(Reason why, std::optional<std::int64_t> frame_utime = std::nullopt,
-                  const std::string& message = {}, std::int64_t n = 1);
+                  const std::string& message = {}, std::int64_t n = 1,
+                  std::optional<int> camera = std::nullopt);
 
   /// Counts `n` under why.reason and keeps its message (last_error too for a fault), touching
   /// no frame, VO or init counter: a fault that is not an input's (e.g. a failed publication).
@@ -130,7 +132,12 @@ class Localizer {
   void note(const std::string& text) const;
   /// A frame reached process_frame or drop_frame: counts it as received and, when its time is
   /// after the previous input frame's, adds the interval and counts frames a gap shows missing.
-  void count_input_frame(std::optional<std::int64_t> frame_utime);
+  void count_input_frame(std::optional<std::int64_t> frame_utime,
+                         std::optional<int> camera = std::nullopt);
+  /// One input frame at frame_utime after last_utime: adds the interval to `period` and, when
+  /// count_gaps, counts the frames a gap shows missing (kGapFactor medians).
+  void add_interval(std::optional<std::int64_t>& last_utime, RecentSamples& period,
+                    std::int64_t frame_utime, bool count_gaps);
   void saw_input(std::int64_t clock_utime);
   void reset_stream();
 
@@ -143,6 +150,12 @@ class Localizer {
   std::vector<std::unique_ptr<DecimatedCamera>> decimators_;
   /// Per camera: its last processed frame (since (re)init).
   std::vector<std::optional<std::int64_t>> last_camera_frame_utime_;
+  /// Per camera (with several): its last input frame and intervals, for its gaps.
+  struct CameraInput {
+    std::optional<std::int64_t> last_utime;
+    RecentSamples period;
+  };
+  std::vector<CameraInput> camera_input_;
   OdometryAccumulator odometry_;
   ServiceStats stats_;
   NoteSink note_sink_;
