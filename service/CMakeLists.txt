@@ -12,7 +12,8 @@ target_link_libraries(raymcl_service PUBLIC raymcl::core raymcl::mesh_io raymcl:
 
 # raymcl_daemon: the daemon's inbox, filter worker and LCM wiring (tests use the first two
 # without LCM threads); raymcl-daemon is its main.
-add_library(raymcl_daemon STATIC daemon/inbox.cpp daemon/filter_worker.cpp daemon/daemon.cpp)
+add_library(raymcl_daemon STATIC daemon/inbox.cpp daemon/filter_worker.cpp daemon/state_saver.cpp
+            daemon/daemon.cpp)
 add_library(raymcl::daemon ALIAS raymcl_daemon)
 target_include_directories(raymcl_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/daemon)
 target_link_libraries(raymcl_daemon PUBLIC raymcl::service Threads::Threads)

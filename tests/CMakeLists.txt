@@ -67,8 +67,8 @@ if(TARGET raymcl::service)
   endif()
 endif()
 
-# The daemon's inbox and filter worker, in process (service/daemon/).
-foreach(daemon_test test_inbox test_filter_worker)
+# The daemon's inbox, filter worker and state saver, in process (service/daemon/).
+foreach(daemon_test test_inbox test_filter_worker test_state_saver)
   if(TARGET ${daemon_test})
     target_link_libraries(${daemon_test} PRIVATE raymcl::daemon)
   endif()

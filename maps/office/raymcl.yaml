@@ -105,3 +105,7 @@ budget:                   # daemon: the particle ceiling, so that a step fits th
   margin: 0.7             # share of the frame period a filter step may take
   window: 16              # recent steps whose median cost per particle is used
   rise: 0.25              # share of the way to a higher ceiling taken per step
+# state:                  # daemon: restarts (docs/lcm_interface.md "Restarts"); off unless file is set
+#   file: /var/lib/raymcl/office.state  # last TRACKING estimate, written atomically (--state-file)
+#   save_rate_hz: 1.0     # written at most this often
+#   max_age_s: 30.0       # a start without an init resumes from a file written at most this long ago

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "raymcl/service/log_replay.hpp"
 
@@ -47,6 +48,10 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
           localizer_,
           [this](const LocalizerOutput& out, double latency_ms, std::int64_t now) {
             publisher_.publish_frame(out, localizer_.filter(), latency_ms, now);
+            // Only a TRACKING estimate is worth resuming from: an uncertain or lost one would
+            // start the next run where this one went wrong.
+            if (state_saver_ && out.estimate.status == FilterStatus::kTracking)
+              state_saver_->offer({out.T_map_body, out.estimate.pose.covariance, out.utime, 0});
           },
           now_utime) {
   if (!lcm_in_.good()) throw std::runtime_error("cannot open LCM input '" + config.lcm_url + "'");
@@ -63,6 +68,16 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
   if (!options_.quiet)
     localizer_.set_note_sink(
         [](const std::string& note) { std::fprintf(stderr, "raymcl-daemon: %s\n", note.c_str()); });
+  if (!config.state.file.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(config.state.file).parent_path();
+    const std::filesystem::path dir = parent.empty() ? std::filesystem::path(".") : parent;
+    if (!std::filesystem::is_directory(dir))
+      throw std::runtime_error(config.state.file + ": state.file: directory " + dir.string() +
+                               " does not exist");
+    resume_from_state_file();
+    state_saver_ =
+        std::make_unique<StateSaver>(config.state.file, config.state.save_rate_hz, now_utime);
+  }
   for (const std::string& channel :
        {config.channels.kinect_frame, config.channels.openni_frame, config.channels.odometry,
         config.channels.init}) {
@@ -101,8 +116,65 @@ void Daemon::on_message(const lcm_recv_buf_t* rbuf, const std::string& channel) 
   inbox_.post(std::move(posted));
 }
 
+void Daemon::resume_from_state_file() {
+  const std::string& path = config_.state.file;
+  // Always printed, also with --quiet: how the daemon started, and a file it had to ignore.
+  const auto report = [](const std::string& line) {
+    std::fprintf(stderr, "raymcl-daemon: %s\n", line.c_str());
+  };
+  if (config_.init.mode != InitMode::kNone) {
+    if (!options_.quiet) report(path + ": state file not read, the config initialises (init.mode)");
+    return;
+  }
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) {
+    report(path + ": no state file yet, waiting for " + config_.channels.init);
+    return;
+  }
+  try {
+    const SavedState state = read_state_file(path);
+    const std::int64_t now = now_utime();
+    if (auto problem = state_age_problem(state, now, config_.state.max_age_s))
+      throw std::runtime_error(path + ": " + *problem);
+    // At least the configured init spread: a converged cloud of centimetres would be degenerate
+    // and would not cover the motion while the daemon was down (docs/lcm_interface.md).
+    const Vector6d sigma = resume_sigma(state.covariance, config_.init.sigma);
+    localizer_.initialize_at(state.T_map_body, sigma);
+    const Eigen::Vector3d p = state.T_map_body.translation();
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "resumed from state file %s (written %.1f s ago, estimate at %lld us): body at "
+                  "%.2f %.2f %.2f heading %.1f deg, sigma %.2f %.2f %.2f m %.1f %.1f %.1f deg; "
+                  "%s overrides",
+                  path.c_str(), static_cast<double>(now - state.written_utime) * 1e-6,
+                  static_cast<long long>(state.estimate_utime), p.x(), p.y(), p.z(),
+                  body_heading(state.T_map_body) * 180.0 / M_PI, sigma[0], sigma[1], sigma[2],
+                  sigma[3] * 180.0 / M_PI, sigma[4] * 180.0 / M_PI, sigma[5] * 180.0 / M_PI,
+                  config_.channels.init.c_str());
+    report(text);
+    localizer_.count({Reason::kStateResumed, text});
+  } catch (const std::exception& e) {
+    const std::string line =
+        std::string(e.what()) + "; state file ignored, waiting for " + config_.channels.init;
+    report(line);
+    localizer_.count({Reason::kStateFile, line});
+  }
+}
+
+void Daemon::count_state_failures() {
+  if (!state_saver_) return;
+  const auto failures = state_saver_->take_failures();
+  if (!failures) return;
+  localizer_.count({Reason::kStateFile, failures->message}, failures->count);
+  if (failures->message != last_state_failure_) {
+    last_state_failure_ = failures->message;
+    std::fprintf(stderr, "raymcl-daemon: %s (state file not saved)\n", failures->message.c_str());
+  }
+}
+
 void Daemon::publish_status_if_due(bool force) {
   const std::int64_t now = now_utime();
+  count_state_failures();
   if (force || publisher_.status_due(now))
     publisher_.publish_status(localizer_.stats(), localizer_.filter(), now,
                               (now - start_utime_) * 1e-6);
@@ -164,6 +236,8 @@ int Daemon::run() {
   // frames_received = processed + dropped + rejected.
   worker_.apply(inbox_.take());
   worker_.shutdown();
+  // A clean stop leaves the newest estimate in the state file.
+  if (state_saver_) state_saver_->stop();
   publish_status_if_due(true);
   if (file_input) {
     const std::string path = file_url_path(config_.lcm_url);

@@ -3,7 +3,8 @@
 /// raymcl-daemon: the pipeline on a live LCM bus. The LCM thread only validates, decodes and
 /// posts into the Inbox; the filter thread (FilterWorker) takes what came, lets the newest frame
 /// wait briefly for its VO, runs the step and publishes. Stale frames are dropped and counted,
-/// never queued.
+/// never queued. With a state file (state.file, --state-file) it saves its last TRACKING estimate
+/// (StateSaver) and, started without an init, resumes from it (docs/lcm_interface.md "Restarts").
 #include <atomic>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/localizer.hpp"
 #include "raymcl/service/output_publisher.hpp"
+#include "state_saver.hpp"
 
 namespace raymcl::service {
 
@@ -43,6 +45,11 @@ class Daemon {
   void on_message(const lcm_recv_buf_t* rbuf, const std::string& channel);
   void filter_loop();
   void publish_status_if_due(bool force = false);
+  /// On a start without an init: a Gaussian cloud from the state file when it is good and recent,
+  /// else a one-line report of why not (stderr and RAYMCL_STATUS).
+  void resume_from_state_file();
+  /// Counts (and reports once per distinct message) the state saver's failed writes.
+  void count_state_failures();
 
   static std::atomic<bool> stop_requested_;
 
@@ -56,6 +63,8 @@ class Daemon {
   OutputPublisher publisher_;
   Inbox inbox_;
   FilterWorker worker_;
+  std::unique_ptr<StateSaver> state_saver_;   ///< Null without a state file.
+  std::string last_state_failure_;            ///< Last write failure reported on stderr.
   std::atomic<std::int64_t> messages_in_{0};  ///< Every message the LCM thread handled.
 
   std::int64_t start_utime_ = 0;

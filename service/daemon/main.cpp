@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       ("lcm-out-url", po::value<std::string>(), "LCM URL to publish on (default: the input URL)")
       ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
       ("max-runtime", po::value<double>()->default_value(0.0), "stop after this many seconds (0 = never)")
+      ("state-file", po::value<std::string>(), "save the last estimate here and, started without an init, resume from it (state.file)")
       ("quiet,q", "no status line on stderr");
   add_localizer_options(options);
   po::variables_map vm;
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
     return *exit_code;
   if (vm.count("lcm-url")) config.lcm_url = vm["lcm-url"].as<std::string>();
   if (vm.count("lcm-out-url")) config.lcm_out_url = vm["lcm-out-url"].as<std::string>();
+  if (vm.count("state-file")) config.state.file = vm["state-file"].as<std::string>();
   DaemonOptions daemon_options;
   daemon_options.quiet = vm.count("quiet") > 0;
   daemon_options.max_runtime_s = vm["max-runtime"].as<double>();

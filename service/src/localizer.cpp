@@ -80,6 +80,11 @@ void Localizer::initialize_from_config() {
   reset_stream();
 }
 
+void Localizer::initialize_at(const Pose3d& T_map_body, const Vector6d& sigma) {
+  filter_->init_gaussian(T_map_body, sigma);
+  reset_stream();
+}
+
 // ---- Bookkeeping.
 
 void Localizer::refuse(const std::string& channel, const Rejection& why, std::int64_t n) {

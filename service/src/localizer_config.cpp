@@ -416,6 +416,16 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get_fraction("rise", b.rise);
     if (!(b.rise > 0.0)) s.fail("budget.rise", "must be in (0, 1]");
   }
+  {
+    Section s = top.child("state");
+    StateConfig& st = c.state;
+    s.get("file", st.file);
+    st.file = resolve(base_dir, st.file);
+    s.get_positive("save_rate_hz", st.save_rate_hz);
+    if (st.save_rate_hz > 1000.0) s.fail("state.save_rate_hz", "at most 1000");
+    s.get_positive("max_age_s", st.max_age_s);
+    if (st.max_age_s > 1e7) s.fail("state.max_age_s", "at most 10000000");
+  }
 }
 
 LocalizerConfig load_localizer_config(const std::string& path) {

@@ -45,6 +45,8 @@ constexpr std::array<ReasonInfo, kReasonCount> kTable{{
     {Reason::kInboxOverflow, "inbox_overflow", L::kDaemon, F::kDropped, false},
     {Reason::kShutdown, "shutdown", L::kDaemon, F::kDropped, false},
     {Reason::kFilterException, "filter_exception", L::kDaemon, F::kDropped, true},
+    {Reason::kStateFile, "state_file", L::kDaemon, F::kNotAFrame, true},
+    {Reason::kStateResumed, "state_resumed", L::kDaemon, F::kNotAFrame, false},
 }};
 
 constexpr bool table_in_enum_order() {

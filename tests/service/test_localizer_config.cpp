@@ -83,6 +83,25 @@ TEST(LocalizerConfig, DaemonTimingKeys) {
   EXPECT_EQ(error_of("budget:\n  marginn: 0.5\n"), "test.yaml: budget.marginn: unknown key");
 }
 
+TEST(LocalizerConfig, StateFileKeys) {
+  const LocalizerConfig d;
+  EXPECT_EQ(d.state.file, "");  // No state file unless one is configured.
+  EXPECT_EQ(d.state.save_rate_hz, 1.0);
+  EXPECT_EQ(d.state.max_age_s, 30.0);
+  LocalizerConfig c;
+  apply_localizer_yaml("state:\n  file: run/raymcl.state\n  save_rate_hz: 4\n  max_age_s: 5.5\n",
+                       "t.yaml", "/base", c);
+  EXPECT_EQ(c.state.file, "/base/run/raymcl.state");  // Relative to the config file.
+  EXPECT_EQ(c.state.save_rate_hz, 4.0);
+  EXPECT_EQ(c.state.max_age_s, 5.5);
+  EXPECT_EQ(error_of("state:\n  save_rate_hz: 0\n"),
+            "test.yaml: state.save_rate_hz: must be a positive number");
+  EXPECT_EQ(error_of("state:\n  save_rate_hz: 2000\n"), "test.yaml: state.save_rate_hz: at most 1000");
+  EXPECT_EQ(error_of("state:\n  max_age_s: -1\n"),
+            "test.yaml: state.max_age_s: must be a positive number");
+  EXPECT_EQ(error_of("state:\n  path: x\n"), "test.yaml: state.path: unknown key");
+}
+
 TEST(LocalizerConfig, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of("filter:\n  particlez: 10\n"), "test.yaml: filter.particlez: unknown key");
   EXPECT_EQ(error_of("filter:\n  particles: many\n"), "test.yaml: filter.particles: bad value 'many'");

@@ -75,6 +75,8 @@ TEST(ReasonTable, NamesAreUniqueStableAndParse) {
   EXPECT_EQ(info(Reason::kSuperseded).name, "superseded");
   EXPECT_EQ(info(Reason::kOversized).name, "oversized");
   EXPECT_EQ(info(Reason::kFilterException).name, "filter_exception");
+  EXPECT_EQ(info(Reason::kStateFile).name, "state_file");
+  EXPECT_EQ(info(Reason::kStateResumed).name, "state_resumed");
 }
 
 TEST(ReasonTable, LayersAndFrameOutcomes) {
@@ -95,6 +97,13 @@ TEST(ReasonTable, LayersAndFrameOutcomes) {
     EXPECT_EQ(info(r).layer, Layer::kDaemon);
     EXPECT_EQ(info(r).frame_outcome, FrameOutcome::kDropped);
   }
+  // The daemon's state file concerns no input: an unusable file is a fault, a resume is not.
+  for (Reason r : {Reason::kStateFile, Reason::kStateResumed}) {
+    EXPECT_EQ(info(r).layer, Layer::kDaemon);
+    EXPECT_EQ(info(r).frame_outcome, FrameOutcome::kNotAFrame);
+  }
+  EXPECT_TRUE(info(Reason::kStateFile).error);
+  EXPECT_FALSE(info(Reason::kStateResumed).error);
   // Routine scheduling is no error; faults are.
   EXPECT_FALSE(info(Reason::kSuperseded).error);
   EXPECT_TRUE(info(Reason::kFilterException).error);

@@ -115,6 +115,9 @@ class Localizer {
 
   /// Initialises as the config's `init` section says (done by the constructor).
   void initialize_from_config();
+  /// Initialises a Gaussian cloud around a body pose with a per-axis sigma (map frame, as
+  /// ParticleFilter::init_gaussian): the daemon resuming from its state file.
+  void initialize_at(const Pose3d& T_map_body, const Vector6d& sigma);
   /// Caps the particle count the filter's KLD may reach (the daemon's time budget; ≤ 0: none).
   void set_particle_ceiling(int particles) { filter_->set_particle_ceiling(particles); }
   /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled

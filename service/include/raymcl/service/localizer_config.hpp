@@ -58,6 +58,15 @@ struct PublishConfig {
                             ///< received, not yet handled; lcm_subscription_set_queue_capacity).
 };
 
+/// Daemon: the state file it saves its last estimate to and resumes from on a start without an
+/// init (docs/lcm_interface.md "Restarts").
+struct StateConfig {
+  std::string file;           ///< State file ("" = none; relative paths: to the config file).
+  double save_rate_hz = 1.0;  ///< The newest TRACKING estimate is written at most this often.
+  double max_age_s = 30.0;    ///< On a start without an init, resume from a file written at
+                              ///< most this long ago (wall clock, s); older ones are ignored.
+};
+
 /// Largest particle count a config file or flag may ask for (filter.particles,
 /// filter.global_particles, kld.n_max, --particles): about 10 s per step on two cores, so larger
 /// is a typo, and the cap keeps a config from sizing allocations without bound.
@@ -79,6 +88,7 @@ struct LocalizerConfig {
   ChannelConfig channels;          ///< LCM channel names.
   PublishConfig publish;           ///< Output throttling and the daemon's input timing.
   ParticleBudgetParams budget;     ///< Daemon: particle ceiling from the step time.
+  StateConfig state;               ///< Daemon: state file for restarts.
   std::string lcm_url;             ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
   std::string lcm_out_url;         ///< Output LCM URL ("" = same as input).
 

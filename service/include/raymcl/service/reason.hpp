@@ -69,9 +69,11 @@ enum class Reason : std::uint8_t {
   kInboxOverflow,    ///< The filter thread's inbox was full; the oldest input was dropped.
   kShutdown,         ///< The daemon stopped with this frame unprocessed.
   kFilterException,  ///< Processing threw an unexpected exception (caught, the daemon goes on).
+  kStateFile,        ///< The state file could not be resumed from (corrupt, stale) or written.
+  kStateResumed,     ///< The daemon started from its state file (not a fault: how it began).
 };
 
-inline constexpr std::size_t kReasonCount = static_cast<std::size_t>(Reason::kFilterException) + 1;
+inline constexpr std::size_t kReasonCount = static_cast<std::size_t>(Reason::kStateResumed) + 1;
 
 struct ReasonInfo {
   Reason reason;
