@@ -118,7 +118,8 @@ void Daemon::on_message(const lcm_recv_buf_t* rbuf, const std::string& channel) 
 
 void Daemon::resume_from_state_file() {
   const std::string& path = config_.state.file;
-  // Always printed, also with --quiet: how the daemon started, and a file it had to ignore.
+  // Printed also with --quiet (but for the note that the config initialises): how the daemon
+  // started, and a file it had to ignore.
   const auto report = [](const std::string& line) {
     std::fprintf(stderr, "raymcl-daemon: %s\n", line.c_str());
   };

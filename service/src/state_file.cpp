@@ -109,11 +109,13 @@ void write_state_file(const std::string& path, const SavedState& s) {
 SavedState read_state_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    if (!std::filesystem::exists(path)) throw error(path, "no such file");
+    std::error_code exists_error;
+    if (!std::filesystem::exists(path, exists_error)) throw error(path, "no such file");
     throw error(path, system_error("cannot open state file"));
   }
+  std::error_code type_error, size_error;
+  if (!std::filesystem::is_regular_file(path, type_error)) throw error(path, "not a regular file");
   // A state file is under 2 KB: anything far larger is the wrong file, not read into memory.
-  std::error_code size_error;
   const auto size = std::filesystem::file_size(path, size_error);
   if (!size_error && size > kMaxStateFileBytes)
     throw error(path, "not a raymcl state file (" + std::to_string(size) + " bytes)");

@@ -98,6 +98,11 @@ TEST_F(StateFile, IsSmallVersionedReadableText) {
 
 TEST_F(StateFile, MissingFileIsNamed) { EXPECT_EQ(read_error(path_), path_ + ": no such file"); }
 
+TEST_F(StateFile, ADirectoryIsNoStateFile) {
+  std::filesystem::create_directories(path_);
+  EXPECT_EQ(read_error(path_), path_ + ": not a regular file");
+}
+
 TEST_F(StateFile, EveryTruncationIsRefused) {
   write_state_file(path_, sample_state());
   const std::string text = slurp(path_);
