@@ -65,7 +65,7 @@ bool parse_whole(const std::string& token, T& value) {
 
 }  // namespace
 
-void write_state_file(const std::string& path, const SavedState& s) {
+std::string state_file_text(const SavedState& s) {
   std::ostringstream text;
   text << kMagic << ' ' << kStateFileVersion << '\n'
        << "# raymcl-daemon's last TRACKING estimate (docs/lcm_interface.md \"Restarts\")\n"
@@ -82,14 +82,18 @@ void write_state_file(const std::string& path, const SavedState& s) {
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) text << ' ' << number_text(s.covariance(r, c));
   text << "\nend\n";
+  return text.str();
+}
 
+void write_state_file(const std::string& path, const SavedState& state) {
+  const std::string text = state_file_text(state);
   // Atomic replacement: a reader (or the next start after a crash) sees the old file or the new
   // one. The temporary file has a fixed name, so that a crash leaves at most one behind, which
   // the next write truncates.
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw error(path, system_error("cannot create " + tmp));
-  const bool written = write_all(fd, text.str()) && ::fsync(fd) == 0;
+  const bool written = write_all(fd, text) && ::fsync(fd) == 0;
   const std::string write_error = written ? "" : system_error("cannot write " + tmp);
   if (::close(fd) != 0 && written) throw error(path, system_error("cannot close " + tmp));
   if (!written) throw error(path, write_error);
@@ -106,19 +110,8 @@ void write_state_file(const std::string& path, const SavedState& s) {
   if (!synced) throw error(path, sync_error);
 }
 
-SavedState read_state_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    std::error_code exists_error;
-    if (!std::filesystem::exists(path, exists_error)) throw error(path, "no such file");
-    throw error(path, system_error("cannot open state file"));
-  }
-  std::error_code type_error, size_error;
-  if (!std::filesystem::is_regular_file(path, type_error)) throw error(path, "not a regular file");
-  // A state file is under 2 KB: anything far larger is the wrong file, not read into memory.
-  const auto size = std::filesystem::file_size(path, size_error);
-  if (!size_error && size > kMaxStateFileBytes)
-    throw error(path, "not a raymcl state file (" + std::to_string(size) + " bytes)");
+SavedState parse_state_text(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
   std::map<std::string, std::vector<std::string>> fields;
   std::string line;
   int line_no = 0;
@@ -129,52 +122,52 @@ SavedState read_state_file(const std::string& path) {
     std::string key;
     if (!(words >> key) || key[0] == '#') continue;
     const std::string where = "line " + std::to_string(line_no) + ": ";
-    if (ended) throw error(path, where + "text after 'end'");
+    if (ended) throw error(origin, where + "text after 'end'");
     std::vector<std::string> values;
     for (std::string v; words >> v;) values.push_back(v);
     if (!versioned) {
       int version = 0;
       if (key != kMagic || values.size() != 1 || !parse_whole(values[0], version))
-        throw error(path, where + "not a raymcl state file (expected '" + kMagic + " " +
-                              std::to_string(kStateFileVersion) + "')");
+        throw error(origin, where + "not a raymcl state file (expected '" + kMagic + " " +
+                                std::to_string(kStateFileVersion) + "')");
       if (version != kStateFileVersion)
-        throw error(path, "version " + values[0] + ", this raymcl reads version " +
-                              std::to_string(kStateFileVersion));
+        throw error(origin, "version " + values[0] + ", this raymcl reads version " +
+                                std::to_string(kStateFileVersion));
       versioned = true;
       continue;
     }
     if (key == "end") {
-      if (!values.empty()) throw error(path, where + "'end' takes no value");
+      if (!values.empty()) throw error(origin, where + "'end' takes no value");
       ended = true;
       continue;
     }
     if (key != "written_utime" && key != "estimate_utime" && key != "T_map_body.position" &&
         key != "T_map_body.quaternion_wxyz" && key != "covariance")
-      throw error(path, where + "unknown key '" + key + "'");
+      throw error(origin, where + "unknown key '" + key + "'");
     if (!fields.emplace(key, std::move(values)).second)
-      throw error(path, where + key + ": given twice");
+      throw error(origin, where + key + ": given twice");
   }
-  if (!versioned) throw error(path, "empty state file");
-  if (!ended) throw error(path, "truncated (no 'end' line)");
+  if (!versioned) throw error(origin, "empty state file");
+  if (!ended) throw error(origin, "truncated (no 'end' line)");
 
   const auto numbers = [&](const std::string& key, std::size_t n) {
     const auto it = fields.find(key);
-    if (it == fields.end()) throw error(path, key + ": missing");
+    if (it == fields.end()) throw error(origin, key + ": missing");
     if (it->second.size() != n)
-      throw error(path, key + ": expected " + std::to_string(n) + " numbers, got " +
-                            std::to_string(it->second.size()));
+      throw error(origin, key + ": expected " + std::to_string(n) + " numbers, got " +
+                              std::to_string(it->second.size()));
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i)
       if (!parse_whole(it->second[i], v[i]) || !std::isfinite(v[i]))
-        throw error(path, key + ": '" + it->second[i] + "' is not a finite number");
+        throw error(origin, key + ": '" + it->second[i] + "' is not a finite number");
     return v;
   };
   const auto time = [&](const std::string& key) {
     const auto it = fields.find(key);
-    if (it == fields.end()) throw error(path, key + ": missing");
+    if (it == fields.end()) throw error(origin, key + ": missing");
     std::int64_t t = 0;
     if (it->second.size() != 1 || !parse_whole(it->second[0], t) || t < 0)
-      throw error(path, key + ": expected one non-negative integer (microseconds)");
+      throw error(origin, key + ": expected one non-negative integer (microseconds)");
     return t;
   };
 
@@ -184,30 +177,45 @@ SavedState read_state_file(const std::string& path) {
   const auto p = numbers("T_map_body.position", 3);
   for (double x : p)
     if (std::abs(x) > kMaxCoordinateM)
-      throw error(path, "T_map_body.position: beyond " + number_text(kMaxCoordinateM) + " m");
+      throw error(origin, "T_map_body.position: beyond " + number_text(kMaxCoordinateM) + " m");
   const auto qv = numbers("T_map_body.quaternion_wxyz", 4);
   const Eigen::Quaterniond q(qv[0], qv[1], qv[2], qv[3]);
   if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance)
-    throw error(path, "T_map_body.quaternion_wxyz: not a unit quaternion (norm " +
-                          number_text(q.norm()) + ")");
+    throw error(origin, "T_map_body.quaternion_wxyz: not a unit quaternion (norm " +
+                            number_text(q.norm()) + ")");
   s.T_map_body = make_pose({p[0], p[1], p[2]}, q);
   const auto c = numbers("covariance", 36);
   for (int r = 0; r < 6; ++r)
     for (int k = 0; k < 6; ++k) s.covariance(r, k) = c[static_cast<std::size_t>(6 * r + k)];
   const double scale = s.covariance.cwiseAbs().maxCoeff();
   if (!((s.covariance - s.covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale))
-    throw error(path, "covariance: not symmetric");
+    throw error(origin, "covariance: not symmetric");
   for (int i = 0; i < 6; ++i) {
     const double cap = i < 3 ? kMaxPositionVarianceM2 : kMaxRotationVarianceRad2;
     if (!(s.covariance(i, i) > 0.0) || s.covariance(i, i) > cap)
-      throw error(path, "covariance: diagonal element " + std::to_string(i) + " is " +
-                            number_text(s.covariance(i, i)) + ", need (0, " + number_text(cap) +
-                            "]");
+      throw error(origin, "covariance: diagonal element " + std::to_string(i) + " is " +
+                              number_text(s.covariance(i, i)) + ", need (0, " + number_text(cap) +
+                              "]");
   }
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(s.covariance, Eigen::EigenvaluesOnly);
   if (eigen.eigenvalues().minCoeff() < -1e-9 * scale)
-    throw error(path, "covariance: not positive semi-definite");
+    throw error(origin, "covariance: not positive semi-definite");
   return s;
+}
+
+SavedState read_state_file(const std::string& path) {
+  std::error_code exists_error, type_error, size_error;
+  if (!std::filesystem::exists(path, exists_error)) throw error(path, "no such file");
+  if (!std::filesystem::is_regular_file(path, type_error)) throw error(path, "not a regular file");
+  // A state file is under 2 KB: anything far larger is the wrong file, not read into memory.
+  const auto size = std::filesystem::file_size(path, size_error);
+  if (!size_error && size > kMaxStateFileBytes)
+    throw error(path, "not a raymcl state file (" + std::to_string(size) + " bytes)");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw error(path, system_error("cannot open state file"));
+  std::stringstream text;
+  text << file.rdbuf();
+  return parse_state_text(text.str(), path);
 }
 
 std::optional<std::string> state_age_problem(const SavedState& state, std::int64_t now_utime,

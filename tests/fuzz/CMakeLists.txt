@@ -9,7 +9,8 @@ if(RAYMCL_FUZZ)
   target_compile_options(raymcl_core PRIVATE -fno-sanitize-coverage=trace-cmp)
 endif()
 
-set(RAYMCL_FUZZ_SERVICE_TARGETS kinect_frame openni_images fovis_update init bus_pipeline config)
+set(RAYMCL_FUZZ_SERVICE_TARGETS kinect_frame openni_images fovis_update init bus_pipeline config
+    state_file)
 set(RAYMCL_FUZZ_CORE_TARGETS mesh)
 
 foreach(name IN LISTS RAYMCL_FUZZ_SERVICE_TARGETS RAYMCL_FUZZ_CORE_TARGETS)

@@ -15,6 +15,7 @@
 #include "fovis/update_t.hpp"
 #include "kinect/frame_msg_t.hpp"
 #include "raymcl/init_t.hpp"
+#include "raymcl/service/state_file.hpp"
 
 namespace {
 
@@ -306,6 +307,17 @@ int main(int argc, char** argv) {
              "lcm:\n  channels:\n    kinect_frame: CAM\n");
   write_text("config", "empty.yaml", "");
   write_text("config", "bad_key.yaml", "filter:\n  particles: 10\n  partcles: 3\n");
+  {
+    raymcl::service::SavedState state;
+    state.T_map_body = raymcl::make_pose_rpy(21.5, 21.8, 1.06, 0.01, -0.02, 1.66);
+    state.covariance = 1e-3 * raymcl::Matrix6d::Identity();
+    state.covariance(0, 1) = state.covariance(1, 0) = 2e-4;
+    state.estimate_utime = 1002900000;
+    state.written_utime = 1797498406804981;
+    write_text("state_file", "valid.state", raymcl::service::state_file_text(state));
+  }
+  write_text("state_file", "truncated.state", "raymcl-state 1\nwritten_utime 5\nestimate_utime 3\n");
+  write_text("state_file", "other_version.state", "raymcl-state 2\nend\n");
   std::printf("corpora written to %s\n", g_out.c_str());
   return 0;
 }

@@ -27,6 +27,13 @@ struct SavedState {
   std::int64_t written_utime = 0;          ///< Wall clock when it was written (µs since 1970).
 };
 
+/// The file's text for `state` (what write_state_file writes).
+std::string state_file_text(const SavedState& state);
+
+/// Parses and checks a state file's text as read_state_file does; `origin` (the file's name)
+/// starts every error message.
+SavedState parse_state_text(const std::string& text, const std::string& origin);
+
 /// Writes `state` to `path` atomically (see the file comment). Throws std::runtime_error
 /// "<path>: <what>" when it cannot (the previous file is then intact). Blocks for the fsyncs:
 /// call it off the filter thread (StateSaver).
