@@ -371,4 +371,11 @@ TEST(Daemon, ReportsAndIgnoresABadStateFileAndAConfigInitComesFirst) {
   ASSERT_FALSE(status.empty());
   EXPECT_EQ(reason_count(status.back(), "state_resumed"), 0);
   EXPECT_GT(status.back().frames_processed, 0);
+  // A clean stop (the end of the file:// input) leaves the newest TRACKING estimate saved.
+  std::int64_t last_tracking_utime = -1;
+  for (const auto& e :
+       decode_channel<raymcl::estimate_t>(read_log(dir + "/config_init.lcm"), "RAYMCL_ESTIMATE"))
+    if (e.status == raymcl::estimate_t::TRACKING) last_tracking_utime = e.utime;
+  ASSERT_GT(last_tracking_utime, 0);
+  EXPECT_EQ(service::read_state_file(state).estimate_utime, last_tracking_utime);
 }
