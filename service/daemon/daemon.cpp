@@ -63,9 +63,12 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
   if (!options_.quiet)
     localizer_.set_note_sink(
         [](const std::string& note) { std::fprintf(stderr, "raymcl-daemon: %s\n", note.c_str()); });
-  for (const std::string& channel :
-       {config.channels.kinect_frame, config.channels.openni_frame, config.channels.odometry,
-        config.channels.init}) {
+  std::vector<std::string> channels{config.channels.kinect_frame, config.channels.openni_frame};
+  for (const OdometryInputConfig& in :
+       effective_odometry_inputs(config.odometry_inputs, config.channels.odometry))
+    channels.push_back(in.channel);  // every odometry input (docs/configuration.md "odometry")
+  channels.push_back(config.channels.init);
+  for (const std::string& channel : channels) {
     // The C API with a static callback: lcm-cpp's member-function subscription casts its
     // void* back to a polymorphic wrapper, which UBSan's vptr check (make test-sanitize) takes
     // for a bad object in liblcm 1.3.1 and crashes on; behaviour is the same.

@@ -18,15 +18,20 @@ InputKind input_kind(const ChannelConfig& channels, const std::string& channel) 
 BusDecoder::BusDecoder(const ChannelConfig& channels, const DecodeLimits& decode_limits,
                        const FrameSizeRule& frame_size, const WireLimits& wire_limits)
     : channels_(channels),
+      odometry_inputs_(effective_odometry_inputs({}, channels.odometry)),
       decode_limits_(decode_limits),
       frame_size_(frame_size),
       wire_limits_(wire_limits) {}
 
 BusDecoder::BusDecoder(const LocalizerConfig& config)
     : BusDecoder(config.channels, config.decode,
-                 FrameSizeRule::of(config.intrinsics, config.decimation)) {}
+                 FrameSizeRule::of(config.intrinsics, config.decimation)) {
+  odometry_inputs_ = effective_odometry_inputs(config.odometry_inputs, config.channels.odometry);
+}
 
 bool BusDecoder::subscribed(const std::string& channel) const {
+  for (const OdometryInputConfig& in : odometry_inputs_)
+    if (in.channel == channel) return true;
   return input_kind(channels_, channel) != InputKind::kOther;
 }
 
@@ -57,6 +62,23 @@ BusInput decode_as(const std::string& channel, const void* data, std::size_t siz
 BusInput BusDecoder::decode(const std::string& channel, const void* data,
                             std::size_t size) const noexcept {
   try {
+    for (const OdometryInputConfig& in : odometry_inputs_) {
+      if (in.channel != channel) continue;
+      OdometryType type = in.type;
+      if (type == OdometryType::kAuto) {
+        const std::optional<OdometryType> found = odometry_message_type(data, size);
+        if (!found && size >= 8)
+          return Rejection{Reason::kBadHash, channel +
+                                                 ": fingerprint is neither fovis.update_t's nor "
+                                                 "bot_core.pose_t's (an odometry input)"};
+        type = found.value_or(OdometryType::kFovis);  // too short: reported as truncated
+      }
+      if (type == OdometryType::kPose)
+        return decode_as<bot_core::pose_t>(channel, data, size, wire_limits_, decode_limits_,
+                                           frame_size_);
+      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_,
+                                        frame_size_);
+    }
     if (channel == channels_.kinect_frame)
       return decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits_, decode_limits_,
                                             frame_size_);

@@ -33,7 +33,9 @@ std::string seconds_text(double s) {
 }  // namespace
 
 Localizer::Localizer(const LocalizerConfig& config)
-    : config_(config), odometry_(config.odometry) {
+    : config_(config),
+      odometry_(effective_odometry_inputs(config.odometry_inputs, config.channels.odometry),
+                config.odometry) {
   if (config_.map_file.empty()) throw std::runtime_error("no map given (--map or map.file)");
   map_ = std::make_unique<Map>(load_mesh(config_.map_file, config_.mesh));
   free_space_ = std::make_unique<FreeSpace>(*map_, localizer_free_space_options(config_));
@@ -54,7 +56,6 @@ void Localizer::note(const std::string& text) const {
 
 void Localizer::reset_stream() {
   last_frame_utime_.reset();
-  odometry_heard_until_.reset();
   odometry_.reset();
 }
 
@@ -87,7 +88,8 @@ void Localizer::refuse(const std::string& channel, const Rejection& why, std::in
   const ReasonInfo& row = info(why.reason);
   const bool wire = row.layer == Layer::kWire;
   if (wire) stats_.messages_undecodable += n;
-  switch (input_kind(config_.channels, channel)) {
+  switch (odometry_.index(channel) >= 0 ? InputKind::kOdometry
+                                        : input_kind(config_.channels, channel)) {
     case InputKind::kFrame:
       if (row.frame_outcome == FrameOutcome::kDropped) {
         stats_.frames_received += n;
@@ -160,7 +162,7 @@ std::optional<DepthImage> Localizer::accept(const std::string& channel, BusInput
     }
     if (!odometry_absent_noted_ && odometry_absent(clock_utime)) {
       odometry_absent_noted_ = true;
-      note("no VO on " + config_.channels.odometry + " for " +
+      note(std::string("no ") + odometry_word() + " on " + odometry_.primary_channel() + " for " +
            seconds_text(config_.publish.odometry_absent_s) +
            " (lcm.odometry_absent_s): frames are processed without waiting for it, "
            "predicted at constant velocity");
@@ -168,7 +170,9 @@ std::optional<DepthImage> Localizer::accept(const std::string& channel, BusInput
     return std::move(*image);
   }
   if (auto* vo = std::get_if<fovis::update_t>(&input)) {
-    accept_odometry(*vo, clock_utime);
+    accept_odometry(channel, *vo, clock_utime);
+  } else if (auto* pose = std::get_if<bot_core::pose_t>(&input)) {
+    accept_pose_odometry(channel, *pose, clock_utime);
   } else if (auto* init = std::get_if<raymcl::init_t>(&input)) {
     accept_init(*init);
   } else if (auto* why = std::get_if<Rejection>(&input)) {
@@ -177,26 +181,49 @@ std::optional<DepthImage> Localizer::accept(const std::string& channel, BusInput
   return std::nullopt;
 }
 
-void Localizer::accept_odometry(const fovis::update_t& msg, std::int64_t clock_utime) {
+const char* Localizer::odometry_word() const {
+  return odometry_.config(0).type == OdometryType::kFovis ? "VO" : "odometry";
+}
+
+void Localizer::heard_odometry(std::int64_t clock_utime) {
   saw_input(clock_utime);
   last_odometry_clock_utime_ = clock_utime;
   if (odometry_absent_noted_) {
     odometry_absent_noted_ = false;
-    note("VO on " + config_.channels.odometry + " again: frames wait up to " +
+    note(odometry_word() + (" on " + odometry_.primary_channel()) + " again: frames wait up to " +
          seconds_text(config_.publish.odometry_wait_s) + " for it (lcm.odometry_wait_s)");
   }
   ++stats_.odometry_received;
+}
+
+void Localizer::accept_odometry(const fovis::update_t& msg, std::int64_t clock_utime) {
+  accept_odometry(odometry_.primary_channel(), msg, clock_utime);
+}
+
+void Localizer::accept_odometry(const std::string& channel, const fovis::update_t& msg,
+                                std::int64_t clock_utime) {
+  heard_odometry(clock_utime);
+  const int i = std::max(odometry_.index(channel), 0);
   Rejection why;
-  const OdometryAddResult result = odometry_.add(msg, &why);
-  if (result == OdometryAddResult::kRejected) {
+  if (odometry_.add(static_cast<std::size_t>(i), msg, &why) == OdometryAddResult::kRejected) {
     ++stats_.odometry_rejected;
-    if (why.message.empty()) why.message = config_.channels.odometry + ": " + why.text();
+    if (why.message.empty()) why.message = channel + ": " + why.text();
     count(why);
-    return;
   }
-  // Valid or not, the VO has spoken up to its timestamp: a frame waiting for it need not wait.
-  if (!odometry_heard_until_ || msg.timestamp > *odometry_heard_until_)
-    odometry_heard_until_ = msg.timestamp;
+}
+
+void Localizer::accept_pose_odometry(const std::string& channel, const bot_core::pose_t& msg,
+                                     std::int64_t clock_utime) {
+  heard_odometry(clock_utime);
+  const int i = std::max(odometry_.index(channel), 0);
+  Rejection why;
+  const PoseAddResult result = odometry_.add(static_cast<std::size_t>(i), msg, &why);
+  if (result != PoseAddResult::kAccepted) {
+    // A jump is kept as a new origin, but its step is refused like an implausible VO delta.
+    ++stats_.odometry_rejected;
+    why.message = channel + ": " + why.text();
+    count(why);
+  }
 }
 
 bool Localizer::accept_init(const raymcl::init_t& msg) {
@@ -290,8 +317,7 @@ std::optional<Rejection> Localizer::frame_problem(const DepthImage& image,
 
 bool Localizer::odometry_ready(std::int64_t frame_utime) const {
   if (!last_frame_utime_) return true;
-  if (odometry_heard_until_ && *odometry_heard_until_ >= frame_utime) return true;
-  return odometry_.compose(*last_frame_utime_, frame_utime).has_value();
+  return odometry_.ready(*last_frame_utime_, frame_utime);
 }
 
 bool Localizer::odometry_absent(std::int64_t clock_utime) const {
@@ -341,12 +367,12 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
                        config_.filter.likelihood.d_max, measured_depth_m_);
   if (last_frame_utime_) {
     const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
-    // VO measures the camera's motion: the filter moves bodies (docs/frames.md).
-    std::optional<Odometry> odometry = odometry_.take(*last_frame_utime_, image.utime);
-    if (odometry) odometry = camera_to_body_odometry(*odometry, config_.T_body_cam);
-    filter_->predict(odometry, dt);
+    // The first odometry input with a delta, as a body delta (docs/filter.md "Prediction").
+    odometry_used_ = odometry_.take(*last_frame_utime_, image.utime, config_.T_body_cam);
+    filter_->predict(odometry_used_.body_delta, dt);
   } else {
     odometry_.consume(image.utime);
+    odometry_used_ = {};
   }
   LocalizerOutput out;
   out.estimate = filter_->update(measured_depth_m_);
@@ -361,8 +387,10 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
   stats_.step_ms.add(out.timings.total_ms());
   if (out.estimate.odometry_rejected) {
     ++stats_.odometry_rejected;
+    const std::string& from =
+        odometry_.config(static_cast<std::size_t>(std::max(odometry_used_.input, 0))).channel;
     count({Reason::kImplausibleJump,
-           config_.channels.odometry + ": VO delta beyond max_speed/max_turn_rate ignored"});
+           from + ": odometry delta beyond max_speed/max_turn_rate ignored"});
   }
   last_frame_utime_ = image.utime;
   count_input_frame(image.utime);

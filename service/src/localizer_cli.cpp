@@ -20,7 +20,10 @@ void add_localizer_options(po::options_description& options) {
       ("init-tum", po::value<std::string>(), "initial pose = first pose of this TUM trajectory")
       ("init-sigma", po::value<std::string>(), "SX,SY,SZ,SROLL,SPITCH,SYAW initial spread (m, deg)")
       ("init-global", "global initialisation over the map's free space")
-      ("init-height", po::value<std::string>(), "H or H1,H2: camera height above the floor (m) for global init");
+      ("init-height", po::value<std::string>(), "H or H1,H2: camera height above the floor (m) for global init")
+      ("odometry-channel", po::value<std::vector<std::string>>()->composing(),
+       "an odometry input (repeatable, primary first): fovis.update_t VO or bot_core.pose_t "
+       "body poses, told apart by fingerprint; replaces the config's odometry list");
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag,
@@ -124,6 +127,22 @@ LocalizerConfig localizer_config_from(const po::variables_map& vm) {
     c.init.height_max = h.size() == 2 ? h[1] : h[0];
     if (c.init.height_min > c.init.height_max || c.init.height_min < 0)
       throw std::invalid_argument("--init-height: need 0 <= H1 <= H2");
+  }
+  if (vm.count("odometry-channel")) {
+    // The flags give the list; a channel the config file lists keeps its settings there.
+    std::vector<OdometryInputConfig> inputs;
+    for (const std::string& channel : vm["odometry-channel"].as<std::vector<std::string>>()) {
+      if (channel.empty()) throw std::invalid_argument("--odometry-channel: empty channel name");
+      for (const OdometryInputConfig& in : inputs)
+        if (in.channel == channel)
+          throw std::invalid_argument("--odometry-channel: '" + channel + "' given twice");
+      OdometryInputConfig in;
+      in.channel = channel;
+      for (const OdometryInputConfig& listed : c.odometry_inputs)
+        if (listed.channel == channel) in = listed;
+      inputs.push_back(std::move(in));
+    }
+    c.odometry_inputs = std::move(inputs);
   }
   return c;
 }

@@ -80,6 +80,16 @@ class Section {
       if (!std::isfinite(x)) fail(join(key), "non-finite number");
     return v;
   }
+  /// The items of a list under `key` (none when absent); anything but a list is an error.
+  std::vector<YAML::Node> items(const std::string& key) {
+    used_.insert(key);
+    std::vector<YAML::Node> list;
+    if (!has(key)) return list;
+    const YAML::Node node = lookup(key);
+    if (!node.IsSequence()) fail(join(key), "expected a list");
+    for (const YAML::Node& item : node) list.push_back(item);
+    return list;
+  }
   Section child(const std::string& key) {
     used_.insert(key);
     return Section(has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined), join(key), origin_);
@@ -129,6 +139,35 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
     T.linear() = q.normalized().toRotationMatrix();
   }
   return T;
+}
+
+/// One entry of the `odometry:` list (docs/configuration.md "odometry").
+OdometryInputConfig read_odometry_input(Section& s) {
+  OdometryInputConfig in;
+  s.get("channel", in.channel);
+  if (in.channel.empty()) s.fail(s.join("channel"), "required (an LCM channel name)");
+  std::string type = odometry_type_name(in.type);
+  s.get("type", type);
+  const std::optional<OdometryType> parsed = parse_odometry_type(type);
+  if (!parsed) s.fail(s.join("type"), "expected auto, fovis or pose, got '" + type + "'");
+  in.type = *parsed;
+  PoseOdometryConfig& p = in.pose;
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"trans_per_metre", &p.noise.trans_per_metre},
+        {"trans_per_radian", &p.noise.trans_per_radian},
+        {"rot_per_radian", &p.noise.rot_per_radian},
+        {"rot_per_metre", &p.noise.rot_per_metre}}) {
+    s.get(key, *value);
+    if (!(*value >= 0.0 && *value <= 1e3)) s.fail(s.join(key), "must be in [0, 1000]");
+  }
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"max_speed", &p.max_speed},
+        {"max_turn_rate", &p.max_turn_rate},
+        {"max_gap_s", &p.max_gap_s}}) {
+    s.get(key, *value);
+    if (!(*value > 0.0 && *value <= 1e4)) s.fail(s.join(key), "must be in (0, 10000]");
+  }
+  return in;
 }
 
 }  // namespace
@@ -375,6 +414,17 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
       c.init.height_min = height[0];
       c.init.height_max = height.size() == 2 ? height[1] : height[0];
       if (c.init.height_min > c.init.height_max) s.fail("init.height", "empty range");
+    }
+  }
+  {
+    const std::vector<YAML::Node> list = top.items("odometry");
+    if (!list.empty()) c.odometry_inputs.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Section s(list[i], "odometry[" + std::to_string(i) + "]", origin);
+      OdometryInputConfig in = read_odometry_input(s);
+      for (const OdometryInputConfig& other : c.odometry_inputs)
+        if (other.channel == in.channel) s.fail(s.join("channel"), "'" + in.channel + "' twice");
+      c.odometry_inputs.push_back(std::move(in));
     }
   }
   {

@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <string>
 #include <variant>
+#include <vector>
 
+#include "bot_core/pose_t.hpp"
 #include "fovis/update_t.hpp"
 #include "raymcl/init_t.hpp"
 #include "raymcl/service/depth_decoder.hpp"
@@ -21,7 +23,9 @@ namespace raymcl::service {
 struct Ignored {};
 
 /// What a raw message on a channel is, after validation and decoding.
-using BusInput = std::variant<Ignored, DepthImage, fovis::update_t, raymcl::init_t, Rejection>;
+/// (bot_core::pose_t: a pose-stream odometry input, odometry_inputs.hpp.)
+using BusInput =
+    std::variant<Ignored, DepthImage, fovis::update_t, raymcl::init_t, Rejection, bot_core::pose_t>;
 
 /// What a channel carries, for counting.
 enum class InputKind { kFrame, kOdometry, kInit, kOther };
@@ -29,7 +33,8 @@ InputKind input_kind(const ChannelConfig& channels, const std::string& channel);
 
 /// Validates (wire_guard) and decodes a raw message by channel: frames to a DepthImage (their
 /// size checked against the intrinsics before the payload is inflated), VO and init to their
-/// types; anything malformed to a Rejection naming channel and field. Never throws, never
+/// types, an odometry input's messages to fovis::update_t or bot_core::pose_t by fingerprint;
+/// anything malformed to a Rejection naming channel and field. Never throws, never
 /// allocates more than the caps allow. Immutable after construction: safe from any thread.
 class BusDecoder {
  public:
@@ -43,6 +48,7 @@ class BusDecoder {
 
  private:
   ChannelConfig channels_;
+  std::vector<OdometryInputConfig> odometry_inputs_;  ///< effective_odometry_inputs.
   DecodeLimits decode_limits_;
   FrameSizeRule frame_size_;
   WireLimits wire_limits_;

@@ -20,6 +20,7 @@
 #include "raymcl/service/depth_image.hpp"
 #include "raymcl/service/localizer_config.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
+#include "raymcl/service/odometry_inputs.hpp"
 #include "raymcl/service/rejection.hpp"
 #include "raymcl/service/service_stats.hpp"
 
@@ -71,8 +72,19 @@ class Localizer {
   /// returned for the caller to schedule (not counted yet); a bad one is counted as rejected.
   std::optional<DepthImage> accept(const std::string& channel, BusInput&& input,
                                    std::int64_t clock_utime);
-  /// Stores a VO update (counted; invalid ones rejected with their reason).
+  /// Stores a VO update (counted; invalid ones rejected with their reason) of the primary
+  /// odometry input, or of the odometry input on `channel`.
   void accept_odometry(const fovis::update_t& msg, std::int64_t clock_utime);
+  void accept_odometry(const std::string& channel, const fovis::update_t& msg,
+                       std::int64_t clock_utime);
+  /// Stores a pose of a pose-stream odometry input (bot_core.pose_t on `channel`; counted,
+  /// rejected with its reason, a jump counted as odometry_jump).
+  void accept_pose_odometry(const std::string& channel, const bot_core::pose_t& msg,
+                            std::int64_t clock_utime);
+  /// The odometry inputs (their stores and counters).
+  const OdometryInputs& odometry_inputs() const { return odometry_; }
+  /// Index of the odometry input the last processed frame was predicted with (-1: none).
+  int last_odometry_input() const { return odometry_used_.input; }
   /// Re-initialises from a RAYMCL_INIT request; false (and counted) when it is invalid.
   bool accept_init(const raymcl::init_t& msg);
   /// Counts `n` inputs of `channel` refused with `why`: by its row of the reason table an
@@ -134,16 +146,19 @@ class Localizer {
   std::unique_ptr<FreeSpace> free_space_;
   std::unique_ptr<ParticleFilter> filter_;
   std::unique_ptr<DecimatedCamera> decimator_;  ///< Decimates frames of the current resolution.
-  OdometryAccumulator odometry_;
+  OdometryInputs odometry_;  ///< Every odometry input, primary first.
+  /// An odometry message arrived at clock_utime: VO is not absent (notes when it comes back).
+  void heard_odometry(std::int64_t clock_utime);
+  /// "VO" when the primary odometry input is fovis.update_t only, else "odometry" (notes).
+  const char* odometry_word() const;
   ServiceStats stats_;
   NoteSink note_sink_;
   std::optional<std::int64_t> last_frame_utime_;        ///< Last processed frame (since (re)init).
   std::optional<std::int64_t> last_input_frame_utime_;  ///< Last frame processed or dropped.
-  std::optional<std::int64_t> odometry_heard_until_;    ///< Latest VO timestamp heard (valid or
-                                                        ///< not), since (re)init.
   std::optional<std::int64_t> first_clock_utime_;       ///< First input's clock.
   std::optional<std::int64_t> last_odometry_clock_utime_;  ///< Latest VO's clock.
   bool odometry_absent_noted_ = false;
+  TakenOdometry odometry_used_;  ///< The odometry of the last processed frame.
   std::int64_t frames_processed_ = 0;
   std::vector<float> measured_depth_m_;
 };

@@ -11,7 +11,7 @@
 namespace raymcl::service {
 
 /// Adds --config, --map, --intrinsics, --particles, --seed, --init-pose, --init-tum,
-/// --init-sigma, --init-global, --init-height.
+/// --init-sigma, --init-global, --init-height, --odometry-channel (repeatable).
 void add_localizer_options(boost::program_options::options_description& options);
 
 /// The config file (if --config) with the flags applied over it. Throws std::runtime_error or

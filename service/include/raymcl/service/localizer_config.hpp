@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "raymcl/camera_model.hpp"
 #include "raymcl/free_space.hpp"
@@ -13,6 +14,7 @@
 #include "raymcl/particle_filter.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/odometry_accumulator.hpp"
+#include "raymcl/service/odometry_inputs.hpp"
 #include "raymcl/service/particle_budget.hpp"
 
 namespace raymcl::service {
@@ -76,6 +78,9 @@ struct LocalizerConfig {
   InitConfig init;                 ///< Start-up initialisation.
   DecodeLimits decode;             ///< Caps on incoming depth images.
   OdometryAccumulatorConfig odometry;  ///< VO bookkeeping.
+  std::vector<OdometryInputConfig> odometry_inputs;  ///< `odometry:` list / --odometry-channel,
+                                                     ///< primary first; empty (default): VO
+                                                     ///< on channels.odometry.
   ChannelConfig channels;          ///< LCM channel names.
   PublishConfig publish;           ///< Output throttling and the daemon's input timing.
   ParticleBudgetParams budget;     ///< Daemon: particle ceiling from the step time.

@@ -51,19 +51,22 @@ enum class Reason : std::uint8_t {
   kNoValidDepth,    ///< Not one pixel has a return.
   kTimeBackwards,   ///< The frame is older than the last processed one.
   kDuplicateFrame,  ///< The frame has the time of the last processed one.
-  kNonFinite,       ///< VO translation or rotation is NaN or infinite.
-  kBadQuaternion,   ///< VO rotation is far from a unit quaternion.
+  kNonFinite,       ///< Odometry translation or rotation is NaN or infinite.
+  kBadQuaternion,   ///< Odometry rotation is far from a unit quaternion.
   kBackwards,       ///< VO timestamp is not after its prev_timestamp.
-  kDuplicate,       ///< The same VO interval again.
-  kOutOfOrder,      ///< VO starts before the newest stored one ends.
+  kDuplicate,       ///< The same VO interval (or pose time) again.
+  kOutOfOrder,      ///< VO starts before the newest stored one ends (a pose: older).
   kStale,           ///< VO ends at or before the last processed frame.
   kBadInit,         ///< A RAYMCL_INIT request with invalid fields.
   kColourSize,      ///< Colour and depth sizes differ (raymcl-vo needs registered RGB-D).
+  kBadPose,         ///< A pose-stream odometry position beyond any building (pose_odometry).
   // Pipeline.
   kNotInitialized,   ///< A frame came before any initialisation.
   kImplausibleJump,  ///< A VO delta beyond max_speed / max_turn_rate, ignored by the filter.
   kInputGap,         ///< Frames missing from the input, inferred from timestamp gaps.
   kOdometryFailed,   ///< raymcl-vo's odometry failed on a frame.
+  kOdometryJump,     ///< A pose-stream step beyond its max speed / turn rate (wheel slip, an
+                     ///< estimator reset): no delta is taken across it.
   // Daemon.
   kSuperseded,       ///< A newer frame came before this one was processed.
   kInboxOverflow,    ///< The filter thread's inbox was full; the oldest input was dropped.
