@@ -32,7 +32,9 @@ BusDecoder::BusDecoder(const LocalizerConfig& config)
 bool BusDecoder::subscribed(const std::string& channel) const {
   for (const OdometryInputConfig& in : odometry_inputs_)
     if (in.channel == channel) return true;
-  return input_kind(channels_, channel) != InputKind::kOther;
+  // lcm.channels.odometry is read only as an odometry input (by default the only one).
+  const InputKind kind = input_kind(channels_, channel);
+  return kind != InputKind::kOther && kind != InputKind::kOdometry;
 }
 
 namespace {
@@ -85,9 +87,6 @@ BusInput BusDecoder::decode(const std::string& channel, const void* data,
     if (channel == channels_.openni_frame)
       return decode_as<bot_core::images_t>(channel, data, size, wire_limits_, decode_limits_,
                                            frame_size_);
-    if (channel == channels_.odometry)
-      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_,
-                                        frame_size_);
     if (channel == channels_.init)
       return decode_as<raymcl::init_t>(channel, data, size, wire_limits_, decode_limits_,
                                        frame_size_);

@@ -202,8 +202,9 @@ void Localizer::accept_odometry(const fovis::update_t& msg, std::int64_t clock_u
 
 void Localizer::accept_odometry(const std::string& channel, const fovis::update_t& msg,
                                 std::int64_t clock_utime) {
+  const int i = odometry_.index(channel);
+  if (i < 0) return;  // not an odometry input (the decoder does not decode such channels)
   heard_odometry(clock_utime);
-  const int i = std::max(odometry_.index(channel), 0);
   Rejection why;
   if (odometry_.add(static_cast<std::size_t>(i), msg, &why) == OdometryAddResult::kRejected) {
     ++stats_.odometry_rejected;
@@ -214,8 +215,9 @@ void Localizer::accept_odometry(const std::string& channel, const fovis::update_
 
 void Localizer::accept_pose_odometry(const std::string& channel, const bot_core::pose_t& msg,
                                      std::int64_t clock_utime) {
+  const int i = odometry_.index(channel);
+  if (i < 0) return;  // not an odometry input (the decoder does not decode such channels)
   heard_odometry(clock_utime);
-  const int i = std::max(odometry_.index(channel), 0);
   Rejection why;
   const PoseAddResult result = odometry_.add(static_cast<std::size_t>(i), msg, &why);
   if (result != PoseAddResult::kAccepted) {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "bot_core/pose_t.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
 
 namespace raymcl::service {
 namespace {
@@ -18,12 +19,6 @@ std::string label(const bot_core::pose_t& m) {
 /// Translation and rotation of a delta (m, rad).
 std::pair<double, double> motion_of(const Pose3d& T) {
   return {T.translation().norm(), Eigen::AngleAxisd(T.linear()).angle()};
-}
-
-/// Linear position and SLERP orientation between a (s = 0) and b (s = 1).
-Pose3d interpolate(const Pose3d& a, const Pose3d& b, double s) {
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  return make_pose((1.0 - s) * a.translation() + s * b.translation(), qa.slerp(s, qb));
 }
 
 }  // namespace
@@ -121,7 +116,8 @@ std::optional<Pose3d> PoseOdometry::pose_at(std::int64_t utime) const {
   if (a.segment != b.segment) return std::nullopt;
   const double span = static_cast<double>(b.utime - a.utime);
   if (span * 1e-6 > config_.max_gap_s) return std::nullopt;
-  return interpolate(a.T_odom_body, b.T_odom_body, static_cast<double>(utime - a.utime) / span);
+  return interpolate_pose(a.T_odom_body, b.T_odom_body,
+                          static_cast<double>(utime - a.utime) / span);
 }
 
 std::optional<Odometry> PoseOdometry::delta(std::int64_t t_prev, std::int64_t t_curr) const {

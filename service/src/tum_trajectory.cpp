@@ -55,6 +55,11 @@ void write_tum(const std::string& path, const std::vector<StampedPose>& poses) {
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
+Pose3d interpolate_pose(const Pose3d& a, const Pose3d& b, double s) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  return make_pose((1.0 - s) * a.translation() + s * b.translation(), qa.slerp(s, qb));
+}
+
 bool interpolate_pose(const std::vector<StampedPose>& poses, std::int64_t utime,
                       std::int64_t max_gap_us, Pose3d& T_map_cam) {
   if (poses.empty()) return false;
@@ -74,9 +79,7 @@ bool interpolate_pose(const std::vector<StampedPose>& poses, std::int64_t utime,
   if (upper->utime - lower->utime > 2 * max_gap_us) return false;
   const double s = static_cast<double>(utime - lower->utime) /
                    static_cast<double>(upper->utime - lower->utime);
-  const Eigen::Quaterniond q0(lower->T_map_cam.linear()), q1(upper->T_map_cam.linear());
-  T_map_cam = make_pose((1 - s) * lower->T_map_cam.translation() + s * upper->T_map_cam.translation(),
-                        q0.slerp(s, q1));
+  T_map_cam = interpolate_pose(lower->T_map_cam, upper->T_map_cam, s);
   return true;
 }
 

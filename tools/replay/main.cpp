@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     if (!quiet) {
       std::fprintf(
           stderr,
-          "raymcl-replay: %s in %.2f s, %.1f frames/s; VO %lld received, %lld rejected; final "
+          "raymcl-replay: %s in %.2f s, %.1f frames/s; odometry %lld received, %lld rejected; final "
           "status %s, %zu particles\n",
           frames_summary(s).c_str(), seconds, seconds > 0 ? s.frames_processed / seconds : 0.0,
           static_cast<long long>(s.odometry_received), static_cast<long long>(s.odometry_rejected),

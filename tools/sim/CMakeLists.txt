@@ -23,6 +23,8 @@ add_library(raymcl_sim_tool STATIC
   vo_dropout_bursts.cpp
   vo_simulator.cpp
   vo_noise_flags.cpp
+  wheel_odometry.cpp
+  wheel_odometry_flags.cpp
   number_list.cpp
   run_info.cpp
   ground_truth.cpp

@@ -2,6 +2,7 @@
 
 #include "number_list.hpp"
 #include "vo_noise_flags.hpp"
+#include "wheel_odometry_flags.hpp"
 
 #include <algorithm>
 #include <boost/program_options.hpp>
@@ -352,7 +353,8 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   vo.add_options()("no-vo", "no visual odometry at all (a camera alone)");
   add_output_flags(outputs, o);
   po::options_description all;
-  all.add(scene).add(platform).add(world).add(sensor).add(vo).add(outputs);
+  const po::options_description wheel = wheel_odometry_flags(o.wheel);
+  all.add(scene).add(platform).add(world).add(sensor).add(vo).add(wheel).add(outputs);
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
@@ -379,6 +381,8 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   o.vo = parse_vo_noise_flags(vm);
   o.vo.enabled = vm.count("no-vo") == 0;
   o.vo.seed = o.seed;
+  o.wheel = parse_wheel_odometry_flags(vm);
+  o.wheel.seed = o.seed;
   read_outputs(vm, o);
   return o;
 }

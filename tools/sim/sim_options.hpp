@@ -16,6 +16,7 @@
 #include "raymcl/surface_texture.hpp"
 #include "usage_error.hpp"
 #include "vo_simulator.hpp"
+#include "wheel_odometry.hpp"
 #include "world_builder.hpp"
 
 namespace raymcl::sim {
@@ -50,6 +51,7 @@ struct SimOptions {
                                 ///< --furniture, --obstacle-clearance, --move-furniture ...).
   CameraOptions camera;         ///< The depth and colour camera.
   VoNoiseOptions vo;            ///< Simulated VO (--vo-*).
+  WheelOdometryOptions wheel;   ///< Simulated wheel odometry (--wheel-*; none by default).
   OutputOptions output;         ///< Where frames, VO and ground truth go.
   std::uint64_t seed = 1;       ///< --seed: keys every random stream (the parser hands it to
                                 ///< path, world, camera.noise and vo).

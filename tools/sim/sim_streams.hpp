@@ -22,5 +22,8 @@ inline constexpr std::uint64_t kKidnapStream = kKinectNoiseRowStreams + 4;
 inline constexpr std::uint64_t kVoBurstStream = kKinectNoiseRowStreams + 5;
 /// Frame = object index: clutter and furniture sizes, colours and places; moved boxes.
 inline constexpr std::uint64_t kWorldStream = kKinectNoiseRowStreams + 6;
+/// Frame = wheel-odometry pose index: its noise and slips (wheel_odometry.hpp). (+12 leaves room
+/// for streams added meanwhile on other branches.)
+inline constexpr std::uint64_t kWheelStream = kKinectNoiseRowStreams + 12;
 
 }  // namespace raymcl::sim

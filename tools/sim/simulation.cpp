@@ -1,6 +1,8 @@
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +27,7 @@
 #include "sim_trajectory.hpp"
 #include "tum_dataset_writer.hpp"
 #include "vo_simulator.hpp"
+#include "wheel_odometry.hpp"
 #include "world_builder.hpp"
 
 namespace raymcl::sim {
@@ -126,6 +129,18 @@ void run_simulation(const SimOptions& o) {
   const VoSimulator vo(o.vo, bursts);
   const std::vector<bot_core::pose_t> ground_truth =
       ground_truth_messages(trajectory.utimes, trajectory.T_map_body);
+  const std::vector<WheelPose> wheel =
+      o.wheel.channel.empty()
+          ? std::vector<WheelPose>{}
+          : simulate_wheel_odometry(o.wheel, trajectory, o.platform.T_body_cam);
+  std::size_t wheel_next = 0;  // the next wheel pose to write, in time order with the frames
+  const auto write_wheel_until = [&](std::int64_t until_utime) {
+    for (; wheel_next < wheel.size() && wheel[wheel_next].msg.utime <= until_utime; ++wheel_next) {
+      const auto bytes = encode_message(wheel[wheel_next].msg);
+      for (auto& output : lcm_outputs)
+        output->write(o.wheel.channel, wheel[wheel_next].msg.utime, bytes);
+    }
+  };
 
   RenderedImage image;
   std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
@@ -159,6 +174,7 @@ void run_simulation(const SimOptions& o) {
         if (update) vo_bytes = encode_message(*update);
       }
       const auto gt_bytes = encode_message(ground_truth[k]);
+      write_wheel_until(utime);  // the estimator's poses up to the frame's time come before it
       for (auto& output : lcm_outputs) {
         output->write(out.channel_frame, utime, frame_bytes);
         // After its frame, as a live VO publishes it.
@@ -172,6 +188,7 @@ void run_simulation(const SimOptions& o) {
                 depth_mm.data(), rgb);
     progress.update(static_cast<std::uint64_t>(k + 1));
   }
+  write_wheel_until(INT64_MAX);  // the poses after the last frame, which bracket it
   progress.finish();
 
   if (!out.gt_tum.empty()) {
@@ -194,6 +211,13 @@ void run_simulation(const SimOptions& o) {
           "removed, %zu left in place\n",
           world.added.size(), world.clutter_requested, world.furniture_requested,
           world.removed.size(), world.kept.size());
+    if (!wheel.empty()) {
+      const auto slips = std::count_if(wheel.begin(), wheel.end(),
+                                       [](const WheelPose& w) { return w.slipped; });
+      std::printf("raymcl-sim: %zu wheel odometry poses on %s at %g Hz, %ld slips\n",
+                  wheel.size(), o.wheel.channel.c_str(), o.wheel.rate_hz,
+                  static_cast<long>(slips));
+    }
     const double ms = 1e3 * simulate_seconds / frames;
     std::printf(
         "raymcl-sim: %d frames %dx%d, %.1f m of trajectory; render + noise %.2f ms/frame (%.1f "

@@ -26,6 +26,10 @@ std::string format_tum_line(std::int64_t utime, const Pose3d& T_map_cam);
 /// Writes poses to a TUM file; throws std::runtime_error naming the path on failure.
 void write_tum(const std::string& path, const std::vector<StampedPose>& poses);
 
+/// The pose a fraction s of the way from a (s = 0) to b (s = 1): position linear, orientation
+/// slerp (shortest arc), as between two samples of a trajectory or of a pose stream.
+Pose3d interpolate_pose(const Pose3d& a, const Pose3d& b, double s);
+
 /// The pose of a trajectory at time `utime`, linearly interpolated (slerp for rotation) between
 /// the two surrounding samples; false when utime is outside the trajectory by more than
 /// max_gap_us. Precondition: poses sorted by time.
