@@ -1,7 +1,7 @@
 // Fuzz target: the daemon's whole message-handling path. The input is a sequence of records
 // [channel selector u8][length u16 little-endian][message bytes]; the selector picks the
-// channel (KINECT_FRAME, OPENNI_FRAME, KINECT_REL_ODOMETRY, RAYMCL_INIT or one the daemon does
-// not listen to), the last record takes what is left. Each message goes through
+// channel (KINECT_FRAME, OPENNI_FRAME, KINECT_REL_ODOMETRY — VO or wheel poses, by fingerprint —,
+// RAYMCL_INIT or one the daemon does not listen to), the last record takes what is left. Each message goes through
 // BusDecoder::decode and Localizer::accept into a real Localizer on maps/room/room.ply; decoded
 // frames go through process_frame (or drop_frame past the first four), and the outputs are
 // encoded as the daemon publishes them.
@@ -32,6 +32,10 @@ LocalizerConfig fuzz_config() {
   c.init.mode = InitMode::kGlobal;
   c.decode.max_width = 256;
   c.decode.max_height = 256;
+  // The odometry channel takes fovis.update_t and bot_core.pose_t alike (by fingerprint).
+  OdometryInputConfig odometry;
+  odometry.channel = c.channels.odometry;
+  c.odometry_inputs = {odometry};
   return c;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bot_core/images_t.hpp"
+#include "bot_core/pose_t.hpp"
 #include "fovis/update_t.hpp"
 #include "kinect/frame_msg_t.hpp"
 #include "raymcl/init_t.hpp"
@@ -279,6 +280,23 @@ int main(int argc, char** argv) {
     Bytes frame_only;
     record(frame_only, 0, encode(kinect_frame(7000000, w, h, kinect::depth_msg_t::DEPTH_11BIT, false)));
     write("bus_pipeline", "frame_11bit", frame_only);
+    // A wheel/IMU pose stream on the odometry channel (an auto input: told by fingerprint), one
+    // pose NaN and one a jump.
+    Bytes wheel;
+    record(wheel, 3, encode(init_pose()));
+    for (int i = 0; i <= 12; ++i) {
+      bot_core::pose_t p{};
+      p.utime = 990000 + 10000 * i;
+      p.pos[0] = i == 9 ? 5.0 : 0.005 * i;
+      p.pos[1] = i == 4 ? NAN : 0.0;
+      p.orientation[0] = 1.0;
+      record(wheel, 2, encode(p));
+      if (i == 1 || i == 11)
+        record(wheel, 0,
+               encode(kinect_frame(1000000 + 100000 * (i / 11), w, h,
+                                   kinect::depth_msg_t::DEPTH_MM, i == 1)));
+    }
+    write("bus_pipeline", "wheel_pose_frames", wheel);
   }
 
   write_text("mesh", "ascii.ply", kPlyAscii, 0);
@@ -304,6 +322,9 @@ int main(int argc, char** argv) {
              "  T_body_cam:\n    xyz: [0.1, 0, 0.2]\n    quaternion_wxyz: [0.5, -0.5, 0.5, -0.5]\n"
              "init:\n  mode: pose\n  pose: [1, 2, 1.5, 1, 0, 0, 0]\n  height: [1.2]\n"
              "lcm:\n  channels:\n    kinect_frame: CAM\n");
+  write_text("config", "odometry.yaml",
+             "odometry:\n  - {channel: POSE_BODY, type: pose, trans_per_metre: 0.05, max_speed: 3}\n"
+             "  - channel: KINECT_REL_ODOMETRY\n");
   write_text("config", "empty.yaml", "");
   write_text("config", "bad_key.yaml", "filter:\n  particles: 10\n  partcles: 3\n");
   std::printf("corpora written to %s\n", g_out.c_str());
