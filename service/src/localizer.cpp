@@ -369,7 +369,7 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
                        config_.filter.likelihood.d_max, measured_depth_m_);
   if (last_frame_utime_) {
     const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
-    // The first odometry input with a delta, as a body delta (docs/filter.md "Prediction").
+    // The first odometry input with a delta, as a body delta (docs/filter.md §3, eq. 3.3).
     odometry_used_ = odometry_.take(*last_frame_utime_, image.utime, config_.T_body_cam);
     filter_->predict(odometry_used_.body_delta, dt);
   } else {

@@ -160,10 +160,9 @@ OdometryInputConfig read_odometry_input(Section& s) {
     s.get(key, *value);
     if (!(*value >= 0.0 && *value <= 1e3)) s.fail(s.join(key), "must be in [0, 1000]");
   }
-  for (const auto& [key, value] :
-       {std::pair<const char*, double*>{"max_speed", &p.max_speed},
-        {"max_turn_rate", &p.max_turn_rate},
-        {"max_gap_s", &p.max_gap_s}}) {
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"max_speed", &p.max_speed},
+                                   {"max_turn_rate", &p.max_turn_rate},
+                                   {"max_gap_s", &p.max_gap_s}}) {
     s.get(key, *value);
     if (!(*value > 0.0 && *value <= 1e4)) s.fail(s.join(key), "must be in (0, 10000]");
   }

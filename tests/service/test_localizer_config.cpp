@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <boost/program_options.hpp>
 
 #include "raymcl/service/localizer_cli.hpp"
@@ -155,4 +157,63 @@ TEST(LocalizerCli, BadFlagsAreOneLineErrors) {
   EXPECT_EQ(c.init.mode, InitMode::kGlobal);
   EXPECT_EQ(c.init.height_min, 1.2);
   EXPECT_EQ(c.init.height_max, 1.6);
+}
+
+TEST(LocalizerConfig, OdometryInputsList) {
+  LocalizerConfig c;
+  apply_localizer_yaml(R"(
+odometry:
+  - {channel: POSE_BODY, type: pose, trans_per_metre: 0.1, max_speed: 2.5}
+  - channel: KINECT_REL_ODOMETRY
+)",
+                       "test.yaml", "/base", c);
+  ASSERT_EQ(c.odometry_inputs.size(), 2u);
+  EXPECT_EQ(c.odometry_inputs[0].channel, "POSE_BODY");
+  EXPECT_EQ(c.odometry_inputs[0].type, OdometryType::kPose);
+  EXPECT_EQ(c.odometry_inputs[0].pose.noise.trans_per_metre, 0.1);
+  EXPECT_EQ(c.odometry_inputs[0].pose.noise.rot_per_metre, PoseOdometryNoise{}.rot_per_metre);
+  EXPECT_EQ(c.odometry_inputs[0].pose.max_speed, 2.5);
+  EXPECT_EQ(c.odometry_inputs[1].type, OdometryType::kAuto);
+  // Without a list: VO on lcm.channels.odometry, as before.
+  const auto legacy = effective_odometry_inputs({}, "VO_CHANNEL");
+  ASSERT_EQ(legacy.size(), 1u);
+  EXPECT_EQ(legacy[0].channel, "VO_CHANNEL");
+  EXPECT_EQ(legacy[0].type, OdometryType::kFovis);
+
+  EXPECT_EQ(error_of("odometry: {channel: X}"), "test.yaml: odometry: expected a list");
+  EXPECT_EQ(error_of("odometry: [{type: pose}]"),
+            "test.yaml: odometry[0].channel: required (an LCM channel name)");
+  EXPECT_EQ(error_of("odometry: [{channel: X, type: wheel}]"),
+            "test.yaml: odometry[0].type: expected auto, fovis or pose, got 'wheel'");
+  EXPECT_EQ(error_of("odometry: [{channel: X, slip: 1}]"),
+            "test.yaml: odometry[0].slip: unknown key");
+  EXPECT_EQ(error_of("odometry: [{channel: X}, {channel: X}]"),
+            "test.yaml: odometry[1].channel: 'X' twice");
+  EXPECT_EQ(error_of("odometry: [{channel: X, max_speed: -1}]"),
+            "test.yaml: odometry[0].max_speed: must be in (0, 10000]");
+  EXPECT_EQ(error_of("odometry: [{channel: X, trans_per_metre: .nan}]"),
+            "test.yaml: odometry[0].trans_per_metre: must be in [0, 1000]");
+  EXPECT_EQ(error_of("odometry: [3]"), "test.yaml: odometry[0]: expected a mapping");
+}
+
+TEST(LocalizerCli, OdometryChannelFlagsGiveTheListInOrder) {
+  const std::string dir = ::testing::TempDir();
+  const std::string file = dir + "/odometry.yaml";
+  std::ofstream(file) << "odometry:\n  - {channel: ODOMETRY, type: pose, max_speed: 1.5}\n";
+  const auto c = localizer_config_from(parse({"--config", file, "--odometry-channel",
+                                              "KINECT_REL_ODOMETRY", "--odometry-channel",
+                                              "ODOMETRY"}));
+  ASSERT_EQ(c.odometry_inputs.size(), 2u);
+  EXPECT_EQ(c.odometry_inputs[0].channel, "KINECT_REL_ODOMETRY");
+  EXPECT_EQ(c.odometry_inputs[0].type, OdometryType::kAuto);
+  // A channel the file lists keeps its settings there.
+  EXPECT_EQ(c.odometry_inputs[1].channel, "ODOMETRY");
+  EXPECT_EQ(c.odometry_inputs[1].type, OdometryType::kPose);
+  EXPECT_EQ(c.odometry_inputs[1].pose.max_speed, 1.5);
+  try {
+    localizer_config_from(parse({"--odometry-channel", "A", "--odometry-channel", "A"}));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--odometry-channel: 'A' given twice");
+  }
 }

@@ -1,16 +1,14 @@
 // Odometry inputs: a list of channels in priority order whose messages are fovis.update_t or
-// bot_core.pose_t, told apart by fingerprint; configured by the `odometry:` list or
-// --odometry-channel; the primary's delta is used, the next input's when it has none, else
+// bot_core.pose_t, told apart by fingerprint (configured in test_localizer_config); the
+// primary's delta is used, the next input's when it has none, else
 // constant velocity; pose-stream faults are counted on the service's books.
 #include <gtest/gtest.h>
 
-#include <boost/program_options.hpp>
 #include <cmath>
 
 #include "localizer_test_support.hpp"
 #include "raymcl/service/bus_decoder.hpp"
 #include "raymcl/service/localizer.hpp"
-#include "raymcl/service/localizer_cli.hpp"
 #include "raymcl/service/odometry_inputs.hpp"
 #include "raymcl/status_t.hpp"
 
@@ -41,16 +39,6 @@ OdometryInputConfig input(const std::string& channel, OdometryType type = Odomet
   in.channel = channel;
   in.type = type;
   return in;
-}
-
-std::string config_error(const std::string& yaml) {
-  LocalizerConfig c;
-  try {
-    apply_localizer_yaml(yaml, "test.yaml", "/base", c);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(OdometryInputs, MessagesAreToldApartByFingerprint) {
@@ -94,67 +82,6 @@ TEST(OdometryInputs, MessagesAreToldApartByFingerprint) {
   const BusInput legacy_pose = legacy.decode(kVo, pose_bytes.data(), pose_bytes.size());
   ASSERT_TRUE(std::holds_alternative<Rejection>(legacy_pose));
   EXPECT_EQ(std::get<Rejection>(legacy_pose).reason, Reason::kBadHash);
-}
-
-TEST(OdometryInputs, ConfiguredByListAndFlags) {
-  LocalizerConfig c;
-  apply_localizer_yaml(R"(
-odometry:
-  - {channel: POSE_BODY, type: pose, trans_per_metre: 0.1, max_speed: 2.5}
-  - channel: KINECT_REL_ODOMETRY
-)",
-                       "test.yaml", "/base", c);
-  ASSERT_EQ(c.odometry_inputs.size(), 2u);
-  EXPECT_EQ(c.odometry_inputs[0].channel, kWheel);
-  EXPECT_EQ(c.odometry_inputs[0].type, OdometryType::kPose);
-  EXPECT_EQ(c.odometry_inputs[0].pose.noise.trans_per_metre, 0.1);
-  EXPECT_EQ(c.odometry_inputs[0].pose.noise.rot_per_metre, PoseOdometryNoise{}.rot_per_metre);
-  EXPECT_EQ(c.odometry_inputs[0].pose.max_speed, 2.5);
-  EXPECT_EQ(c.odometry_inputs[1].type, OdometryType::kAuto);
-  // Without a list: VO on lcm.channels.odometry, as before.
-  const auto legacy = effective_odometry_inputs({}, "VO_CHANNEL");
-  ASSERT_EQ(legacy.size(), 1u);
-  EXPECT_EQ(legacy[0].channel, "VO_CHANNEL");
-  EXPECT_EQ(legacy[0].type, OdometryType::kFovis);
-
-  EXPECT_EQ(config_error("odometry: {channel: X}"), "test.yaml: odometry: expected a list");
-  EXPECT_EQ(config_error("odometry: [{type: pose}]"),
-            "test.yaml: odometry[0].channel: required (an LCM channel name)");
-  EXPECT_EQ(config_error("odometry: [{channel: X, type: wheel}]"),
-            "test.yaml: odometry[0].type: expected auto, fovis or pose, got 'wheel'");
-  EXPECT_EQ(config_error("odometry: [{channel: X, slip: 1}]"),
-            "test.yaml: odometry[0].slip: unknown key");
-  EXPECT_EQ(config_error("odometry: [{channel: X}, {channel: X}]"),
-            "test.yaml: odometry[1].channel: 'X' twice");
-  EXPECT_EQ(config_error("odometry: [{channel: X, max_speed: -1}]"),
-            "test.yaml: odometry[0].max_speed: must be in (0, 10000]");
-  EXPECT_EQ(config_error("odometry: [{channel: X, trans_per_metre: .nan}]"),
-            "test.yaml: odometry[0].trans_per_metre: must be in [0, 1000]");
-  EXPECT_EQ(config_error("odometry: [3]"), "test.yaml: odometry[0]: expected a mapping");
-}
-
-TEST(OdometryInputs, FlagsGiveTheListInOrder) {
-  namespace po = boost::program_options;
-  po::options_description options;
-  add_localizer_options(options);
-  const char* argv[] = {"prog", "--odometry-channel", "ODOMETRY", "--odometry-channel",
-                        "KINECT_REL_ODOMETRY"};
-  po::variables_map vm;
-  po::store(po::parse_command_line(5, argv, options), vm);
-  const LocalizerConfig c = localizer_config_from(vm);
-  ASSERT_EQ(c.odometry_inputs.size(), 2u);
-  EXPECT_EQ(c.odometry_inputs[0].channel, "ODOMETRY");
-  EXPECT_EQ(c.odometry_inputs[0].type, OdometryType::kAuto);
-  EXPECT_EQ(c.odometry_inputs[1].channel, kVo);
-  const char* twice[] = {"prog", "--odometry-channel", "A", "--odometry-channel", "A"};
-  po::variables_map vm2;
-  po::store(po::parse_command_line(5, twice, options), vm2);
-  try {
-    localizer_config_from(vm2);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "--odometry-channel: 'A' given twice");
-  }
 }
 
 /// accept() then process_frame(), as a scheduler would.

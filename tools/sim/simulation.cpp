@@ -130,9 +130,8 @@ void run_simulation(const SimOptions& o) {
   const std::vector<bot_core::pose_t> ground_truth =
       ground_truth_messages(trajectory.utimes, trajectory.T_map_body);
   const std::vector<WheelPose> wheel =
-      o.wheel.channel.empty()
-          ? std::vector<WheelPose>{}
-          : simulate_wheel_odometry(o.wheel, trajectory, o.platform.T_body_cam);
+      o.wheel.channel.empty() ? std::vector<WheelPose>{}
+                              : simulate_wheel_odometry(o.wheel, trajectory, o.platform.T_body_cam);
   std::size_t wheel_next = 0;  // the next wheel pose to write, in time order with the frames
   const auto write_wheel_until = [&](std::int64_t until_utime) {
     for (; wheel_next < wheel.size() && wheel[wheel_next].msg.utime <= until_utime; ++wheel_next) {
@@ -212,11 +211,10 @@ void run_simulation(const SimOptions& o) {
           world.added.size(), world.clutter_requested, world.furniture_requested,
           world.removed.size(), world.kept.size());
     if (!wheel.empty()) {
-      const auto slips = std::count_if(wheel.begin(), wheel.end(),
-                                       [](const WheelPose& w) { return w.slipped; });
-      std::printf("raymcl-sim: %zu wheel odometry poses on %s at %g Hz, %ld slips\n",
-                  wheel.size(), o.wheel.channel.c_str(), o.wheel.rate_hz,
-                  static_cast<long>(slips));
+      const auto slips =
+          std::count_if(wheel.begin(), wheel.end(), [](const WheelPose& w) { return w.slipped; });
+      std::printf("raymcl-sim: %zu wheel odometry poses on %s at %g Hz, %ld slips\n", wheel.size(),
+                  o.wheel.channel.c_str(), o.wheel.rate_hz, static_cast<long>(slips));
     }
     const double ms = 1e3 * simulate_seconds / frames;
     std::printf(

@@ -10,15 +10,10 @@ namespace po = boost::program_options;
 
 namespace raymcl::sim {
 
-namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
-void require(bool ok, const std::string& message) {
+/// A flag value out of range is a usage error (exit 2) with `message`.
+static void check_flag(bool ok, const std::string& message) {
   if (!ok) throw tools::UsageError(message);
 }
-
-}  // namespace
 
 po::options_description wheel_odometry_flags(const WheelOdometryOptions& defaults) {
   po::options_description d("wheel odometry (bot_core.pose_t, off unless --wheel-odometry)");
@@ -45,30 +40,31 @@ WheelOdometryOptions parse_wheel_odometry_flags(const po::variables_map& vm) {
   WheelOdometryOptions w;
   if (vm.count("wheel-odometry")) {
     w.channel = vm["wheel-odometry"].as<std::string>();
-    require(!w.channel.empty() && w.channel.size() < 64,
-            "--wheel-odometry: channel names must have 1 to 63 characters");
+    check_flag(!w.channel.empty() && w.channel.size() < 64,
+               "--wheel-odometry: channel names must have 1 to 63 characters");
   }
   w.rate_hz = vm["wheel-rate-hz"].as<double>();
-  require(w.rate_hz > 0.0 && w.rate_hz <= 1000.0, "--wheel-rate-hz must be in (0, 1000]");
+  check_flag(w.rate_hz > 0.0 && w.rate_hz <= 1000.0, "--wheel-rate-hz must be in (0, 1000]");
   const std::vector<double> noise =
       parse_numbers("wheel-noise", vm["wheel-noise"].as<std::string>(), 3, 3);
-  require(noise[0] >= 0.0 && noise[0] <= 1.0 && noise[1] >= 0.0 && noise[1] <= 30.0 &&
-              noise[2] >= 0.0 && noise[2] <= 1.0,
-          "--wheel-noise: need T in [0, 1] m, R in [0, 30] deg, W in [0, 1] rad");
+  check_flag(noise[0] >= 0.0 && noise[0] <= 1.0 && noise[1] >= 0.0 && noise[1] <= 30.0 &&
+                 noise[2] >= 0.0 && noise[2] <= 1.0,
+             "--wheel-noise: need T in [0, 1] m, R in [0, 30] deg, W in [0, 1] rad");
   w.sigma_trans_per_metre = noise[0];
-  w.sigma_yaw_per_metre = noise[1] * kDeg;
+  w.sigma_yaw_per_metre = noise[1] * M_PI / 180.0;
   w.sigma_yaw_per_radian = noise[2];
   w.scale_error = vm["wheel-drift"].as<double>();
-  require(std::abs(w.scale_error) <= 0.5, "--wheel-drift: scale error must be within ±0.5");
+  check_flag(std::abs(w.scale_error) <= 0.5, "--wheel-drift: scale error must be within ±0.5");
   const std::vector<double> slip =
       parse_numbers("wheel-slip", vm["wheel-slip"].as<std::string>(), 1, 2);
   w.slip_rate_hz = slip[0];
   if (slip.size() > 1) w.slip_m = slip[1];
-  require(w.slip_rate_hz >= 0.0 && w.slip_rate_hz <= 100.0 && w.slip_m >= 0.0 && w.slip_m <= 100.0,
-          "--wheel-slip: need 0 <= E <= 100 events/s and 0 <= D <= 100 m");
+  check_flag(
+      w.slip_rate_hz >= 0.0 && w.slip_rate_hz <= 100.0 && w.slip_m >= 0.0 && w.slip_m <= 100.0,
+      "--wheel-slip: need 0 <= E <= 100 events/s and 0 <= D <= 100 m");
   const bool asked = w.slip_rate_hz > 0.0 || !vm["wheel-rate-hz"].defaulted() ||
                      !vm["wheel-noise"].defaulted() || !vm["wheel-drift"].defaulted();
-  require(!asked || !w.channel.empty(), "--wheel-* flags need --wheel-odometry CHANNEL");
+  check_flag(!asked || !w.channel.empty(), "--wheel-* flags need --wheel-odometry CHANNEL");
   return w;
 }
 

@@ -146,7 +146,7 @@ class Localizer {
   std::unique_ptr<FreeSpace> free_space_;
   std::unique_ptr<ParticleFilter> filter_;
   std::unique_ptr<DecimatedCamera> decimator_;  ///< Decimates frames of the current resolution.
-  OdometryInputs odometry_;  ///< Every odometry input, primary first.
+  OdometryInputs odometry_;                     ///< Every odometry input, primary first.
   /// An odometry message arrived at clock_utime: VO is not absent (notes when it comes back).
   void heard_odometry(std::int64_t clock_utime);
   /// "VO" when the primary odometry input is fovis.update_t only, else "odometry" (notes).

@@ -6,7 +6,7 @@
 ///
 /// The filter wants the body delta between two depth frames t_prev < t_curr. The pose at each
 /// frame time is interpolated between the two stored poses that bracket it (linear in position,
-/// SLERP in orientation, docs/filter.md "Prediction"), and the delta is
+/// SLERP in orientation, docs/filter.md §3 eq. 3.3), and the delta is
 ///   T_prev_curr = T_odom_body(t_prev)⁻¹ · T_odom_body(t_curr)   (a body-frame delta).
 /// A frame after the newest pose (the stream stopped or lags) has no delta yet: the pipeline
 /// waits for it or falls back (to another odometry input, else constant velocity).

@@ -62,7 +62,7 @@ enum class Reason : std::uint8_t {
   kBadPose,         ///< A pose-stream odometry position beyond any building (pose_odometry).
   // Pipeline.
   kNotInitialized,   ///< A frame came before any initialisation.
-  kImplausibleJump,  ///< A VO delta beyond max_speed / max_turn_rate, ignored by the filter.
+  kImplausibleJump,  ///< An odometry delta beyond max_speed / max_turn_rate, ignored by the filter.
   kInputGap,         ///< Frames missing from the input, inferred from timestamp gaps.
   kOdometryFailed,   ///< raymcl-vo's odometry failed on a frame.
   kOdometryJump,     ///< A pose-stream step beyond its max speed / turn rate (wheel slip, an

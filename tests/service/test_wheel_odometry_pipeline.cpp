@@ -2,13 +2,16 @@
 // (bot_core.pose_t on POSE_BODY at 100 Hz, drifting per metre, with slips) next to its VO;
 // raymcl-replay tracks with the wheel odometry alone (--odometry-channel POSE_BODY) about as well
 // as with the VO, on the same frames, rejecting every slip as an odometry jump. A --no-vo log
-// gives the same estimates: the VO plays no part.
+// gives the same estimates: the VO plays no part. raymcl-daemon subscribes the wheel channel and
+// waits for the pose after each frame.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <regex>
 
 #include "pipeline_test_support.hpp"
+#include "raymcl/estimate_t.hpp"
+#include "raymcl/status_t.hpp"
 
 using namespace raymcl;
 using namespace raymcl::test;
@@ -48,7 +51,7 @@ std::string file_text(const std::string& path) {
   return s.str();
 }
 
-TEST(WheelOdometryReplay, TracksAsWellAsVoAndRejectsEverySlip) {
+TEST(WheelOdometryPipeline, ReplayTracksAsWellAsVoAndRejectsEverySlip) {
   std::vector<double> vo_all, wheel_all;
   for (const int seed : {4, 5, 6}) {
     const std::string dir = fresh_dir(unique_test_dir_name("wheel") + std::to_string(seed));
@@ -102,6 +105,46 @@ TEST(WheelOdometryReplay, TracksAsWellAsVoAndRejectsEverySlip) {
   std::printf("pooled: median position error VO %.3f m, wheel %.3f m\n", vo_median, wheel_median);
   EXPECT_LE(wheel_median, std::max(1.5 * vo_median, vo_median + 0.02));
   EXPECT_LT(wheel_median, 0.15);
+}
+
+TEST(WheelOdometryPipeline, TheDaemonTracksOnWheelOdometry) {
+  const std::string dir = fresh_dir(unique_test_dir_name("wheel_daemon"));
+  constexpr int frames = 40;  // 4 s, played in real time
+  const auto sim =
+      run(bin("raymcl-sim") + " --map " + source("maps/office/office.ply") +
+          " --path tour --frames " + std::to_string(frames) + " --rate 10 --seed 4 --intrinsics " +
+          kTestIntrinsics + " --no-rgb --platform robot --mount 0,0,1.2,-90,0,-90 --no-vo" +
+          " --wheel-odometry POSE_BODY --quiet --out-log " + dir + "/in.lcm --gt-tum " + dir +
+          "/gt.txt");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  // A file:// bus in, a file:// log out: no network needed.
+  const auto r =
+      run("timeout 60 " + bin("raymcl-daemon") + " --config " + source("maps/office/raymcl.yaml") +
+          " --intrinsics " + kTestIntrinsics + " --init-tum " + dir +
+          "/gt.txt --particles 500 --quiet" + " --odometry-channel POSE_BODY --lcm-url 'file://" +
+          dir + "/in.lcm?speed=1' --lcm-out-url 'file://" + dir + "/out.lcm?mode=w'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto out = read_log(dir + "/out.lcm");
+  const auto estimates = decode_channel<raymcl::estimate_t>(out, "RAYMCL_ESTIMATE");
+  const auto status = decode_channel<raymcl::status_t>(out, "RAYMCL_STATUS");
+  ASSERT_GE(estimates.size(), static_cast<std::size_t>(frames * 0.8));
+  ASSERT_FALSE(status.empty());
+  // 100 Hz from the first frame to the last: 391 poses, all received, none refused.
+  EXPECT_GE(status.back().odometry_received, 380);
+  EXPECT_EQ(status.back().odometry_rejected, 0);
+  int used = 0;
+  std::vector<service::StampedPose> cameras;
+  for (const auto& e : estimates) {
+    used += e.odometry_used;
+    cameras.push_back(
+        {e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
+                            Eigen::Quaterniond(e.camera_orientation[0], e.camera_orientation[1],
+                                               e.camera_orientation[2], e.camera_orientation[3]))});
+  }
+  // Every frame but the first is predicted with the wheel odometry (it waits for the pose after
+  // it, at most lcm.odometry_wait_s).
+  EXPECT_GE(used, static_cast<int>(estimates.size()) - 2);
+  EXPECT_LT(median_of(position_errors(cameras, service::read_tum(dir + "/gt.txt"))), 0.15);
 }
 
 }  // namespace
