@@ -68,7 +68,16 @@ void OdometryInputs::heard(Input& input, std::int64_t utime) {
 
 OdometryAddResult OdometryInputs::add(std::size_t i, const fovis::update_t& msg, Rejection* why) {
   Input& input = inputs_.at(i);
-  const OdometryAddResult result = input.vo.add(msg, why);
+  Rejection local;
+  Rejection& refusal = why ? *why : local;
+  const OdometryAddResult result = input.vo.add(msg, &refusal);
+  if (result == OdometryAddResult::kRejected && refusal.reason == Reason::kStale && i > 0) {
+    // A fallback input's update that came after its frame was processed with an earlier input's
+    // delta: expected (VO publishes after the frame), no fault; it has spoken up to its time.
+    heard(input, msg.timestamp);
+    refusal = {};
+    return OdometryAddResult::kNotValid;
+  }
   // Valid or not, the VO has spoken up to its timestamp: a frame waiting for it need not wait.
   if (result != OdometryAddResult::kRejected) heard(input, msg.timestamp);
   return result;

@@ -134,8 +134,11 @@ TEST(OdometryInputs, PrimaryThenSecondaryThenConstantVelocity) {
   ASSERT_TRUE(third);
   EXPECT_FALSE(third->estimate.odometry_used);
   EXPECT_EQ(loc.last_odometry_input(), -1);
-  EXPECT_EQ(loc.stats().odometry_received, 12 + 2 + 0);
+  // The VO of (t2, t3] comes after its frame went without: no fault for a fallback input.
+  loc.accept(kVo, BusInput{vo_update(t2, t3, 0.05)}, t3);
+  EXPECT_EQ(loc.stats().odometry_received, 12 + 3);
   EXPECT_EQ(loc.stats().odometry_rejected, 0);
+  EXPECT_EQ(loc.stats().reasons.count(Reason::kStale), 0);
 }
 
 TEST(OdometryInputs, PoseStreamFaultsAreCountedAndNamed) {

@@ -80,10 +80,16 @@ TEST(WheelOdometryPipeline, ReplayTracksAsWellAsVoAndRejectsEverySlip) {
     EXPECT_EQ(file_text(dir + "/wheel.txt"), file_text(dir + "/wheel_both.txt"));
 
     // Both, the wheel first: the VO fills the frame intervals that hold a slip.
-    const auto both = run(replay_command(
-        dir, "both.lcm", "both.txt",
-        "--odometry-channel POSE_BODY --odometry-channel KINECT_REL_ODOMETRY --quiet"));
+    const auto both =
+        run(replay_command(dir, "both.lcm", "both.txt",
+                           "--odometry-channel POSE_BODY --odometry-channel KINECT_REL_ODOMETRY"));
     ASSERT_EQ(both.exit_code, 0) << both.output;
+    // The VO comes after each frame, too late for the frames the wheel covers: not counted as
+    // stale; only the slips are refused. Where a slip is, the VO's delta moves the particles.
+    EXPECT_EQ(number_in(both.output, R"((\d+) rejected; final)"), slips) << both.output;
+    if (slips > 0) {
+      EXPECT_NE(file_text(dir + "/wheel.txt"), file_text(dir + "/both.txt"));
+    }
     const auto truth = service::read_tum(dir + "/gt.txt");
     const auto vo_errors = position_errors(service::read_tum(dir + "/vo.txt"), truth);
     const auto wheel_errors = position_errors(service::read_tum(dir + "/wheel.txt"), truth);

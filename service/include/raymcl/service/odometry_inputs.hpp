@@ -64,6 +64,8 @@ class OdometryInputs {
   const std::string& primary_channel() const { return inputs_.front().config.channel; }
 
   /// Stores a VO update / a pose on input i (see OdometryAccumulator::add, PoseOdometry::add).
+  /// A fallback input's (i > 0) VO update that ends at or before a frame already processed is no
+  /// fault (the frame went with an earlier input's delta): kNotValid, not "stale".
   OdometryAddResult add(std::size_t i, const fovis::update_t& msg, Rejection* why);
   PoseAddResult add(std::size_t i, const bot_core::pose_t& msg, Rejection* why);
 
