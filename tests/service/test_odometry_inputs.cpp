@@ -84,6 +84,38 @@ TEST(OdometryInputs, MessagesAreToldApartByFingerprint) {
   EXPECT_EQ(std::get<Rejection>(legacy_pose).reason, Reason::kBadHash);
 }
 
+TEST(OdometryInputs, AFrameWaitsForThePrimaryThenTakesTheFirstDelta) {
+  // VO primary, wheel poses second.
+  OdometryInputs inputs({input(kVo, OdometryType::kFovis), input(kWheel, OdometryType::kPose)},
+                        OdometryAccumulatorConfig{});
+  const Pose3d T_body_cam = default_T_body_cam();
+  const std::int64_t t0 = 1000000, t1 = 1100000, t2 = 1200000, t3 = 1300000;
+  EXPECT_FALSE(inputs.ready(t0, t1));  // nothing heard yet: wait (for the VO, as ever)
+  for (std::int64_t t = t0; t <= t3; t += 50000)
+    inputs.add(1, pose_at_x(t, 1e-6 * (t - t0)), nullptr);
+  // The VO has never spoken: it is left out, the wheel's delta will do.
+  EXPECT_TRUE(inputs.ready(t0, t1));
+  EXPECT_EQ(inputs.take(t0, t1, T_body_cam).input, 1);
+  // Once the VO speaks, a frame waits for it although the wheel has its delta ...
+  inputs.add(0, vo_update(t1, t2, 0.1), nullptr);
+  EXPECT_TRUE(inputs.ready(t1, t2));
+  const TakenOdometry vo = inputs.take(t1, t2, T_body_cam);
+  EXPECT_EQ(vo.input, 0);
+  ASSERT_TRUE(vo.body_delta);
+  // (0.1 m along the optical z axis is 0.1 m along body x with the default mount.)
+  EXPECT_NEAR(vo.body_delta->T_prev_curr.translation().x(), 0.1, 1e-12);
+  EXPECT_FALSE(inputs.ready(t2, t3));
+  // ... and when it has no estimate for the interval, the wheel's delta is taken.
+  inputs.add(0, vo_update(t2, t3, 0.0, fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES), nullptr);
+  EXPECT_TRUE(inputs.ready(t2, t3));
+  const TakenOdometry wheel = inputs.take(t2, t3, T_body_cam);
+  EXPECT_EQ(wheel.input, 1);
+  ASSERT_TRUE(wheel.body_delta);
+  EXPECT_NEAR(wheel.body_delta->T_prev_curr.translation().x(), 0.1, 1e-12);
+  ASSERT_TRUE(wheel.body_delta->covariance);  // per-metre noise: 0.05² · 0.1 m
+  EXPECT_NEAR((*wheel.body_delta->covariance)(0, 0), 0.05 * 0.05 * 0.1, 1e-15);
+}
+
 /// accept() then process_frame(), as a scheduler would.
 std::optional<LocalizerOutput> feed(Localizer& loc, std::int64_t t) {
   auto frame = loc.accept(kFrame, BusInput{flat_frame(t, 64, 48, 1500)}, t);
