@@ -384,6 +384,10 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   o.wheel = parse_wheel_odometry_flags(vm);
   o.wheel.seed = o.seed;
   read_outputs(vm, o);
+  for (const std::string* channel :
+       {&o.output.channel_frame, &o.output.channel_vo, &o.output.channel_gt})
+    require(o.wheel.channel != *channel,
+            "--wheel-odometry: channel " + *channel + " is already the frames', VO's or truth's");
   return o;
 }
 

@@ -144,6 +144,8 @@ TEST(WheelOdometry, FlagsAreChecked) {
     return "";
   };
   EXPECT_EQ(error_of({"--wheel-slip", "1"}), "--wheel-* flags need --wheel-odometry CHANNEL");
+  EXPECT_EQ(error_of({"--wheel-odometry", "GROUND_TRUTH"}),
+            "--wheel-odometry: channel GROUND_TRUTH is already the frames', VO's or truth's");
   EXPECT_EQ(error_of({"--wheel-odometry", "P", "--wheel-rate-hz", "0"}),
             "--wheel-rate-hz must be in (0, 1000]");
   EXPECT_EQ(error_of({"--wheel-odometry", "P", "--wheel-noise", "1,2"}).rfind("--wheel-noise", 0),
