@@ -1,7 +1,7 @@
 #pragma once
 /// \file odometry_inputs.hpp
-/// The odometry inputs of the pipeline (docs/configuration.md "odometry"): a list of channels in
-/// priority order, each carrying fovis.update_t VO deltas (camera frame, chained by
+/// The odometry inputs of the pipeline (docs/lcm_interface.md "Odometry inputs"): a list of
+/// channels in priority order, each carrying fovis.update_t VO deltas (camera frame, chained by
 /// OdometryAccumulator) or bot_core.pose_t body poses of a wheel/IMU estimator (interpolated by
 /// PoseOdometry), told apart by the LCM fingerprint of each message. For each frame interval the
 /// first input (the primary) that has a delta is used; the next one when it has none.
