@@ -78,9 +78,13 @@ Daemon::Daemon(const LocalizerConfig& config, const DaemonOptions& options)
     state_saver_ =
         std::make_unique<StateSaver>(config.state.file, config.state.save_rate_hz, now_utime);
   }
-  std::vector<std::string> inputs = frame_channels(config);
-  inputs.insert(inputs.end(), {config.channels.odometry, config.channels.init});
-  for (const std::string& channel : inputs) {
+  // Every camera's frames, every odometry input (docs/lcm_interface.md "Odometry inputs"), init.
+  std::vector<std::string> channels = frame_channels(config);
+  for (const OdometryInputConfig& in :
+       effective_odometry_inputs(config.odometry_inputs, config.channels.odometry))
+    channels.push_back(in.channel);
+  channels.push_back(config.channels.init);
+  for (const std::string& channel : channels) {
     // The C API with a static callback: lcm-cpp's member-function subscription casts its
     // void* back to a polymorphic wrapper, which UBSan's vptr check (make test-sanitize) takes
     // for a bad object in liblcm 1.3.1 and crashes on; behaviour is the same.

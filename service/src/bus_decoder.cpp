@@ -26,6 +26,7 @@ InputKind input_kind(const LocalizerConfig& config, const std::string& channel) 
 BusDecoder::BusDecoder(const ChannelConfig& channels, const DecodeLimits& decode_limits,
                        const FrameSizeRule& frame_size, const WireLimits& wire_limits)
     : channels_(channels),
+      odometry_inputs_(effective_odometry_inputs({}, channels.odometry)),
       decode_limits_(decode_limits),
       frame_size_(frame_size),
       wire_limits_(wire_limits) {}
@@ -36,16 +37,21 @@ BusDecoder::BusDecoder(const LocalizerConfig& config)
   for (const CameraConfig& camera : config.cameras)
     rig_.push_back({camera.channel, FrameSizeRule::of(camera.intrinsics, camera.decimation),
                     static_cast<std::int64_t>(std::llround(camera.time_offset_s * 1e6))});
+  odometry_inputs_ = effective_odometry_inputs(config.odometry_inputs, config.channels.odometry);
 }
 
 bool BusDecoder::subscribed(const std::string& channel) const {
+  for (const OdometryInputConfig& in : odometry_inputs_)
+    if (in.channel == channel) return true;
+  // lcm.channels.odometry is read only as an odometry input (by default the only one).
+  const InputKind kind = input_kind(channels_, channel);
   if (!rig_.empty()) {
+    // A rig's frames come on its cameras' channels only.
     for (const RigChannel& rig : rig_)
       if (rig.channel == channel) return true;
-    const InputKind kind = input_kind(channels_, channel);
-    return kind == InputKind::kOdometry || kind == InputKind::kInit;
+    return kind == InputKind::kInit;
   }
-  return input_kind(channels_, channel) != InputKind::kOther;
+  return kind != InputKind::kOther && kind != InputKind::kOdometry;
 }
 
 namespace {
@@ -95,6 +101,23 @@ BusInput decode_rig_frame(const std::string& channel, const void* data, std::siz
 BusInput BusDecoder::decode(const std::string& channel, const void* data,
                             std::size_t size) const noexcept {
   try {
+    for (const OdometryInputConfig& in : odometry_inputs_) {
+      if (in.channel != channel) continue;
+      OdometryType type = in.type;
+      if (type == OdometryType::kAuto) {
+        const std::optional<OdometryType> found = odometry_message_type(data, size);
+        if (!found && size >= 8)
+          return Rejection{Reason::kBadHash, channel +
+                                                 ": fingerprint is neither fovis.update_t's nor "
+                                                 "bot_core.pose_t's (an odometry input)"};
+        type = found.value_or(OdometryType::kFovis);  // too short: reported as truncated
+      }
+      if (type == OdometryType::kPose)
+        return decode_as<bot_core::pose_t>(channel, data, size, wire_limits_, decode_limits_,
+                                           frame_size_);
+      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_,
+                                        frame_size_);
+    }
     if (!rig_.empty()) {
       for (std::size_t i = 0; i < rig_.size(); ++i)
         if (rig_[i].channel == channel)
@@ -108,9 +131,6 @@ BusInput BusDecoder::decode(const std::string& channel, const void* data,
     if (channel == channels_.openni_frame)
       return decode_as<bot_core::images_t>(channel, data, size, wire_limits_, decode_limits_,
                                            frame_size_);
-    if (channel == channels_.odometry)
-      return decode_as<fovis::update_t>(channel, data, size, wire_limits_, decode_limits_,
-                                        frame_size_);
     if (channel == channels_.init)
       return decode_as<raymcl::init_t>(channel, data, size, wire_limits_, decode_limits_,
                                        frame_size_);

@@ -80,12 +80,15 @@ class Section {
       if (!std::isfinite(x)) fail(join(key), "non-finite number");
     return v;
   }
-  /// The list under `key` (marked used), or an undefined node when absent.
-  YAML::Node sequence(const std::string& key) {
+  /// The items of a list under `key` (none when absent); anything but a list is an error.
+  std::vector<YAML::Node> items(const std::string& key) {
     used_.insert(key);
-    if (!has(key)) return YAML::Node(YAML::NodeType::Undefined);
-    if (!lookup(key).IsSequence()) fail(join(key), "expected a list");
-    return lookup(key);
+    std::vector<YAML::Node> list;
+    if (!has(key)) return list;
+    const YAML::Node node = lookup(key);
+    if (!node.IsSequence()) fail(join(key), "expected a list");
+    for (const YAML::Node& item : node) list.push_back(item);
+    return list;
   }
   Section child(const std::string& key) {
     used_.insert(key);
@@ -163,9 +166,10 @@ constexpr double kMaxTimeOffsetS = 10.0;
 
 /// `cameras:` (docs/README.md "Configuration"): each entry starts from the single-camera keys.
 void read_cameras(Section& top, const std::string& origin, LocalizerConfig& c) {
-  const YAML::Node list = top.sequence("cameras");
-  if (!present(list)) return;
-  if (list.size() == 0) top.fail("cameras", "empty list (leave it out for one camera)");
+  const bool given = top.has("cameras");
+  const std::vector<YAML::Node> list = top.items("cameras");
+  if (!given) return;
+  if (list.empty()) top.fail("cameras", "empty list (leave it out for one camera)");
   std::vector<CameraConfig> cameras;
   for (std::size_t i = 0; i < list.size(); ++i) {
     Section s(list[i], "cameras[" + std::to_string(i) + "]", origin);
@@ -200,6 +204,34 @@ void read_cameras(Section& top, const std::string& origin, LocalizerConfig& c) {
   // TUM output, viewers).
   c.intrinsics = c.cameras.front().intrinsics;
   c.T_body_cam = c.cameras.front().T_body_cam;
+}
+
+/// One entry of the `odometry:` list (docs/lcm_interface.md "Odometry inputs").
+OdometryInputConfig read_odometry_input(Section& s) {
+  OdometryInputConfig in;
+  s.get("channel", in.channel);
+  if (in.channel.empty()) s.fail(s.join("channel"), "required (an LCM channel name)");
+  std::string type = odometry_type_name(in.type);
+  s.get("type", type);
+  const std::optional<OdometryType> parsed = parse_odometry_type(type);
+  if (!parsed) s.fail(s.join("type"), "expected auto, fovis or pose, got '" + type + "'");
+  in.type = *parsed;
+  PoseOdometryConfig& p = in.pose;
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"trans_per_metre", &p.noise.trans_per_metre},
+        {"trans_per_radian", &p.noise.trans_per_radian},
+        {"rot_per_radian", &p.noise.rot_per_radian},
+        {"rot_per_metre", &p.noise.rot_per_metre}}) {
+    s.get(key, *value);
+    if (!(*value >= 0.0 && *value <= 1e3)) s.fail(s.join(key), "must be in [0, 1000]");
+  }
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"max_speed", &p.max_speed},
+                                   {"max_turn_rate", &p.max_turn_rate},
+                                   {"max_gap_s", &p.max_gap_s}}) {
+    s.get(key, *value);
+    if (!(*value > 0.0 && *value <= 1e4)) s.fail(s.join(key), "must be in (0, 10000]");
+  }
+  return in;
 }
 
 }  // namespace
@@ -438,6 +470,17 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     }
   }
   {
+    const std::vector<YAML::Node> list = top.items("odometry");
+    if (!list.empty()) c.odometry_inputs.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Section s(list[i], "odometry[" + std::to_string(i) + "]", origin);
+      OdometryInputConfig in = read_odometry_input(s);
+      for (const OdometryInputConfig& other : c.odometry_inputs)
+        if (other.channel == in.channel) s.fail(s.join("channel"), "'" + in.channel + "' twice");
+      c.odometry_inputs.push_back(std::move(in));
+    }
+  }
+  {
     Section s = top.child("lcm");
     s.get("url", c.lcm_url);
     s.get("out_url", c.lcm_out_url);
@@ -454,9 +497,11 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
       ch.get("estimate", c.channels.estimate);
       ch.get("particles", c.channels.particles);
       ch.get("status", c.channels.status);
-      for (const std::string& in : {c.channels.odometry, c.channels.init})
+      std::vector<std::string> not_frames{c.channels.odometry, c.channels.init};
+      for (const OdometryInputConfig& in : c.odometry_inputs) not_frames.push_back(in.channel);
+      for (const std::string& in : not_frames)
         if (frame_camera(c, in) && !c.cameras.empty())
-          top.fail("cameras", "channel '" + in + "' is also the VO or init channel");
+          top.fail("cameras", "channel '" + in + "' is also an odometry or the init channel");
     }
     s.get("particles_rate_hz", c.publish.particles_rate_hz);
     s.get("particles_max", c.publish.particles_max);

@@ -160,7 +160,7 @@ TEST(CameraRig, BadCamerasAreOneLineErrorsNamingTheKey) {
             "rig.yaml: lcm.channels.kinect_frame: not used with a cameras: list (give each "
             "camera's channel there)");
   EXPECT_EQ(error_of("cameras: [{channel: KINECT_REL_ODOMETRY}]"),
-            "rig.yaml: cameras: channel 'KINECT_REL_ODOMETRY' is also the VO or init channel");
+            "rig.yaml: cameras: channel 'KINECT_REL_ODOMETRY' is also an odometry or the init channel");
 }
 
 // ---- Decoding and routing.

@@ -17,6 +17,7 @@
 #include "sensor_rig.hpp"
 #include "usage_error.hpp"
 #include "vo_simulator.hpp"
+#include "wheel_odometry.hpp"
 #include "world_builder.hpp"
 
 namespace raymcl::sim {
@@ -53,6 +54,7 @@ struct SimOptions {
   RigOptions rig;               ///< More depth cameras on the body (--rig, --camera, --rig-sync,
                                 ///< --rig-config; sensor_rig.hpp).
   VoNoiseOptions vo;            ///< Simulated VO (--vo-*).
+  WheelOdometryOptions wheel;   ///< Simulated wheel odometry (--wheel-*; none by default).
   OutputOptions output;         ///< Where frames, VO and ground truth go.
   std::uint64_t seed = 1;       ///< --seed: keys every random stream (the parser hands it to
                                 ///< path, world, camera.noise and vo).
