@@ -34,23 +34,28 @@ Intrinsics Intrinsics::parse(const std::string& text) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    fields.push_back(trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    fields.push_back(
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   if (fields.size() != 6) {
-    throw std::invalid_argument("intrinsics: expected W,H,FX,FY,CX,CY (6 comma-separated numbers), got " +
-                                std::to_string(fields.size()) + " field(s) in '" + text + "'");
+    throw std::invalid_argument(
+        "intrinsics: expected W,H,FX,FY,CX,CY (6 comma-separated numbers), got " +
+        std::to_string(fields.size()) + " field(s) in '" + text + "'");
   }
   double v[6];
   for (int i = 0; i < 6; ++i) {
     const bool is_size = i < 2, is_focal = i == 2 || i == 3;
     const bool ok = parse_double(fields[i], v[i]) &&
-                    (!is_size || (v[i] >= 1 && v[i] <= 1e6 && v[i] == std::floor(v[i]))) && (!is_focal || v[i] > 0);
+                    (!is_size || (v[i] >= 1 && v[i] <= 1e6 && v[i] == std::floor(v[i]))) &&
+                    (!is_focal || v[i] > 0);
     if (!ok) {
-      const char* what = is_size ? "a positive integer" : is_focal ? "a positive number" : "a number";
-      throw std::invalid_argument(std::string("intrinsics: ") + kNames[i] + " must be " + what + ", got '" +
-                                  fields[i] + "'");
+      const char* what = is_size    ? "a positive integer"
+                         : is_focal ? "a positive number"
+                                    : "a number";
+      throw std::invalid_argument(std::string("intrinsics: ") + kNames[i] + " must be " + what +
+                                  ", got '" + fields[i] + "'");
     }
   }
   Intrinsics k;
@@ -81,9 +86,12 @@ Intrinsics Intrinsics::scaled(int w, int h) const {
 DecimatedCamera::DecimatedCamera(const Intrinsics& full, const DecimationOptions& options)
     : full_(full), options_(options) {
   if (full.width < 1 || full.height < 1 || !(full.fx > 0) || !(full.fy > 0))
-    throw std::invalid_argument("DecimatedCamera: full-resolution intrinsics need positive size and focal lengths");
-  if (options.width < 1 || options.height < 1 || options.width > full.width || options.height > full.height)
-    throw std::invalid_argument("DecimatedCamera: decimated size must be between 1 and the full size");
+    throw std::invalid_argument(
+        "DecimatedCamera: full-resolution intrinsics need positive size and focal lengths");
+  if (options.width < 1 || options.height < 1 || options.width > full.width ||
+      options.height > full.height)
+    throw std::invalid_argument(
+        "DecimatedCamera: decimated size must be between 1 and the full size");
   if (options.window < 1 || options.window % 2 == 0)
     throw std::invalid_argument("DecimatedCamera: window must be a positive odd number");
   decimated_ = full.scaled(options.width, options.height);
@@ -92,7 +100,8 @@ DecimatedCamera::DecimatedCamera(const Intrinsics& full, const DecimationOptions
   centre_v_.resize(options.height);
   const double step_u = static_cast<double>(full.width) / options.width;
   const double step_v = static_cast<double>(full.height) / options.height;
-  // Nearest full-res pixel to the centre (i + 0.5)·step − 0.5, ties rounded up: floor(centre + 0.5).
+  // Nearest full-res pixel to the centre (i + 0.5)·step − 0.5, ties rounded up: floor(centre +
+  // 0.5).
   for (int i = 0; i < options.width; ++i)
     centre_u_[i] = std::clamp(static_cast<int>(std::floor((i + 0.5) * step_u)), 0, full.width - 1);
   for (int j = 0; j < options.height; ++j)
@@ -103,7 +112,8 @@ DecimatedCamera::DecimatedCamera(const Intrinsics& full, const DecimationOptions
 
 void DecimatedCamera::decimate(const std::uint16_t* depth_mm, double d_min, double d_max,
                                std::vector<float>& depth_m) const {
-  if (depth_mm == nullptr) throw std::invalid_argument("DecimatedCamera::decimate: null depth image");
+  if (depth_mm == nullptr)
+    throw std::invalid_argument("DecimatedCamera::decimate: null depth image");
   depth_m.resize(pixel_count());
   // Valid range in integer millimetres (0 = no return is always invalid).
   const double lo = std::max(1.0, std::ceil(d_min * 1000.0 - 1e-9));
@@ -114,7 +124,8 @@ void DecimatedCamera::decimate(const std::uint16_t* depth_mm, double d_min, doub
   for (int j = 0; j < options_.height; ++j) {
     const int v0 = std::max(0, centre_v_[j] - r), v1 = std::min(full_.height - 1, centre_v_[j] + r);
     for (int i = 0; i < options_.width; ++i) {
-      const int u0 = std::max(0, centre_u_[i] - r), u1 = std::min(full_.width - 1, centre_u_[i] + r);
+      const int u0 = std::max(0, centre_u_[i] - r),
+                u1 = std::min(full_.width - 1, centre_u_[i] + r);
       window.clear();
       for (int v = v0; v <= v1; ++v) {
         const std::uint16_t* row = depth_mm + static_cast<std::size_t>(v) * full_.width;

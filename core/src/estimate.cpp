@@ -46,7 +46,8 @@ constexpr std::uint64_t kXyMask = (std::uint64_t{1} << kXyBits) - 1;
 
 std::uint64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iyaw) {
   return ((static_cast<std::uint64_t>(ix) & kXyMask) << (kYawBits + kXyBits)) |
-         ((static_cast<std::uint64_t>(iy) & kXyMask) << kYawBits) | static_cast<std::uint64_t>(iyaw);
+         ((static_cast<std::uint64_t>(iy) & kXyMask) << kYawBits) |
+         static_cast<std::uint64_t>(iyaw);
 }
 
 /// Particles per parallel task in the estimate's per-particle conversions.
@@ -144,7 +145,8 @@ PoseEstimate weighted_mean(const std::vector<Pose3d>& poses, const std::vector<d
   std::vector<Eigen::Vector3d> rotation_deltas(n);
   parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
-      if (weights[i] != 0.0) rotation_deltas[i] = rotation_log(poses[i].linear() * R_mean.transpose());
+      if (weights[i] != 0.0)
+        rotation_deltas[i] = rotation_log(poses[i].linear() * R_mean.transpose());
   });
   Matrix6d covariance = Matrix6d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
@@ -193,7 +195,8 @@ int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& par
   // order) from a flat open-addressing table: no allocation per cell, one probe per lookup.
   const std::size_t n = poses.size();
   for (const Pose3d& pose : poses)
-    if (!pose.translation().allFinite()) throw std::invalid_argument("cluster_particles: non-finite pose");
+    if (!pose.translation().allFinite())
+      throw std::invalid_argument("cluster_particles: non-finite pose");
   std::vector<Cell> cell_of_particle(n);  // in parallel: the headings' atan2 dominates
   parallel_for(n, kEstimateGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -201,9 +204,10 @@ int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& par
       double yaw_deg = body_heading(poses[i]) * (180.0 / M_PI);
       if (yaw_deg < 0.0) yaw_deg += 360.0;
       if (yaw_deg >= 360.0) yaw_deg -= 360.0;
-      cell_of_particle[i] = {cell_index(p.x(), params.cell_xy), cell_index(p.y(), params.cell_xy),
-                             std::min<std::int64_t>(static_cast<std::int64_t>(yaw_deg / params.cell_yaw_deg),
-                                                    yaw_cells - 1)};
+      cell_of_particle[i] = {
+          cell_index(p.x(), params.cell_xy), cell_index(p.y(), params.cell_xy),
+          std::min<std::int64_t>(static_cast<std::int64_t>(yaw_deg / params.cell_yaw_deg),
+                                 yaw_cells - 1)};
     }
   });
   std::vector<Cell> cells;

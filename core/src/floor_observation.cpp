@@ -84,8 +84,8 @@ std::optional<FloorObservation> observe_floor(const std::vector<float>& depth_m,
   FloorObservation floor;
   floor.support = inliers;
   // The rotation taking the observed normal (body frame) onto +Z, about the axis between them.
-  floor.R_level_body = Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ())
-                           .toRotationMatrix();
+  floor.R_level_body =
+      Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   floor.camera_height = normal.dot(camera_centre - centroid);
   if (!(floor.camera_height > 0.0)) return std::nullopt;
   return floor;

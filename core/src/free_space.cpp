@@ -71,8 +71,8 @@ struct TriangleInfo {
   }
 };
 
-Hit trace(RTCScene scene, const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tnear,
-          float tfar) {
+Hit trace(RTCScene scene, const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+          float tnear, float tfar) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh = detail::make_ray_hit(origin, direction, tnear, tfar);
@@ -92,11 +92,13 @@ class CellScanner {
     const double span = options.max_height - options.min_height;
     const int n_heights = span > 0 ? std::max(2, static_cast<int>(std::ceil(span / 0.4)) + 1) : 1;
     for (int i = 0; i < n_heights; ++i)
-      heights_.push_back(static_cast<float>(options.min_height + (n_heights > 1 ? span * i / (n_heights - 1) : 0.0)));
+      heights_.push_back(static_cast<float>(options.min_height +
+                                            (n_heights > 1 ? span * i / (n_heights - 1) : 0.0)));
     for (int j = 0; j < options.clearance_rays; ++j) {
       // Axis directions included: they measure the margin to axis-aligned walls exactly.
       const double a = 2.0 * M_PI * j / options.clearance_rays;
-      horizontal_.emplace_back(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)), 0.f);
+      horizontal_.emplace_back(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
+                               0.f);
     }
     z_top_ = bounds_.max().z() + 1.f;
     column_length_ = bounds_.max().z() - bounds_.min().z() + 2.f;
@@ -104,8 +106,8 @@ class CellScanner {
 
   /// Floor height of a free cell centred at (x, y), or NaN when the cell is not free.
   float scan(float x, float y) const {
-    // Walk down the column from above the map, recording every surface (docs/filter.md §2: a floor has
-    // something or nothing above it, but no surface between it and the camera's top).
+    // Walk down the column from above the map, recording every surface (docs/filter.md §2: a floor
+    // has something or nothing above it, but no surface between it and the camera's top).
     struct ColumnHit {
       float z;
       unsigned triangle;
@@ -149,7 +151,8 @@ class CellScanner {
 
     // Inside-a-solid vote over one-sided surfaces: seen from inside a closed, outward-wound solid
     // every surface shows its back. The ceiling and the horizontal rays vote; the floor does not
-    // (a solid standing on the floor, like a pillar without a bottom face, shows the floor's front).
+    // (a solid standing on the floor, like a pillar without a bottom face, shows the floor's
+    // front).
     int back = 0, front = 0;
     const auto vote = [&](unsigned triangle, const Eigen::Vector3f& direction) {
       if (info_.two_sided[triangle]) return;
@@ -185,11 +188,14 @@ class CellScanner {
 }  // namespace
 
 FreeSpace::FreeSpace(const Map& map, const FreeSpaceOptions& options) : options_(options) {
-  if (!(options.cell_size > 0.0)) throw std::invalid_argument("FreeSpace: cell_size must be positive");
+  if (!(options.cell_size > 0.0))
+    throw std::invalid_argument("FreeSpace: cell_size must be positive");
   if (!(options.min_height >= 0.0) || !(options.max_height >= options.min_height))
     throw std::invalid_argument("FreeSpace: need 0 <= min_height <= max_height");
-  if (!(options.wall_margin >= 0.0)) throw std::invalid_argument("FreeSpace: wall_margin must be >= 0");
-  if (options.clearance_rays < 1) throw std::invalid_argument("FreeSpace: clearance_rays must be >= 1");
+  if (!(options.wall_margin >= 0.0))
+    throw std::invalid_argument("FreeSpace: wall_margin must be >= 0");
+  if (options.clearance_rays < 1)
+    throw std::invalid_argument("FreeSpace: clearance_rays must be >= 1");
   if (!(options.max_floor_drop >= options.min_height))
     throw std::invalid_argument("FreeSpace: max_floor_drop must be at least min_height");
 
@@ -198,23 +204,25 @@ FreeSpace::FreeSpace(const Map& map, const FreeSpaceOptions& options) : options_
   origin_y_ = bounds.min().y();
   const double gw = std::ceil((bounds.max().x() - origin_x_) / options.cell_size);
   const double gh = std::ceil((bounds.max().y() - origin_y_) / options.cell_size);
-  if (gw * gh > 1e8) throw std::invalid_argument("FreeSpace: cell_size too small for the map (over 1e8 cells)");
+  if (gw * gh > 1e8)
+    throw std::invalid_argument("FreeSpace: cell_size too small for the map (over 1e8 cells)");
   grid_w_ = std::max(1, static_cast<int>(gw));
   grid_h_ = std::max(1, static_cast<int>(gh));
 
   const CellScanner scanner(map, options);
   std::vector<float> floor_z(static_cast<std::size_t>(grid_w_) * grid_h_);
   // Rows in parallel; every cell writes only its own slot, so the result is split-independent.
-  parallel_for(static_cast<std::size_t>(grid_h_), 1, [&](std::size_t row_begin, std::size_t row_end) {
-    const FlushDenormalsScope flush_denormals;
-    for (std::size_t r = row_begin; r < row_end; ++r) {
-      const float y = static_cast<float>(origin_y_ + (r + 0.5) * options.cell_size);
-      for (int c = 0; c < grid_w_; ++c) {
-        const float x = static_cast<float>(origin_x_ + (c + 0.5) * options.cell_size);
-        floor_z[r * grid_w_ + c] = scanner.scan(x, y);
-      }
-    }
-  });
+  parallel_for(static_cast<std::size_t>(grid_h_), 1,
+               [&](std::size_t row_begin, std::size_t row_end) {
+                 const FlushDenormalsScope flush_denormals;
+                 for (std::size_t r = row_begin; r < row_end; ++r) {
+                   const float y = static_cast<float>(origin_y_ + (r + 0.5) * options.cell_size);
+                   for (int c = 0; c < grid_w_; ++c) {
+                     const float x = static_cast<float>(origin_x_ + (c + 0.5) * options.cell_size);
+                     floor_z[r * grid_w_ + c] = scanner.scan(x, y);
+                   }
+                 }
+               });
 
   grid_.assign(floor_z.size(), -1);
   for (int r = 0; r < grid_h_; ++r) {
@@ -222,7 +230,8 @@ FreeSpace::FreeSpace(const Map& map, const FreeSpaceOptions& options) : options_
       const std::size_t i = static_cast<std::size_t>(r) * grid_w_ + c;
       if (std::isnan(floor_z[i])) continue;
       grid_[i] = static_cast<int>(cells_.size());
-      cells_.push_back({origin_x_ + (c + 0.5) * options.cell_size, origin_y_ + (r + 0.5) * options.cell_size,
+      cells_.push_back({origin_x_ + (c + 0.5) * options.cell_size,
+                        origin_y_ + (r + 0.5) * options.cell_size,
                         static_cast<double>(floor_z[i])});
     }
   }
@@ -235,7 +244,8 @@ double FreeSpace::area() const {
 FreeCell FreeSpace::sample(RandomStream& rng) const {
   if (cells_.empty()) throw std::invalid_argument("FreeSpace::sample: no free space");
   const std::size_t n = cells_.size();
-  const std::size_t i = std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
+  const std::size_t i =
+      std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
   FreeCell cell = cells_[i];
   cell.x += (rng.uniform() - 0.5) * options_.cell_size;
   cell.y += (rng.uniform() - 0.5) * options_.cell_size;
@@ -247,7 +257,8 @@ bool FreeSpace::contains(double x, double y) const { return !std::isnan(floor_at
 double FreeSpace::floor_at(double x, double y) const {
   const double fc = std::floor((x - origin_x_) / options_.cell_size);
   const double fr = std::floor((y - origin_y_) / options_.cell_size);
-  if (!(fc >= 0 && fc < grid_w_ && fr >= 0 && fr < grid_h_)) return std::numeric_limits<double>::quiet_NaN();
+  if (!(fc >= 0 && fc < grid_w_ && fr >= 0 && fr < grid_h_))
+    return std::numeric_limits<double>::quiet_NaN();
   const int index = grid_[static_cast<std::size_t>(fr) * grid_w_ + static_cast<std::size_t>(fc)];
   return index < 0 ? std::numeric_limits<double>::quiet_NaN() : cells_[index].floor_z;
 }

@@ -37,8 +37,7 @@ Particle GlobalPrior::sample(RandomStream& rng, const FloorObservation& floor) c
   const double droll = rng.normal(0.0, tilt_sigma);
   const double dpitch = rng.normal(0.0, tilt_sigma);
   Particle p;
-  p.T_map_body.linear() =
-      rpy_to_rotation(droll, dpitch, heading) * floor.R_level_body;
+  p.T_map_body.linear() = rpy_to_rotation(droll, dpitch, heading) * floor.R_level_body;
   // The camera's optical centre is the mount's offset, turned with the tilted body, above the
   // body origin.
   const double camera_above_body = (p.T_map_body.linear() * camera_in_body_).z();

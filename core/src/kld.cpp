@@ -37,8 +37,8 @@ int kld_sample_size(int k, const KldParams& params) {
   const double base = 1.0 - a + std::sqrt(a) * params.z_quantile;
   const double n = std::ceil(km1 / (2.0 * params.epsilon) * base * base * base);
   // Clamp in double before converting: n can exceed INT_MAX for huge k.
-  return static_cast<int>(std::clamp(n, static_cast<double>(params.n_min),
-                                     static_cast<double>(params.n_max)));
+  return static_cast<int>(
+      std::clamp(n, static_cast<double>(params.n_min), static_cast<double>(params.n_max)));
 }
 
 KldHistogram::KldHistogram(const KldParams& params) : params_(params) {

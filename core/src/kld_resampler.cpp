@@ -26,9 +26,9 @@ ResampleResult kld_resample(ParticleCloud& cloud, const ResamplingParams& params
   const std::size_t n = cloud.size();
   const double comb_u0 = rng.uniform();
   const double resample_u0 = rng.uniform();
-  const std::size_t target =
-      params.adaptive ? kld_count(cloud, params.kld, ceiling, comb_u0) : n;
-  const bool ess_low = effective_sample_size(cloud.weights) < params.ess_ratio * static_cast<double>(n);
+  const std::size_t target = params.adaptive ? kld_count(cloud, params.kld, ceiling, comb_u0) : n;
+  const bool ess_low =
+      effective_sample_size(cloud.weights) < params.ess_ratio * static_cast<double>(n);
   const bool count_off = params.adaptive && (target * 2 < n || target > 2 * n);
   if (!ess_low && !count_off) return {false, n};
   const auto indices = low_variance_resample(cloud.weights, target, resample_u0);

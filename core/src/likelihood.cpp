@@ -10,8 +10,8 @@ namespace raymcl {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrtHalf = 0.70710678118654752440;  // 1/√2
-constexpr double kLogSqrtPi = 0.57236494292470008707;  // log √π
+constexpr double kSqrtHalf = 0.70710678118654752440;      // 1/√2
+constexpr double kLogSqrtPi = 0.57236494292470008707;     // log √π
 constexpr double kLogSqrtTwoPi = 0.91893853320467274178;  // log √(2π)
 
 /// log erfc(x), finite wherever the true value is: erfc itself underflows (and loses relative
@@ -97,7 +97,8 @@ InverseDepthLikelihood::InverseDepthLikelihood(const LikelihoodParams& params) :
 
   inv_sigma_ = 1.0 / sigma_;
   near_bound_w_ = std::min(z_max_ / sigma_, 1.0);
-  near_bound_const_ = log_normal_peak_ - log_uniform_term_ + kLogSqrtTwoPi - std::log(near_bound_w_);
+  near_bound_const_ =
+      log_normal_peak_ - log_uniform_term_ + kLogSqrtTwoPi - std::log(near_bound_w_);
 
   // The table needs a finite g; β ∈ {0, 1} makes g ±inf, so those take the exact path.
   const bool finite_gain = params_.beta > 0.0 && params_.beta < 1.0;
@@ -128,15 +129,15 @@ InverseDepthLikelihood::InverseDepthLikelihood(const LikelihoodParams& params) :
     // Hermite basis in t ∈ [0, 1]; slopes scaled by the segment length.
     const double m0 = d0 * step, m1 = d1 * step;
     log_gain_table_[static_cast<std::size_t>(i)] = {g0, m0, 3.0 * (g1 - g0) - 2.0 * m0 - m1,
-                                                   2.0 * (g0 - g1) + m0 + m1};
+                                                    2.0 * (g0 - g1) + m0 + m1};
     g0 = g1;
     d0 = d1;
   }
 }
 
 double InverseDepthLikelihood::simulated_inverse_depth(double depth_m) const {
-  // docs/measurement_model.md: a ray that hits nothing within d_max reads 1/d_max. NaN and +inf fail the test;
-  // a non-positive depth is no valid hit either.
+  // docs/measurement_model.md: a ray that hits nothing within d_max reads 1/d_max. NaN and +inf
+  // fail the test; a non-positive depth is no valid hit either.
   return (depth_m > 0.0 && depth_m <= params_.d_max) ? 1.0 / depth_m : z_hat_miss_;
 }
 
@@ -266,8 +267,10 @@ double InverseDepthLikelihood::log_likelihood(const float* measured_depth_m,
     CompensatedSum total;
     for (int i = 0; i < n; ++i) {
       const double measured = measured_depth_m[i];
-      if (!(measured >= d_min && measured <= d_max)) continue;  // docs/measurement_model.md: no return
-      total.add(pixel_log_likelihood(1.0 / measured, simulated_inverse_depth(simulated_depth_m[i])));
+      if (!(measured >= d_min && measured <= d_max))
+        continue;  // docs/measurement_model.md: no return
+      total.add(
+          pixel_log_likelihood(1.0 / measured, simulated_inverse_depth(simulated_depth_m[i])));
     }
     const double sum = total.value();
     return params_.tempering == 1.0 ? sum : params_.tempering * sum;
@@ -309,12 +312,14 @@ void InverseDepthLikelihood::prepare(const float* measured_depth_m, int n, Prepa
 double InverseDepthLikelihood::log_likelihood(const Prepared& measured,
                                               const float* simulated_depth_m) const {
   const int m = static_cast<int>(measured.size());
-  if (m > 0 && simulated_depth_m == nullptr) throw std::invalid_argument("log_likelihood: null image");
+  if (m > 0 && simulated_depth_m == nullptr)
+    throw std::invalid_argument("log_likelihood: null image");
   const int* pixels = measured.pixels.data();
   if (!uses_lookup_table()) {
     CompensatedSum total;
     for (int j = 0; j < m; ++j)
-      total.add(pixel_log_likelihood(measured.z[j], simulated_inverse_depth(simulated_depth_m[pixels[j]])));
+      total.add(pixel_log_likelihood(measured.z[j],
+                                     simulated_inverse_depth(simulated_depth_m[pixels[j]])));
     const double sum = total.value();
     return params_.tempering == 1.0 ? sum : params_.tempering * sum;
   }

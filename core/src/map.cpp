@@ -12,13 +12,20 @@ namespace {
 
 const char* error_name(RTCError code) {
   switch (code) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "unrecognised error";
 }
@@ -29,7 +36,8 @@ void Map::on_embree_error(void* user, RTCError code, const char* message) {
   // Embree calls this from inside its own frames (possibly build threads): record, never throw.
   auto* map = static_cast<Map*>(user);
   std::lock_guard<std::mutex> lock(map->error_mutex_);
-  map->embree_error_ = std::string("Embree: ") + error_name(code) + (message ? std::string(": ") + message : "");
+  map->embree_error_ =
+      std::string("Embree: ") + error_name(code) + (message ? std::string(": ") + message : "");
 }
 
 std::string Map::last_embree_error() const {
@@ -47,7 +55,8 @@ Map::Map(TriangleMesh mesh) : mesh_(std::move(mesh)) {
 
   device_ = rtcNewDevice(nullptr);
   if (device_ == nullptr)
-    throw std::runtime_error(std::string("Embree: cannot create device: ") + error_name(rtcGetDeviceError(nullptr)));
+    throw std::runtime_error(std::string("Embree: cannot create device: ") +
+                             error_name(rtcGetDeviceError(nullptr)));
   rtcSetDeviceErrorFunction(device_, &Map::on_embree_error, this);
 
   const auto fail = [this](const char* what) {
@@ -62,7 +71,8 @@ Map::Map(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   scene_ = rtcNewScene(device_);
   if (scene_ == nullptr) fail("cannot create Embree scene");
   // Robust traversal: rays with an exactly zero direction component can otherwise slip past
-  // axis-aligned walls (docs/references.md "Embree"). HIGH quality: the map is built once and traced billions of times.
+  // axis-aligned walls (docs/references.md "Embree"). HIGH quality: the map is built once and
+  // traced billions of times.
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 
@@ -71,10 +81,12 @@ Map::Map(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
   // Copied into Embree-owned buffers: those carry the tail padding Embree's SIMD loads need,
   // which a std::vector<Vector3f> cannot promise.
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), mesh_.vertices.size()));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(unsigned), mesh_.triangles.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh_.vertices.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), mesh_.triangles.size()));
   if (vertices == nullptr || indices == nullptr) {
     rtcReleaseGeometry(geometry);
     fail("cannot allocate Embree buffers");
@@ -87,7 +99,8 @@ Map::Map(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);  // The scene holds its own reference.
   rtcCommitScene(scene_);
-  if (rtcGetDeviceError(device_) != RTC_ERROR_NONE || !last_embree_error().empty()) fail("building the Embree scene failed");
+  if (rtcGetDeviceError(device_) != RTC_ERROR_NONE || !last_embree_error().empty())
+    fail("building the Embree scene failed");
 }
 
 Map::~Map() {
@@ -95,8 +108,8 @@ Map::~Map() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-float Map::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance,
-                    Eigen::Vector3f* normal) const {
+float Map::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                    float max_distance, Eigen::Vector3f* normal) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh = detail::make_ray_hit(origin, direction, 0.f, max_distance);
@@ -109,7 +122,8 @@ float Map::cast_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& direct
   return rh.ray.tfar;
 }
 
-bool Map::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const {
+bool Map::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                   float max_distance) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray = detail::make_ray_hit(origin, direction, 0.f, max_distance).ray;

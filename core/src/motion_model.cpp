@@ -11,9 +11,9 @@ namespace raymcl {
 namespace {
 
 void check_params(const MotionNoiseParams& p) {
-  const double values[] = {p.trans_per_metre, p.trans_per_radian, p.rot_per_radian,
-                           p.rot_per_metre,   p.trans_per_second, p.rot_per_second,
-                           p.accel_trans,     p.accel_rot,        p.no_odometry_inflation,
+  const double values[] = {p.trans_per_metre,     p.trans_per_radian,  p.rot_per_radian,
+                           p.rot_per_metre,       p.trans_per_second,  p.rot_per_second,
+                           p.accel_trans,         p.accel_rot,         p.no_odometry_inflation,
                            p.initial_speed_sigma, p.initial_turn_sigma};
   for (double v : values) {
     if (!(v >= 0.0) || !std::isfinite(v))

@@ -1,12 +1,11 @@
 #include "raymcl/parallel.hpp"
 
 #include <pmmintrin.h>
-#include <xmmintrin.h>
-
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <xmmintrin.h>
 
 namespace raymcl {
 

@@ -38,8 +38,7 @@ std::vector<CameraSensor> make_sensors(const Map& map, const std::vector<CameraS
   if (cams.empty()) throw std::invalid_argument("filter: at least one camera is needed");
   std::vector<CameraSensor> sensors;
   sensors.reserve(cams.size());
-  for (const CameraSensorParams& c : cams)
-    sensors.emplace_back(map, c, static_cast<float>(d_max));
+  for (const CameraSensorParams& c : cams) sensors.emplace_back(map, c, static_cast<float>(d_max));
   return sensors;
 }
 
@@ -156,8 +155,7 @@ void ParticleFilter::predict(const std::optional<Odometry>& odometry, double dt)
   timings_ = StepTimings{};
   ++frame_;
   // An odometry jump beyond a plausible speed is rejected; the particles then move as without.
-  last_odometry_rejected_ =
-      odometry && !plausible_delta(odometry->T_prev_curr, dt, config_.motion);
+  last_odometry_rejected_ = odometry && !plausible_delta(odometry->T_prev_curr, dt, config_.motion);
   last_odometry_used_ = odometry && !last_odometry_rejected_;
   const std::optional<Odometry> used = last_odometry_used_ ? odometry : std::nullopt;
   predict_particles(cloud_, used, dt, config_.motion, config_.seed, frame_);
@@ -209,8 +207,8 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   // The floor of this frame, found once and only when a global cloud is drawn on it.
   std::optional<std::optional<FloorObservation>> floor;
   const auto frame_floor = [&]() -> const std::optional<FloorObservation>& {
-    if (!floor) floor = observe_floor(measured_depth_m, sensor.camera(), sensor.T_body_cam(),
-                                      config_.floor);
+    if (!floor)
+      floor = observe_floor(measured_depth_m, sensor.camera(), sensor.T_body_cam(), config_.floor);
     return *floor;
   };
   double log_evidence = std::numeric_limits<double>::quiet_NaN();
@@ -315,9 +313,8 @@ bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, const FrameFloo
   if (!relocalizer_.active()) {
     relocalizer_.tick(dt);
     if (!monitor_.state().suspect && verifications_pending_ == 0) return switched;
-    const int rounds =
-        relocalizer_.start(global_particle_count(), *prior_, frame_floor(), config_.motion, weigh,
-                           config_.global_search, frame_ + 1);
+    const int rounds = relocalizer_.start(global_particle_count(), *prior_, frame_floor(),
+                                          config_.motion, weigh, config_.global_search, frame_ + 1);
     frame_ += static_cast<std::uint64_t>(rounds);
     if (rounds > 0) ++estimate_.searches;
   } else if (std::isfinite(log_evidence)) {

@@ -51,8 +51,8 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
     else
       state_.fit_slow += blend(seconds, params_.slow_time_s) * (fit - state_.fit_slow);
   }
-  const bool low = state_.fit_fast < params_.drop_ratio * state_.fit_slow ||
-                   state_.fit_fast < params_.min_fit;
+  const bool low =
+      state_.fit_fast < params_.drop_ratio * state_.fit_slow || state_.fit_fast < params_.min_fit;
   low_for_s_ = low ? low_for_s_ + seconds : 0.0;
   state_.suspect = low && low_for_s_ >= params_.hold_s;
   return state_;

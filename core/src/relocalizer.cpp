@@ -12,11 +12,11 @@ namespace raymcl {
 Relocalizer::Relocalizer(const RelocalizerParams& params, std::uint64_t seed)
     : params_(params), seed_(seed) {
   if (!(params.switch_log_ratio > 0.0) || !(params.max_search_s > params.min_lead_s) ||
-      !(params.min_lead_s >= 0.0) ||
-      !(params.cooldown_s >= 0.0) || !(params.confirm_distance_m >= 0.0) ||
-      !(params.confirm_heading_deg >= 0.0) || params.verify_searches < 0 ||
-      !(params.verify_delay_s >= 0.0) || !std::isfinite(params.switch_log_ratio) ||
-      !std::isfinite(params.max_search_s) || !std::isfinite(params.cooldown_s))
+      !(params.min_lead_s >= 0.0) || !(params.cooldown_s >= 0.0) ||
+      !(params.confirm_distance_m >= 0.0) || !(params.confirm_heading_deg >= 0.0) ||
+      params.verify_searches < 0 || !(params.verify_delay_s >= 0.0) ||
+      !std::isfinite(params.switch_log_ratio) || !std::isfinite(params.max_search_s) ||
+      !std::isfinite(params.cooldown_s))
     throw std::invalid_argument(
         "relocalizer: need switch_log_ratio > 0, 0 <= min_lead_s < max_search_s, cooldown and "
         "confirmation bounds >= 0, all finite");

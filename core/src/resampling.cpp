@@ -11,10 +11,11 @@ double effective_sample_size(const std::vector<double>& weights) {
   return sum_squares > 0.0 ? 1.0 / sum_squares : 0.0;
 }
 
-std::vector<std::size_t> low_variance_resample(const std::vector<double>& weights, std::size_t n_out,
-                                               double u0) {
+std::vector<std::size_t> low_variance_resample(const std::vector<double>& weights,
+                                               std::size_t n_out, double u0) {
   if (weights.empty()) throw std::invalid_argument("low_variance_resample: no weights");
-  if (!(u0 >= 0.0 && u0 < 1.0)) throw std::invalid_argument("low_variance_resample: u0 not in [0, 1)");
+  if (!(u0 >= 0.0 && u0 < 1.0))
+    throw std::invalid_argument("low_variance_resample: u0 not in [0, 1)");
   double total = 0.0;
   std::size_t last_positive = 0;
   for (std::size_t i = 0; i < weights.size(); ++i) {

@@ -6,7 +6,8 @@
 namespace raymcl {
 
 Eigen::AlignedBox3f TriangleMesh::bounds() const {
-  if (vertices.empty()) return Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero());
+  if (vertices.empty())
+    return Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero());
   Eigen::AlignedBox3f box;  // Starts empty; each vertex extends it.
   for (const auto& v : vertices) box.extend(v);
   return box;

@@ -16,17 +16,21 @@ void on_signal(int) { Daemon::request_stop(); }
 
 int main(int argc, char** argv) {
   po::options_description options("raymcl-daemon [options]");
-  options.add_options()("help,h", "show this help")
-      ("lcm-url", po::value<std::string>(), "LCM URL to listen on (default: LCM's, ttl=0; file://LOG?speed=0 reads a log)")
-      ("lcm-out-url", po::value<std::string>(), "LCM URL to publish on (default: the input URL)")
-      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
-      ("max-runtime", po::value<double>()->default_value(0.0), "stop after this many seconds (0 = never)")
-      ("state-file", po::value<std::string>(), "save the last estimate here and, started without an init, resume from it (state.file)")
-      ("quiet,q", "no status line on stderr");
+  options.add_options()("help,h", "show this help")(
+      "lcm-url", po::value<std::string>(),
+      "LCM URL to listen on (default: LCM's, ttl=0; file://LOG?speed=0 reads a log)")(
+      "lcm-out-url", po::value<std::string>(), "LCM URL to publish on (default: the input URL)")(
+      "threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")(
+      "max-runtime", po::value<double>()->default_value(0.0),
+      "stop after this many seconds (0 = never)")(
+      "state-file", po::value<std::string>(),
+      "save the last estimate here and, started without an init, resume from it (state.file)")(
+      "quiet,q", "no status line on stderr");
   add_localizer_options(options);
   po::variables_map vm;
   LocalizerConfig config;
-  if (auto exit_code = parse_localizer_command_line(argc, argv, options, "raymcl-daemon", {}, vm, config))
+  if (auto exit_code =
+          parse_localizer_command_line(argc, argv, options, "raymcl-daemon", {}, vm, config))
     return *exit_code;
   if (vm.count("lcm-url")) config.lcm_url = vm["lcm-url"].as<std::string>();
   if (vm.count("lcm-out-url")) config.lcm_out_url = vm["lcm-out-url"].as<std::string>();
@@ -41,7 +45,8 @@ int main(int argc, char** argv) {
     check_file_input(config.lcm_url);
     ThreadLimit threads(vm["threads"].as<int>());
     Daemon daemon(config, daemon_options);
-    if (!daemon_options.quiet) std::cerr << "raymcl-daemon: running on map " << config.map_file << "\n";
+    if (!daemon_options.quiet)
+      std::cerr << "raymcl-daemon: running on map " << config.map_file << "\n";
     return daemon.run();
   } catch (const std::exception& e) {
     std::cerr << "raymcl-daemon: " << e.what() << "\n";

@@ -74,7 +74,8 @@ raymcl::particles_t make_particles_msg(std::int64_t utime, const ParticleFilter&
   const auto& weights = filter.weights();
   const std::size_t total = particles.size();
   msg.total_particles = static_cast<int32_t>(total);
-  const std::size_t n = std::min<std::size_t>(total, static_cast<std::size_t>(std::max(max_particles, 0)));
+  const std::size_t n =
+      std::min<std::size_t>(total, static_cast<std::size_t>(std::max(max_particles, 0)));
   msg.n = static_cast<int32_t>(n);
   msg.x.resize(n);
   msg.y.resize(n);

@@ -117,9 +117,9 @@ bool decode_kinect(const kinect::frame_msg_t& frame, DepthImage& out, Rejection&
   if (!check_rule(w, h, rule, channel, why)) return false;
   const std::size_t expected = static_cast<std::size_t>(w) * h * 2;
 
-  const bool is_mm = d.depth_data_format == kinect::depth_msg_t::DEPTH_MM ||
-                     (limits.accept_registered &&
-                      d.depth_data_format == kinect::depth_msg_t::DEPTH_REGISTERED);
+  const bool is_mm =
+      d.depth_data_format == kinect::depth_msg_t::DEPTH_MM ||
+      (limits.accept_registered && d.depth_data_format == kinect::depth_msg_t::DEPTH_REGISTERED);
   const bool is_11bit = d.depth_data_format == kinect::depth_msg_t::DEPTH_11BIT;
   if (!is_mm && !is_11bit) {
     return fail(why, Reason::kBadFormat,

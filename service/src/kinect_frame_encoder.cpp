@@ -37,9 +37,9 @@ kinect::frame_msg_t encode_kinect_frame(std::int64_t utime, int width, int heigh
   } else {
     if (colour.format == kinect::image_msg_t::VIDEO_RGB &&
         colour.bytes.size() != 3 * static_cast<std::size_t>(colour.width) * colour.height)
-      throw std::invalid_argument("kinect frame VIDEO_RGB payload of " +
-                                  std::to_string(colour.bytes.size()) + " bytes is not 3·" +
-                                  std::to_string(colour.width) + "·" + std::to_string(colour.height));
+      throw std::invalid_argument(
+          "kinect frame VIDEO_RGB payload of " + std::to_string(colour.bytes.size()) +
+          " bytes is not 3·" + std::to_string(colour.width) + "·" + std::to_string(colour.height));
     msg.image.width = checked_dim(colour.width, "colour width");
     msg.image.height = checked_dim(colour.height, "colour height");
     msg.image.image_data.assign(colour.bytes.begin(), colour.bytes.end());
@@ -84,7 +84,8 @@ kinect::frame_msg_t encode_kinect_frame(std::int64_t utime, int width, int heigh
     colour.format = kinect::image_msg_t::VIDEO_RGB;
     colour.bytes = {rgb, 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)};
   }
-  return encode_kinect_frame(utime, width, height, depth_mm, colour, DepthEncoding{true, zlib_level});
+  return encode_kinect_frame(utime, width, height, depth_mm, colour,
+                             DepthEncoding{true, zlib_level});
 }
 
 }  // namespace raymcl::service

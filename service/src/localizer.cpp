@@ -426,7 +426,8 @@ std::optional<LocalizerOutput> Localizer::process_frame(const DepthImage& image)
     const double dt = static_cast<double>(image.utime - *last_frame_utime_) * 1e-6;
     // The first odometry input with a delta, as a body delta (docs/filter.md §3, eq. 3.3); VO
     // measures camera 0's motion (docs/frames.md, §11).
-    odometry_used_ = odometry_.take(*last_frame_utime_, image.utime, filter_->sensor(0).T_body_cam());
+    odometry_used_ =
+        odometry_.take(*last_frame_utime_, image.utime, filter_->sensor(0).T_body_cam());
     filter_->predict(odometry_used_.body_delta, dt);
   } else {
     odometry_.consume(image.utime);

@@ -10,20 +10,22 @@ namespace raymcl::service {
 namespace po = boost::program_options;
 
 void add_localizer_options(po::options_description& options) {
-  options.add_options()
-      ("config", po::value<std::string>(), "YAML config file (see maps/*/raymcl.yaml)")
-      ("map", po::value<std::string>(), "mesh of the building (PLY, OBJ, STL, Collada, glTF)")
-      ("intrinsics", po::value<std::string>(), "W,H,FX,FY,CX,CY of the full-resolution depth camera")
-      ("particles", po::value<int>(), "initial particle count (KLD adapts within its bounds)")
-      ("seed", po::value<std::uint64_t>(), "random seed")
-      ("init-pose", po::value<std::string>(), "X,Y,Z,QW,QX,QY,QZ initial camera pose in the map")
-      ("init-tum", po::value<std::string>(), "initial pose = first pose of this TUM trajectory")
-      ("init-sigma", po::value<std::string>(), "SX,SY,SZ,SROLL,SPITCH,SYAW initial spread (m, deg)")
-      ("init-global", "global initialisation over the map's free space")
-      ("init-height", po::value<std::string>(), "H or H1,H2: camera height above the floor (m) for global init")
-      ("odometry-channel", po::value<std::vector<std::string>>()->composing(),
-       "an odometry input (repeatable, primary first): fovis.update_t VO or bot_core.pose_t "
-       "body poses, told apart by fingerprint; replaces the config's odometry list");
+  options.add_options()("config", po::value<std::string>(),
+                        "YAML config file (see maps/*/raymcl.yaml)")(
+      "map", po::value<std::string>(), "mesh of the building (PLY, OBJ, STL, Collada, glTF)")(
+      "intrinsics", po::value<std::string>(),
+      "W,H,FX,FY,CX,CY of the full-resolution depth camera")(
+      "particles", po::value<int>(), "initial particle count (KLD adapts within its bounds)")(
+      "seed", po::value<std::uint64_t>(), "random seed")(
+      "init-pose", po::value<std::string>(), "X,Y,Z,QW,QX,QY,QZ initial camera pose in the map")(
+      "init-tum", po::value<std::string>(), "initial pose = first pose of this TUM trajectory")(
+      "init-sigma", po::value<std::string>(), "SX,SY,SZ,SROLL,SPITCH,SYAW initial spread (m, deg)")(
+      "init-global", "global initialisation over the map's free space")(
+      "init-height", po::value<std::string>(),
+      "H or H1,H2: camera height above the floor (m) for global init")(
+      "odometry-channel", po::value<std::vector<std::string>>()->composing(),
+      "an odometry input (repeatable, primary first): fovis.update_t VO or bot_core.pose_t "
+      "body poses, told apart by fingerprint; replaces the config's odometry list");
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag,
@@ -99,12 +101,13 @@ LocalizerConfig localizer_config_from(const po::variables_map& vm) {
   if (vm.count("particles")) {
     const int n = vm["particles"].as<int>();
     if (n < 1 || n > kMaxParticleCount)
-      throw std::invalid_argument("--particles: must be in [1, " + std::to_string(kMaxParticleCount) + "]");
+      throw std::invalid_argument("--particles: must be in [1, " +
+                                  std::to_string(kMaxParticleCount) + "]");
     c.filter.initial_particles = n;
   }
   if (vm.count("seed")) c.filter.seed = vm["seed"].as<std::uint64_t>();
-  const int init_sources = static_cast<int>(vm.count("init-pose") + vm.count("init-tum") +
-                                            vm.count("init-global"));
+  const int init_sources =
+      static_cast<int>(vm.count("init-pose") + vm.count("init-tum") + vm.count("init-global"));
   if (init_sources > 1)
     throw std::invalid_argument("give only one of --init-pose, --init-tum, --init-global");
   if (vm.count("init-pose")) {

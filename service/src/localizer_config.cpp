@@ -92,7 +92,8 @@ class Section {
   }
   Section child(const std::string& key) {
     used_.insert(key);
-    return Section(has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined), join(key), origin_);
+    return Section(has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined), join(key),
+                   origin_);
   }
   bool has(const std::string& key) const { return present(node_) && present(lookup(key)); }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
@@ -129,7 +130,8 @@ Pose3d read_pose_xyz_rpy(Section& s, const Pose3d& fallback) {
   const auto xyz = s.get_list("xyz", 3, 3);
   const auto rpy = s.get_list("rpy_deg", 3, 3);
   const auto quat = s.get_list("quaternion_wxyz", 4, 4);
-  if (!rpy.empty() && !quat.empty()) s.fail(s.join("rpy_deg"), "give rpy_deg or quaternion_wxyz, not both");
+  if (!rpy.empty() && !quat.empty())
+    s.fail(s.join("rpy_deg"), "give rpy_deg or quaternion_wxyz, not both");
   if (!xyz.empty()) T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   if (!rpy.empty())
     T.linear() = rpy_to_rotation(rpy[0] * kDegToRad, rpy[1] * kDegToRad, rpy[2] * kDegToRad);
@@ -349,7 +351,8 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (!(r.min_lead_s >= 0.0 && r.min_lead_s < r.max_search_s && r.max_search_s <= 1e4))
       s.fail(s.join("min_lead_s"), "need 0 <= min_lead_s < max_search_s <= 10000");
     s.get("cooldown_s", r.cooldown_s);
-    if (!(r.cooldown_s >= 0.0 && r.cooldown_s <= 1e4)) s.fail(s.join("cooldown_s"), "must be in [0, 10000]");
+    if (!(r.cooldown_s >= 0.0 && r.cooldown_s <= 1e4))
+      s.fail(s.join("cooldown_s"), "must be in [0, 10000]");
     s.get("confirm_distance_m", r.confirm_distance_m);
     s.get("confirm_heading_deg", r.confirm_heading_deg);
     if (!(r.confirm_distance_m >= 0.0) || !(r.confirm_heading_deg >= 0.0))
@@ -380,8 +383,9 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("sigma_z", g.sigma_z);
     s.get("sigma_yaw", g.sigma_yaw);
     s.get("sigma_tilt", g.sigma_tilt);
-    for (const auto& [key, value] : {std::pair{"sigma_xy", g.sigma_xy}, std::pair{"sigma_z", g.sigma_z},
-                                     std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
+    for (const auto& [key, value] :
+         {std::pair{"sigma_xy", g.sigma_xy}, std::pair{"sigma_z", g.sigma_z},
+          std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
       if (!(value >= 0 && value <= 100)) s.fail(s.join(key), "must be in [0, 100]");
     s.get_fraction("shrink", g.shrink);
     GlobalPriorParams& prior = c.filter.global_prior;
@@ -402,7 +406,8 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get_positive("n_min", k.n_min);
     s.get_positive("n_max", k.n_max);
     if (k.n_min > k.n_max) s.fail("kld.n_min", "must not exceed n_max");
-    if (k.n_max > kMaxParticleCount) s.fail("kld.n_max", "at most " + std::to_string(kMaxParticleCount));
+    if (k.n_max > kMaxParticleCount)
+      s.fail("kld.n_max", "at most " + std::to_string(kMaxParticleCount));
   }
   {
     Section s = top.child("cluster");
@@ -443,10 +448,14 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     Section s = top.child("init");
     std::string mode = "none";
     s.get("mode", mode);
-    if (mode == "none") c.init.mode = InitMode::kNone;
-    else if (mode == "pose") c.init.mode = InitMode::kPose;
-    else if (mode == "global") c.init.mode = InitMode::kGlobal;
-    else s.fail("init.mode", "expected none, pose or global, got '" + mode + "'");
+    if (mode == "none")
+      c.init.mode = InitMode::kNone;
+    else if (mode == "pose")
+      c.init.mode = InitMode::kPose;
+    else if (mode == "global")
+      c.init.mode = InitMode::kGlobal;
+    else
+      s.fail("init.mode", "expected none, pose or global, got '" + mode + "'");
     const auto pose = s.get_list("pose", 7, 7);
     if (!pose.empty()) {
       const Eigen::Quaterniond q(pose[3], pose[4], pose[5], pose[6]);

@@ -55,8 +55,7 @@ bool valid_covariance(const Matrix6d& c, const OdometryAccumulatorConfig& config
   return eig.eigenvalues().minCoeff() >= -config.covariance_psd_tolerance * scale;
 }
 
-OdometryAccumulator::OdometryAccumulator(OdometryAccumulatorConfig config)
-    : config_(config) {
+OdometryAccumulator::OdometryAccumulator(OdometryAccumulatorConfig config) : config_(config) {
   if (config_.max_updates < 1) config_.max_updates = 1;
 }
 
@@ -71,10 +70,11 @@ OdometryAddResult OdometryAccumulator::reject(Reason reason, std::string message
 
 bool OdometryAccumulator::links(std::int64_t a, std::int64_t b) const {
   // |a − b| without overflow for hostile timestamps.
-  const std::int64_t d = a > b ? static_cast<std::int64_t>(static_cast<std::uint64_t>(a) -
-                                                           static_cast<std::uint64_t>(b))
-                               : static_cast<std::int64_t>(static_cast<std::uint64_t>(b) -
-                                                           static_cast<std::uint64_t>(a));
+  const std::int64_t d =
+      a > b
+          ? static_cast<std::int64_t>(static_cast<std::uint64_t>(a) - static_cast<std::uint64_t>(b))
+          : static_cast<std::int64_t>(static_cast<std::uint64_t>(b) -
+                                      static_cast<std::uint64_t>(a));
   return d >= 0 && d <= config_.link_tolerance_us;
 }
 
@@ -128,8 +128,8 @@ OdometryAddResult OdometryAccumulator::add(const fovis::update_t& m, Rejection* 
   Update u{m.prev_timestamp, m.timestamp, {}};
   u.delta.T_prev_curr = Pose3d::Identity();
   u.delta.T_prev_curr.linear() = q.toRotationMatrix();
-  u.delta.T_prev_curr.translation() = Eigen::Vector3d(m.translation[0], m.translation[1],
-                                                      m.translation[2]);
+  u.delta.T_prev_curr.translation() =
+      Eigen::Vector3d(m.translation[0], m.translation[1], m.translation[2]);
   Matrix6d c;
   for (int r = 0; r < 6; ++r) {
     for (int k = 0; k < 6; ++k) c(r, k) = m.covariance[r][k];

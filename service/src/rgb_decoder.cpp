@@ -22,13 +22,15 @@ bool decode(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why, const
   const kinect::image_msg_t& im = msg.image;
   if (im.image_data_format == kinect::image_msg_t::VIDEO_NONE || im.image_data.empty())
     return fail(why, Reason::kNoImage, std::string(channel) + ": frame carries no colour image");
-  if (im.image_data_nbytes < 0 || static_cast<std::size_t>(im.image_data_nbytes) != im.image_data.size())
+  if (im.image_data_nbytes < 0 ||
+      static_cast<std::size_t>(im.image_data_nbytes) != im.image_data.size())
     return fail(why, Reason::kBadSize,
                 field(channel, "image_data_nbytes") + " " + std::to_string(im.image_data_nbytes) +
                     " != payload " + std::to_string(im.image_data.size()) + " bytes");
   const std::string size_name = field(channel, "width × height");
   if (!detail::check_dims(im.width, im.height, limits, size_name, size_name, why)) return false;
-  const std::size_t expected = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
+  const std::size_t expected =
+      3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
 
   if (im.image_data_format == kinect::image_msg_t::VIDEO_RGB) {
     if (im.image_data.size() != expected)
@@ -63,8 +65,9 @@ bool decode(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why, const
 
 }  // namespace
 
-bool decode_rgb(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why, const JpegDecoder& jpeg,
-                const DecodeLimits& limits, std::string_view channel) noexcept {
+bool decode_rgb(const kinect::frame_msg_t& msg, RgbImage& out, Rejection& why,
+                const JpegDecoder& jpeg, const DecodeLimits& limits,
+                std::string_view channel) noexcept {
   try {
     return decode(msg, out, why, jpeg, limits, channel);
   } catch (const std::exception& e) {

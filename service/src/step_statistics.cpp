@@ -14,7 +14,8 @@ void RecentSamples::add(double value) {
 
 double RecentSamples::median() const {
   if (count_ == 0) return 0.0;
-  std::vector<double> sorted(values_.begin(), values_.begin() + static_cast<std::ptrdiff_t>(count_));
+  std::vector<double> sorted(values_.begin(),
+                             values_.begin() + static_cast<std::ptrdiff_t>(count_));
   const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>((count_ - 1) / 2);
   std::nth_element(sorted.begin(), middle, sorted.end());
   return *middle;

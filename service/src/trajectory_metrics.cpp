@@ -69,7 +69,8 @@ std::vector<FrameError> frame_errors(const std::vector<StampedEstimate>& estimat
     f.translation_m = dp.norm();
     const Eigen::AngleAxisd dr(T_true.linear() * e.T_map_cam.linear().transpose());
     f.rotation_deg = std::abs(dr.angle()) * 180.0 / M_PI;
-    f.mahalanobis2 = mahalanobis_squared(dp, e.covariance.topLeftCorner<3, 3>(), options.min_variance_m2);
+    f.mahalanobis2 =
+        mahalanobis_squared(dp, e.covariance.topLeftCorner<3, 3>(), options.min_variance_m2);
     f.within_bound = f.mahalanobis2 <= threshold;
     errors.push_back(f);
   }

@@ -77,8 +77,8 @@ bool interpolate_pose(const std::vector<StampedPose>& poses, std::int64_t utime,
   }
   const auto lower = upper - 1;
   if (upper->utime - lower->utime > 2 * max_gap_us) return false;
-  const double s = static_cast<double>(utime - lower->utime) /
-                   static_cast<double>(upper->utime - lower->utime);
+  const double s =
+      static_cast<double>(utime - lower->utime) / static_cast<double>(upper->utime - lower->utime);
   T_map_cam = interpolate_pose(lower->T_map_cam, upper->T_map_cam, s);
   return true;
 }

@@ -49,8 +49,7 @@ class Walker {
   bool check_count(std::int64_t count, std::int64_t cap, std::size_t min_element_bytes,
                    const std::string& field) {
     if (count < 0) return fail(Reason::kClaimedSize, field + " claims " + std::to_string(count));
-    if (min_element_bytes > 0 &&
-        static_cast<std::uint64_t>(count) > left() / min_element_bytes) {
+    if (min_element_bytes > 0 && static_cast<std::uint64_t>(count) > left() / min_element_bytes) {
       return fail(Reason::kClaimedSize, field + " claims " + std::to_string(count) + " × " +
                                             std::to_string(min_element_bytes) + " bytes, " +
                                             std::to_string(left()) + " left");

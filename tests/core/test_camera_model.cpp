@@ -35,10 +35,14 @@ TEST(Intrinsics, ParsesSixFields) {
 }
 
 TEST(Intrinsics, BadFieldsGiveOneLineErrorsNamingTheField) {
-  EXPECT_EQ(parse_error("640,480,abc,525,319.5,239.5"), "intrinsics: FX must be a positive number, got 'abc'");
-  EXPECT_EQ(parse_error("640,480,525,-1,319.5,239.5"), "intrinsics: FY must be a positive number, got '-1'");
-  EXPECT_EQ(parse_error("0,480,525,525,319.5,239.5"), "intrinsics: W must be a positive integer, got '0'");
-  EXPECT_EQ(parse_error("640,480.5,525,525,319.5,239.5"), "intrinsics: H must be a positive integer, got '480.5'");
+  EXPECT_EQ(parse_error("640,480,abc,525,319.5,239.5"),
+            "intrinsics: FX must be a positive number, got 'abc'");
+  EXPECT_EQ(parse_error("640,480,525,-1,319.5,239.5"),
+            "intrinsics: FY must be a positive number, got '-1'");
+  EXPECT_EQ(parse_error("0,480,525,525,319.5,239.5"),
+            "intrinsics: W must be a positive integer, got '0'");
+  EXPECT_EQ(parse_error("640,480.5,525,525,319.5,239.5"),
+            "intrinsics: H must be a positive integer, got '480.5'");
   EXPECT_EQ(parse_error("640,480,525,525,nan,239.5"), "intrinsics: CX must be a number, got 'nan'");
   EXPECT_EQ(parse_error("640,480,525,525,319.5,"), "intrinsics: CY must be a number, got ''");
   EXPECT_EQ(parse_error("640,480,525,525,3x,1"), "intrinsics: CX must be a number, got '3x'");
@@ -94,7 +98,8 @@ TEST(DecimatedCamera, WindowOneTakesTheCentrePixel) {
   ASSERT_EQ(out.size(), 300u);
   for (int j = 0; j < 15; ++j)
     for (int i = 0; i < 20; ++i)
-      EXPECT_NEAR(out[j * 20 + i], (1000 + (32 * i + 16) + 3 * (32 * j + 16)) * 1e-3f, 1e-6f) << i << "," << j;
+      EXPECT_NEAR(out[j * 20 + i], (1000 + (32 * i + 16) + 3 * (32 * j + 16)) * 1e-3f, 1e-6f)
+          << i << "," << j;
 }
 
 TEST(DecimatedCamera, MedianOfValidDepthsInTheWindow) {

@@ -82,8 +82,9 @@ TEST(WeightedMean, PositionCovarianceOfKnownSets) {
   EXPECT_NEAR(e.weight, 1.0, 1e-15);
 
   // Unequal weights: points 0 and 1 on y with weights 1/4, 3/4 → mean 0.75, variance 3/16.
-  const PoseEstimate f = weighted_mean({make_pose_rpy(0, 0, 0, 0, 0, 0), make_pose_rpy(0, 1, 0, 0, 0, 0)},
-                                       {0.5, 1.5});  // unnormalised is fine
+  const PoseEstimate f =
+      weighted_mean({make_pose_rpy(0, 0, 0, 0, 0, 0), make_pose_rpy(0, 1, 0, 0, 0, 0)},
+                    {0.5, 1.5});  // unnormalised is fine
   EXPECT_NEAR(f.T_map_body.translation().y(), 0.75, 1e-15);
   EXPECT_NEAR(f.covariance(1, 1), 3.0 / 16.0, 1e-15);
   EXPECT_NEAR(f.weight, 2.0, 1e-15);
@@ -146,7 +147,7 @@ TEST(Clustering, TwoBlobsPickTheHeavier) {
     const bool second = i % 2 == 1;  // interleaved, so numbering follows the first particle
     const double cx = second ? 10.0 : 0.0;
     poses.push_back(body_at(cx + rng.uniform(-0.3, 0.3), 5.0 + rng.uniform(-0.3, 0.3), 1.2,
-                              90.0 + rng.uniform(-5.0, 5.0)));
+                            90.0 + rng.uniform(-5.0, 5.0)));
     weights.push_back(second ? 0.7 / 100 : 0.3 / 100);
   }
   std::vector<int> cluster_of;
@@ -169,14 +170,19 @@ TEST(Clustering, NeighbourhoodAndYawWrap) {
   const ClusterParams params;  // 0.5 m, 30°
   std::vector<int> c;
   // Headings 359° and 1° sit in the last and first yaw cells: neighbours through the wrap.
-  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 359.0), body_at(0.1, 0.1, 0, 1.0)}, params, c), 1);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 359.0), body_at(0.1, 0.1, 0, 1.0)}, params, c),
+            1);
   // Opposite headings at one place: separate clusters.
-  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 0.0), body_at(0.1, 0.1, 0, 180.0)}, params, c), 2);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 0.0), body_at(0.1, 0.1, 0, 180.0)}, params, c),
+            2);
   // Diagonal cell neighbours (26-neighbourhood) join; a gap of one empty cell separates.
-  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(0.6, 0.6, 0, 40.0)}, params, c), 1);
-  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(1.1, 0.1, 0, 10.0)}, params, c), 2);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(0.6, 0.6, 0, 40.0)}, params, c),
+            1);
+  EXPECT_EQ(cluster_particles({body_at(0.1, 0.1, 0, 10.0), body_at(1.1, 0.1, 0, 10.0)}, params, c),
+            2);
   // Negative coordinates: cells −1 and 0 touch.
-  EXPECT_EQ(cluster_particles({body_at(-0.1, -0.1, 0, 10.0), body_at(0.1, 0.1, 0, 10.0)}, params, c), 1);
+  EXPECT_EQ(
+      cluster_particles({body_at(-0.1, -0.1, 0, 10.0), body_at(0.1, 0.1, 0, 10.0)}, params, c), 1);
   // A chain of touching cells is one cluster however long.
   std::vector<Pose3d> chain;
   for (int i = 0; i < 40; ++i) chain.push_back(body_at(0.45 * i, 0.0, 0.0, 7.0 * i));
@@ -209,7 +215,8 @@ TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
     RandomStream rng(static_cast<std::uint64_t>(cell_yaw));
     std::vector<Pose3d> poses;
     for (int i = 0; i < 400; ++i)
-      poses.push_back(body_at(rng.uniform(-8.0, 8.0), rng.uniform(-6.0, 6.0), 1.0, rng.uniform(0.0, 360.0)));
+      poses.push_back(
+          body_at(rng.uniform(-8.0, 8.0), rng.uniform(-6.0, 6.0), 1.0, rng.uniform(0.0, 360.0)));
     std::vector<int> got;
     const int clusters = cluster_particles(poses, params, got);
 
@@ -227,7 +234,8 @@ TEST(Clustering, EqualsBruteForceComponentsOnRandomClouds) {
     }
     const auto touch = [&](const Cell& a, const Cell& b) {
       const long dyaw = ((a.yaw - b.yaw) % yaw_cells + yaw_cells) % yaw_cells;
-      return std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1 && (dyaw <= 1 || dyaw == yaw_cells - 1);
+      return std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1 &&
+             (dyaw <= 1 || dyaw == yaw_cells - 1);
     };
     std::vector<int> want(poses.size(), -1);
     int labels = 0;
@@ -261,7 +269,8 @@ TEST(Estimate, AttachedFrameCarriesTheCovarianceThroughItsOffset) {
   Pose3d T_body_x = Pose3d::Identity();
   T_body_x.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
   const PoseEstimate camera = attached_estimate(body, T_body_x);
-  EXPECT_NEAR((camera.T_map_body.translation() - Eigen::Vector3d(3.0, 3.0, 1.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((camera.T_map_body.translation() - Eigen::Vector3d(3.0, 3.0, 1.0)).norm(), 0.0,
+              1e-12);
   EXPECT_NEAR(camera.covariance(1, 1), 0.01, 1e-12);
   EXPECT_NEAR(camera.covariance(0, 0), 0.0, 1e-12);
   EXPECT_NEAR(camera.covariance(5, 5), 0.01, 1e-12);

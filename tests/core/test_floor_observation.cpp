@@ -26,7 +26,8 @@ Scene& scene() {
 
 std::vector<float> measured(const Pose3d& T_map_cam, std::uint64_t seed) {
   RandomStream rng(seed);
-  const auto depth_mm = test::render_depth_mm(scene().map, scene().full, T_map_cam, 0.005, 0.02, rng);
+  const auto depth_mm =
+      test::render_depth_mm(scene().map, scene().full, T_map_cam, 0.005, 0.02, rng);
   std::vector<float> out;
   scene().camera.decimate(depth_mm.data(), 0.5, 8.0, out);
   return out;
@@ -63,7 +64,8 @@ TEST(FloorObservation, AMountAboveTheBodyAndPitchedDown) {
   T_body_cam.linear() = rpy_to_rotation(0.0, 25 * kDeg, 0.0) * R_body_optical();
   T_body_cam.translation() = Eigen::Vector3d(0.1, 0.0, 0.8);
   const Pose3d T_map_body = test::level_body(8.0, 6.0, 0.0, 0.2);  // in the corridor
-  const auto floor = observe_floor(measured(T_map_body * T_body_cam, 3), scene().camera, T_body_cam);
+  const auto floor =
+      observe_floor(measured(T_map_body * T_body_cam, 3), scene().camera, T_body_cam);
   ASSERT_TRUE(floor.has_value());
   EXPECT_NEAR(floor->camera_height, 0.8, 0.03);
   EXPECT_LT(Eigen::AngleAxisd(floor->R_level_body).angle(), 1.0 * kDeg);

@@ -16,7 +16,8 @@ namespace {
 /// Removes the horizontal faces lying at height z (a floor or a ceiling of a box room).
 void drop_faces_at_height(TriangleMesh& mesh, float z) {
   std::erase_if(mesh.triangles, [&](const Eigen::Vector3i& t) {
-    return mesh.vertices[t[0]].z() == z && mesh.vertices[t[1]].z() == z && mesh.vertices[t[2]].z() == z;
+    return mesh.vertices[t[0]].z() == z && mesh.vertices[t[1]].z() == z &&
+           mesh.vertices[t[2]].z() == z;
   });
 }
 
@@ -34,7 +35,8 @@ TriangleMesh solid_box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
 /// Every triangle also present with the opposite winding (like the Willow Garage mesh).
 TriangleMesh two_sided(TriangleMesh m) {
   const auto n = m.triangles.size();
-  for (std::size_t i = 0; i < n; ++i) m.triangles.push_back({m.triangles[i][0], m.triangles[i][2], m.triangles[i][1]});
+  for (std::size_t i = 0; i < n; ++i)
+    m.triangles.push_back({m.triangles[i][0], m.triangles[i][2], m.triangles[i][1]});
   return m;
 }
 
@@ -61,7 +63,7 @@ TEST(FreeSpace, BoxRoomCellsKeepTheMargin) {
   }
   EXPECT_TRUE(fs.contains(2.0, 1.5));
   EXPECT_NEAR(fs.floor_at(2.0, 1.5), 0.0, 1e-5);
-  EXPECT_FALSE(fs.contains(0.1, 1.5));  // Within the margin.
+  EXPECT_FALSE(fs.contains(0.1, 1.5));   // Within the margin.
   EXPECT_FALSE(fs.contains(-1.0, 1.5));  // Outside the grid.
   EXPECT_FALSE(fs.contains(2.0, 30.0));
   EXPECT_TRUE(std::isnan(fs.floor_at(0.1, 0.1)));
@@ -208,7 +210,8 @@ TEST(FreeSpace, RejectsBadOptions) {
   EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.min_height = 2.0; })), std::invalid_argument);
   EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.wall_margin = -1; })), std::invalid_argument);
   EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.clearance_rays = 0; })), std::invalid_argument);
-  EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.max_floor_drop = 0.5; })), std::invalid_argument);
+  EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.max_floor_drop = 0.5; })),
+               std::invalid_argument);
   EXPECT_THROW(FreeSpace(map, with([](auto& o) { o.cell_size = 1e-5; })), std::invalid_argument);
 }
 
@@ -218,8 +221,10 @@ TEST(FreeSpace, WillowGarageIsFastAndPlausible) {
   const Map map(load_mesh(path));
   const auto t0 = std::chrono::steady_clock::now();
   const FreeSpace fs(map);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("Willow Garage free space: %zu cells, %.0f m², %.3f s\n", fs.cells().size(), fs.area(), seconds);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("Willow Garage free space: %zu cells, %.0f m², %.3f s\n", fs.cells().size(),
+              fs.area(), seconds);
   EXPECT_LT(seconds, 1.0);
   // The floor plan is ~58 × 48 m with offices, corridors and an outdoor strip outside it.
   EXPECT_GT(fs.area(), 1200.0);
@@ -228,8 +233,8 @@ TEST(FreeSpace, WillowGarageIsFastAndPlausible) {
   // Every free cell is clear of walls at camera height.
   for (const auto& c : fs.cells()) {
     const Eigen::Vector3f p(static_cast<float>(c.x), static_cast<float>(c.y), 1.4f);
-    for (const Eigen::Vector3f& d : {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(-1, 0, 0), Eigen::Vector3f(0, 1, 0),
-                                    Eigen::Vector3f(0, -1, 0)})
+    for (const Eigen::Vector3f& d : {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(-1, 0, 0),
+                                     Eigen::Vector3f(0, 1, 0), Eigen::Vector3f(0, -1, 0)})
       ASSERT_FALSE(map.occluded(p, d, 0.29f)) << c.x << " " << c.y;
   }
 }

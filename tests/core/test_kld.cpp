@@ -50,9 +50,9 @@ TEST(Kld, SampleSizeIsClamped) {
   EXPECT_EQ(kld_sample_size(0, p), 100);
   EXPECT_EQ(kld_sample_size(1, p), 100);
   EXPECT_EQ(kld_sample_size(-5, p), 100);
-  EXPECT_EQ(kld_sample_size(2, p), 100);    // 67 < n_min
-  EXPECT_EQ(kld_sample_size(10, p), 218);   // inside the bounds
-  EXPECT_EQ(kld_sample_size(1000, p), 10000);  // 11061 > n_max
+  EXPECT_EQ(kld_sample_size(2, p), 100);             // 67 < n_min
+  EXPECT_EQ(kld_sample_size(10, p), 218);            // inside the bounds
+  EXPECT_EQ(kld_sample_size(1000, p), 10000);        // 11061 > n_max
   EXPECT_EQ(kld_sample_size(2000000000, p), 10000);  // no overflow
   int previous = 0;
   for (int k = 1; k < 5000; k += 7) {  // monotone in k, always within the bounds
@@ -75,8 +75,8 @@ TEST(Kld, YawBinsWrap) {
   const std::uint64_t k_359 = h.key(body_at(1.0, 1.0, 1.0, 359.9));
   const std::uint64_t k_0 = h.key(body_at(1.0, 1.0, 1.0, 0.1));
   EXPECT_NE(k_359, k_0);
-  EXPECT_EQ(yaw_field(k_359), 35u);  // last bin …
-  EXPECT_EQ(yaw_field(k_0), 0u);     // … next to the first
+  EXPECT_EQ(yaw_field(k_359), 35u);   // last bin …
+  EXPECT_EQ(yaw_field(k_0), 0u);      // … next to the first
   EXPECT_EQ(k_359 >> 10, k_0 >> 10);  // same x, y, z
   // Headings 360° + x and −360° + x are x.
   for (double yaw : {0.1, 5.0, 93.0, 181.0, 275.0}) {

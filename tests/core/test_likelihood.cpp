@@ -56,9 +56,10 @@ double one_pixel(const InverseDepthLikelihood& model, double measured_m, double 
 
 }  // namespace
 
-// Values computed offline with mpmath at 40 digits from the docs/measurement_model.md formula, defaults
-// σ² = 0.1, β = 0.01, z_max = 2 (d_min = 0.5), for a few (z, ẑ) pairs.
-/// Fallon et al.'s parameters (σ² = 0.1, β = 0.01), which the reference values below were computed for.
+// Values computed offline with mpmath at 40 digits from the docs/measurement_model.md formula,
+// defaults σ² = 0.1, β = 0.01, z_max = 2 (d_min = 0.5), for a few (z, ẑ) pairs.
+/// Fallon et al.'s parameters (σ² = 0.1, β = 0.01), which the reference values below were computed
+/// for.
 LikelihoodParams seed_params() {
   LikelihoodParams p;
   p.sigma2 = 0.1;
@@ -84,12 +85,14 @@ TEST(Likelihood, MatchesHighPrecisionValues) {
   for (const Case& c : cases) {
     // For ẑ = 20 log c_r ≈ +1624 and the Gaussian exponent ≈ −1620 cancel: a few ulp of 1624.
     const double tolerance = c.z_hat > 10.0 ? 1e-12 : 1e-14;
-    EXPECT_NEAR(model.pixel_log_likelihood(c.z, c.z_hat), c.log_p, tolerance) << c.z << " " << c.z_hat;
+    EXPECT_NEAR(model.pixel_log_likelihood(c.z, c.z_hat), c.log_p, tolerance)
+        << c.z << " " << c.z_hat;
     if (std::isfinite(c.c_r)) {
       EXPECT_NEAR(truncation_normaliser(c.z_hat, std::sqrt(0.1), 2.0) / c.c_r, 1.0, 1e-14);
     }
   }
-  EXPECT_NEAR(log_truncation_normaliser(20.0, std::sqrt(0.1), 2.0), std::log(5.1470342807425363112) + 705 * std::log(10.0), 1e-9);
+  EXPECT_NEAR(log_truncation_normaliser(20.0, std::sqrt(0.1), 2.0),
+              std::log(5.1470342807425363112) + 705 * std::log(10.0), 1e-9);
 
   // A second parameter set: σ² = 0.0025, β = 0.5 (z = 1, ẑ = 1.02; c_r = 1 to 40 digits).
   LikelihoodParams sharp;
@@ -109,7 +112,8 @@ TEST(Likelihood, PixelEqualsIndependentFormula) {
       for (double z : {0.125, 0.3, 1.0, 1.7, 2.0}) {
         for (double z_hat : {0.125, 0.2, 0.9, 1.5, 1.99, 2.0, 2.3}) {
           const double expected = static_cast<double>(reference_log_p(z, z_hat, p));
-          EXPECT_NEAR(model.pixel_log_likelihood(z, z_hat), expected, 1e-13 * std::abs(expected) + 1e-15)
+          EXPECT_NEAR(model.pixel_log_likelihood(z, z_hat), expected,
+                      1e-13 * std::abs(expected) + 1e-15)
               << sigma2 << " " << beta << " " << z << " " << z_hat;
         }
       }
@@ -166,7 +170,8 @@ TEST(Likelihood, FastPathEqualsExactReference) {
     double worst = 0.0, worst_absolute = 0.0;
     for (int i = 0; i < n; ++i) {
       const double fast = model.log_likelihood(&measured[i], &simulated[i], 1);
-      const double exact = model.pixel_log_likelihood(1.0 / double(measured[i]), 1.0 / double(simulated[i]));
+      const double exact =
+          model.pixel_log_likelihood(1.0 / double(measured[i]), 1.0 / double(simulated[i]));
       // Relative where |log p| is not tiny (log p crosses 0 when β·N·c_r peaks above 1).
       worst = std::max(worst, std::abs(fast - exact) / std::max(std::abs(exact), 1e-3));
       worst_absolute = std::max(worst_absolute, std::abs(fast - exact));
@@ -178,10 +183,12 @@ TEST(Likelihood, FastPathEqualsExactReference) {
     // Summed over all pixels too (compensated sum vs a long-double sum of the references).
     long double reference = 0.0L;
     for (int i = 0; i < n; ++i) {
-      reference += model.pixel_log_likelihood(1.0 / double(measured[i]), 1.0 / double(simulated[i]));
+      reference +=
+          model.pixel_log_likelihood(1.0 / double(measured[i]), 1.0 / double(simulated[i]));
     }
     const double total = model.log_likelihood(measured.data(), simulated.data(), n);
-    EXPECT_NEAR(total, static_cast<double>(reference), 1e-9 * std::abs(static_cast<double>(reference)));
+    EXPECT_NEAR(total, static_cast<double>(reference),
+                1e-9 * std::abs(static_cast<double>(reference)));
   }
 }
 
@@ -196,13 +203,17 @@ TEST(Likelihood, NearHitsEqualExactReference) {
     double worst_absolute = 0.0;
     for (int i = 0; i < 20000; ++i) {
       // Measured near d_min too, where a near hit still matters.
-      const float measured = static_cast<float>(i % 2 ? rng.uniform(p.d_min, 0.8) : rng.uniform(p.d_min, p.d_max));
-      const float simulated = static_cast<float>(p.d_min * std::exp(rng.uniform(std::log(1e-3), 0.0)));
+      const float measured =
+          static_cast<float>(i % 2 ? rng.uniform(p.d_min, 0.8) : rng.uniform(p.d_min, p.d_max));
+      const float simulated =
+          static_cast<float>(p.d_min * std::exp(rng.uniform(std::log(1e-3), 0.0)));
       const double fast = model.log_likelihood(&measured, &simulated, 1);
-      const double exact = model.pixel_log_likelihood(1.0 / double(measured), 1.0 / double(simulated));
+      const double exact =
+          model.pixel_log_likelihood(1.0 / double(measured), 1.0 / double(simulated));
       ASSERT_TRUE(std::isfinite(fast)) << measured << " " << simulated;
       worst_absolute = std::max(worst_absolute, std::abs(fast - exact));
-      ASSERT_LE(std::abs(fast - exact), 1e-9 * std::max(std::abs(exact), 1e-3)) << measured << " " << simulated;
+      ASSERT_LE(std::abs(fast - exact), 1e-9 * std::max(std::abs(exact), 1e-3))
+          << measured << " " << simulated;
     }
     std::printf("sigma2 %g: near hits, worst absolute %.3g\n", sigma2, worst_absolute);
   }
@@ -244,14 +255,16 @@ TEST(Likelihood, PreparedEqualsRawBitForBit) {
 
 TEST(Likelihood, SkipsPixelsWithoutReturn) {
   const InverseDepthLikelihood model;
-  const std::vector<float> measured = {std::numeric_limits<float>::quiet_NaN(), 0.0f, -1.0f, 0.49f,
-                                       8.01f, std::numeric_limits<float>::infinity()};
+  const std::vector<float> measured = {
+      std::numeric_limits<float>::quiet_NaN(), 0.0f, -1.0f, 0.49f, 8.01f,
+      std::numeric_limits<float>::infinity()};
   const std::vector<float> simulated(measured.size(), 2.0f);
   EXPECT_EQ(model.log_likelihood(measured.data(), simulated.data(), int(measured.size())), 0.0);
   EXPECT_EQ(model.log_likelihood(nullptr, nullptr, 0), 0.0);
 
   // Mixed with valid pixels only the valid ones count; bounds d_min and d_max are valid.
-  const std::vector<float> mixed = {2.0f, std::numeric_limits<float>::quiet_NaN(), 0.5f, 0.0f, 8.0f};
+  const std::vector<float> mixed = {2.0f, std::numeric_limits<float>::quiet_NaN(), 0.5f, 0.0f,
+                                    8.0f};
   const std::vector<float> sim = {2.5f, 1.0f, 0.7f, 3.0f, 4.0f};
   const double expected = model.pixel_log_likelihood(1.0 / 2.0, 1.0 / 2.5) +
                           model.pixel_log_likelihood(1.0 / 0.5, 1.0 / double(0.7f)) +
@@ -300,7 +313,7 @@ TEST(Likelihood, BetaExtremesUseExactPath) {
                           (z - z_hat) * (z - z_hat) / 0.2 - std::log(sigma * std::sqrt(2 * M_PI));
   EXPECT_NEAR(normal_only.pixel_log_likelihood(z, z_hat), expected, 1e-14);
   EXPECT_NEAR(one_pixel(normal_only, 2.0, 1.0 / 0.6), expected, 1e-7);  // float depth rounding
-  p.beta = 0.0;  // uniform only
+  p.beta = 0.0;                                                         // uniform only
   const InverseDepthLikelihood uniform_only(p);
   EXPECT_NEAR(one_pixel(uniform_only, 2.0, 7.0), std::log(0.5), 1e-15);
 }

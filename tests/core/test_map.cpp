@@ -34,8 +34,9 @@ TEST(Map, CastRayDistancesAndInwardNormals) {
     float distance;
     Eigen::Vector3f normal;
   };
-  const Case cases[] = {{{1, 0, 0}, 3.f, {-1, 0, 0}}, {{-1, 0, 0}, 1.f, {1, 0, 0}},  {{0, 1, 0}, 2.f, {0, -1, 0}},
-                        {{0, -1, 0}, 1.f, {0, 1, 0}}, {{0, 0, 1}, 1.5f, {0, 0, -1}}, {{0, 0, -1}, 1.f, {0, 0, 1}}};
+  const Case cases[] = {{{1, 0, 0}, 3.f, {-1, 0, 0}},  {{-1, 0, 0}, 1.f, {1, 0, 0}},
+                        {{0, 1, 0}, 2.f, {0, -1, 0}},  {{0, -1, 0}, 1.f, {0, 1, 0}},
+                        {{0, 0, 1}, 1.5f, {0, 0, -1}}, {{0, 0, -1}, 1.f, {0, 0, 1}}};
   for (const auto& c : cases) {
     Eigen::Vector3f n;
     EXPECT_NEAR(map.cast_ray(o, c.dir, 100.f, &n), c.distance, 1e-5f) << c.dir.transpose();
@@ -60,18 +61,21 @@ TEST(Map, MissesAreInfinite) {
 }
 
 TEST(Map, AxisAlignedRaysHitWallsEvenOnTriangleEdges) {
-  // docs/references.md "Embree": in non-robust mode rays with exactly zero direction components can slip through.
-  // A cube room: every wall's diagonal edge lies where x, y or z coordinates are equal.
+  // docs/references.md "Embree": in non-robust mode rays with exactly zero direction components can
+  // slip through. A cube room: every wall's diagonal edge lies where x, y or z coordinates are
+  // equal.
   const Map map(test::box_room(3, 3, 3));
   int checked = 0;
   for (float a = 0.25f; a < 3.f; a += 0.25f) {
     for (float b = 0.25f; b < 3.f; b += 0.25f) {
       // Origins on the walls' diagonals (a == b) and elsewhere; rays along all six axes.
       const Eigen::Vector3f o(a, b, a);
-      const Eigen::Vector3f dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+      const Eigen::Vector3f dirs[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
       const float want[6] = {3 - a, a, 3 - b, b, 3 - a, a};
       for (int k = 0; k < 6; ++k) {
-        ASSERT_NEAR(map.cast_ray(o, dirs[k], 10.f), want[k], 1e-5f) << o.transpose() << " dir " << k;
+        ASSERT_NEAR(map.cast_ray(o, dirs[k], 10.f), want[k], 1e-5f)
+            << o.transpose() << " dir " << k;
         ++checked;
       }
     }

@@ -70,10 +70,10 @@ TEST(MotionModel, VarianceGrowsWithDistanceAngleAndTime) {
   MotionNoiseParams p;
   const Eigen::Vector2d s = motion_noise_sigma(1.0, 0.5, 0.2, p);
   const auto sq = [](double v) { return v * v; };
-  EXPECT_NEAR(s(0) * s(0),
-              sq(p.trans_per_metre) * 1.0 + sq(p.trans_per_radian) * 0.5 +
-                  sq(p.trans_per_second) * 0.2,
-              1e-15);
+  EXPECT_NEAR(
+      s(0) * s(0),
+      sq(p.trans_per_metre) * 1.0 + sq(p.trans_per_radian) * 0.5 + sq(p.trans_per_second) * 0.2,
+      1e-15);
   EXPECT_NEAR(s(1) * s(1),
               sq(p.rot_per_radian) * 0.5 + sq(p.rot_per_metre) * 1.0 + sq(p.rot_per_second) * 0.2,
               1e-15);
@@ -81,7 +81,7 @@ TEST(MotionModel, VarianceGrowsWithDistanceAngleAndTime) {
   EXPECT_NEAR(rest(0), p.trans_per_second, 1e-15);
   EXPECT_NEAR(rest(1), p.rot_per_second, 1e-15);
   EXPECT_EQ(motion_noise_sigma(0.0, 0.0, -1.0, p), Eigen::Vector2d::Zero());  // no time: no noise
-  EXPECT_EQ(motion_noise_sigma(-1.0, -0.5, 0.2, p), s);                        // magnitudes
+  EXPECT_EQ(motion_noise_sigma(-1.0, -0.5, 0.2, p), s);                       // magnitudes
   // Splitting a motion in k steps keeps the summed variance.
   for (int k : {1, 3, 10}) {
     const Eigen::Vector2d part = motion_noise_sigma(1.0 / k, 0.5 / k, 0.2 / k, p);
@@ -200,8 +200,8 @@ TEST(MotionModel, CameraOdometryBecomesBodyOdometry) {
   // A small camera perturbation ξ equals the body perturbation Ad ξ.
   Vector6d xi;
   xi << 1e-4, -2e-4, 3e-4, 1e-4, 2e-4, -1e-4;
-  const Pose3d perturbed_camera = T_body_cam * (camera.T_prev_curr * exp_twist(xi)) *
-                                  T_body_cam.inverse();
+  const Pose3d perturbed_camera =
+      T_body_cam * (camera.T_prev_curr * exp_twist(xi)) * T_body_cam.inverse();
   const Pose3d perturbed_body = body.T_prev_curr * exp_twist(ad * xi);
   EXPECT_NEAR((perturbed_camera.matrix() - perturbed_body.matrix()).norm(), 0.0, 1e-6);
 }
@@ -242,7 +242,7 @@ TEST(MotionModel, DeterministicByStream) {
 }
 
 TEST(MotionModel, PlausibleDelta) {
-  const MotionNoiseParams p;  // 3 m/s, 3 rad/s
+  const MotionNoiseParams p;                                                  // 3 m/s, 3 rad/s
   EXPECT_FALSE(plausible_delta(make_pose_rpy(0, 0, 10.0, 0, 0, 0), 0.1, p));  // 100 m/s
   EXPECT_TRUE(plausible_delta(make_pose_rpy(0.1, 0, 0.2, 0, 0, 0), 0.1, p));  // 2.2 m/s
   EXPECT_FALSE(plausible_delta(make_pose_rpy(0, 0, 0, 0, 0.5, 0), 0.1, p));   // 5 rad/s

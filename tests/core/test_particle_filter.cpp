@@ -45,9 +45,9 @@ struct Walk {
   std::vector<Pose3d> T_map_body;  ///< Truth.
   double rate_hz = 10.0;
   Pose3d T_body_cam = default_T_body_cam();
-  bool odometry = true;            ///< Odometry on every step (unless a dropout says otherwise).
+  bool odometry = true;  ///< Odometry on every step (unless a dropout says otherwise).
   std::pair<int, int> dropout{-1, -1};  ///< Frames [first, last) without odometry.
-  int kidnap_frame = -1;           ///< The odometry of this step hides the jump in the truth.
+  int kidnap_frame = -1;                ///< The odometry of this step hides the jump in the truth.
   /// An occluder the map lacks: a box right in front of the camera on frames [first, last).
   std::pair<int, int> occluded{-1, -1};
 };
@@ -83,8 +83,8 @@ std::vector<double> run_walk(ParticleFilter& filter, const Walk& walk, std::uint
     RandomStream rng(data_seed, k, 0, StreamPurpose::kTest);
     if (k > 0) {
       std::optional<Odometry> odometry;
-      const bool dropped = static_cast<int>(k) >= walk.dropout.first &&
-                           static_cast<int>(k) < walk.dropout.second;
+      const bool dropped =
+          static_cast<int>(k) >= walk.dropout.first && static_cast<int>(k) < walk.dropout.second;
       if (walk.odometry && !dropped) {
         // VO of the camera (its optical frame) with noise; at a kidnapping it reports the
         // previous step's motion again: the jump is not seen.
@@ -97,13 +97,12 @@ std::vector<double> run_walk(ParticleFilter& filter, const Walk& walk, std::uint
       }
       filter.predict(odometry, dt);
     }
-    const bool occlude = static_cast<int>(k) >= walk.occluded.first &&
-                         static_cast<int>(k) < walk.occluded.second;
+    const bool occlude =
+        static_cast<int>(k) >= walk.occluded.first && static_cast<int>(k) < walk.occluded.second;
     const FilterEstimate& est =
         filter.update(measured_at(walk.T_map_body[k] * walk.T_body_cam, rng, occlude));
     if (estimates) estimates->push_back(est);
-    errors.push_back(
-        (est.pose.T_map_body.translation() - walk.T_map_body[k].translation()).norm());
+    errors.push_back((est.pose.T_map_body.translation() - walk.T_map_body[k].translation()).norm());
   }
   return errors;
 }
@@ -249,8 +248,7 @@ TEST(ParticleFilter, GlobalSearchKeepsTheCameraAmongItsHypotheses) {
       const auto near_camera = [&](const Pose3d& T) {
         const double heading_error =
             std::acos(std::clamp(T.linear().col(0).dot(truth[k].linear().col(0)), -1.0, 1.0));
-        return (T.translation() - truth[k].translation()).norm() < 0.3 &&
-               heading_error < 10 * kDeg;
+        return (T.translation() - truth[k].translation()).norm() < 0.3 && heading_error < 10 * kDeg;
       };
       kept[rounds > 0] += std::any_of(filter.particles().begin(), filter.particles().end(),
                                       [&](const Particle& p) { return near_camera(p.T_map_body); });
@@ -448,13 +446,16 @@ TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {
       filter.init_gaussian(walk.T_map_body[0], sigma_of(sxy, 0.05, 2, 5));
     }
     std::vector<FilterEstimate> estimates;
-    const auto errors = run_walk(filter, walk, std::getenv("GLOBAL") ? seed : 70 + seed, &estimates);
+    const auto errors =
+        run_walk(filter, walk, std::getenv("GLOBAL") ? seed : 70 + seed, &estimates);
     for (std::size_t k = 0; k < errors.size(); ++k) {
       const auto& e = estimates[k];
-      std::printf("%2zu err %6.2f fit %.2f fast %.2f slow %.2f sus %d reloc %d sw %d srch %d n %d st %d mass %.2f\n", k,
-                  errors[k], e.recovery.fit, e.recovery.fit_fast, e.recovery.fit_slow,
-                  e.recovery.suspect, e.relocalizing, e.relocalized, e.searches, e.particle_count,
-                  static_cast<int>(e.status), e.cluster_mass);
+      std::printf(
+          "%2zu err %6.2f fit %.2f fast %.2f slow %.2f sus %d reloc %d sw %d srch %d n %d st %d "
+          "mass %.2f\n",
+          k, errors[k], e.recovery.fit, e.recovery.fit_fast, e.recovery.fit_slow,
+          e.recovery.suspect, e.relocalizing, e.relocalized, e.searches, e.particle_count,
+          static_cast<int>(e.status), e.cluster_mass);
     }
   }
 }
@@ -484,7 +485,6 @@ TEST(ParticleFilter, GaussianAroundSeveralPosesTakesThemInTurn) {
   one.init_gaussian(centres[1], sigma, 50);
   other.init_gaussian(std::vector<Pose3d>{centres[1]}, sigma, 50);
   for (std::size_t i = 0; i < 50; ++i)
-    EXPECT_TRUE(one.particles()[i].T_map_body.matrix() ==
-                other.particles()[i].T_map_body.matrix());
+    EXPECT_TRUE(one.particles()[i].T_map_body.matrix() == other.particles()[i].T_map_body.matrix());
   EXPECT_THROW(filter.init_gaussian(std::vector<Pose3d>{}, sigma, 10), std::invalid_argument);
 }

@@ -18,11 +18,11 @@ TEST(Random, DeterministicByKey) {
 TEST(Random, DifferentKeysDiffer) {
   const std::uint64_t base = RandomStream(1, 2, 3, StreamPurpose::kMotion).next_u64();
   std::set<std::uint64_t> firsts = {base};
-  firsts.insert(RandomStream(2, 2, 3, StreamPurpose::kMotion).next_u64());     // seed
-  firsts.insert(RandomStream(1, 3, 3, StreamPurpose::kMotion).next_u64());     // frame
-  firsts.insert(RandomStream(1, 2, 4, StreamPurpose::kMotion).next_u64());     // index
-  firsts.insert(RandomStream(1, 2, 3, StreamPurpose::kResample).next_u64());   // purpose
-  firsts.insert(RandomStream(1, 3, 2, StreamPurpose::kMotion).next_u64());     // swapped
+  firsts.insert(RandomStream(2, 2, 3, StreamPurpose::kMotion).next_u64());    // seed
+  firsts.insert(RandomStream(1, 3, 3, StreamPurpose::kMotion).next_u64());    // frame
+  firsts.insert(RandomStream(1, 2, 4, StreamPurpose::kMotion).next_u64());    // index
+  firsts.insert(RandomStream(1, 2, 3, StreamPurpose::kResample).next_u64());  // purpose
+  firsts.insert(RandomStream(1, 3, 2, StreamPurpose::kMotion).next_u64());    // swapped
   EXPECT_EQ(firsts.size(), 6u);
   // Neighbouring particle streams are uncorrelated: mean of products of their uniforms ≈ 1/4.
   double product = 0.0;

@@ -68,7 +68,8 @@ TEST(Resampling, UnbiasedOverRandomOffsets) {
   std::vector<double> total(w.size(), 0.0);
   for (int t = 0; t < trials; ++t) {
     RandomStream rng(42, static_cast<std::uint64_t>(t), 0, StreamPurpose::kResample);
-    const std::vector<int> counts = counts_of(low_variance_resample(w, n_out, rng.uniform()), w.size());
+    const std::vector<int> counts =
+        counts_of(low_variance_resample(w, n_out, rng.uniform()), w.size());
     for (std::size_t i = 0; i < w.size(); ++i) total[i] += counts[i];
   }
   for (std::size_t i = 0; i < w.size(); ++i) {

@@ -1,10 +1,10 @@
 // Fuzz target: the daemon's whole message-handling path. The input is a sequence of records
 // [channel selector u8][length u16 little-endian][message bytes]; the selector picks the
 // channel (KINECT_FRAME, OPENNI_FRAME, KINECT_REL_ODOMETRY — VO or wheel poses, by fingerprint —,
-// RAYMCL_INIT or one the daemon does not listen to), the last record takes what is left. Each message goes through
-// BusDecoder::decode and Localizer::accept into a real Localizer on maps/room/room.ply; decoded
-// frames go through process_frame (or drop_frame past the first four), and the outputs are
-// encoded as the daemon publishes them.
+// RAYMCL_INIT or one the daemon does not listen to), the last record takes what is left. Each
+// message goes through BusDecoder::decode and Localizer::accept into a real Localizer on
+// maps/room/room.ply; decoded frames go through process_frame (or drop_frame past the first four),
+// and the outputs are encoded as the daemon publishes them.
 #include <cmath>
 #include <memory>
 #include <string>
@@ -59,16 +59,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const BusDecoder decoder(config);
   const std::string channels[] = {ch.kinect_frame, ch.openni_frame, ch.odometry, ch.init,
                                   "GROUND_TRUTH"};
-  OutputPublisher publisher(ch, config.publish,
-                            [](const std::string&, const std::vector<std::uint8_t>& bytes,
-                               std::int64_t) {
-                              raymcl::fuzz::require(!bytes.empty(), "empty output message");
-                            });
+  OutputPublisher publisher(
+      ch, config.publish,
+      [](const std::string&, const std::vector<std::uint8_t>& bytes, std::int64_t) {
+        raymcl::fuzz::require(!bytes.empty(), "empty output message");
+      });
   std::size_t pos = 0;
   int frames = 0;
   while (pos + 3 <= size) {
     const std::string& channel = channels[data[pos] % 5];
-    std::size_t len = static_cast<std::size_t>(data[pos + 1]) | (static_cast<std::size_t>(data[pos + 2]) << 8);
+    std::size_t len =
+        static_cast<std::size_t>(data[pos + 1]) | (static_cast<std::size_t>(data[pos + 2]) << 8);
     pos += 3;
     len = std::min(len, size - pos);
     BusInput input = decoder.decode(channel, data + pos, len);
@@ -89,16 +90,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   const ServiceStats& s = loc.stats();
-  raymcl::fuzz::require(s.frames_received == s.frames_processed + s.frames_dropped + s.frames_rejected,
-                        "frames_received != processed + dropped + rejected");
+  raymcl::fuzz::require(
+      s.frames_received == s.frames_processed + s.frames_dropped + s.frames_rejected,
+      "frames_received != processed + dropped + rejected");
   raymcl::fuzz::require(s.reasons.size() <= kReasonCount, "reason counter beyond the table");
   publisher.publish_status(s, loc.filter(), 0, 0.0);
   if (std::getenv("RAYMCL_FUZZ_VERBOSE"))
-    std::fprintf(stderr, "  frames received %lld processed %lld rejected %lld, VO %lld (%lld rejected), "
-                 "init %lld, last error: %s\n",
-                 static_cast<long long>(s.frames_received), static_cast<long long>(s.frames_processed),
-                 static_cast<long long>(s.frames_rejected), static_cast<long long>(s.odometry_received),
-                 static_cast<long long>(s.odometry_rejected), static_cast<long long>(s.init_received),
-                 s.last_error.c_str());
+    std::fprintf(
+        stderr,
+        "  frames received %lld processed %lld rejected %lld, VO %lld (%lld rejected), "
+        "init %lld, last error: %s\n",
+        static_cast<long long>(s.frames_received), static_cast<long long>(s.frames_processed),
+        static_cast<long long>(s.frames_rejected), static_cast<long long>(s.odometry_received),
+        static_cast<long long>(s.odometry_rejected), static_cast<long long>(s.init_received),
+        s.last_error.c_str());
   return 0;
 }

@@ -32,9 +32,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   raymcl::fuzz::require(c.decimation.width >= 1 && c.decimation.height >= 1 &&
                             c.decimation.window >= 1 && c.decimation.window % 2 == 1,
                         "decimation not positive/odd");
-  raymcl::fuzz::require(c.filter.likelihood.d_min > 0 && c.filter.likelihood.d_min < c.filter.likelihood.d_max,
-                        "d_min/d_max out of order");
-  raymcl::fuzz::require(c.filter.resampling.kld.n_min >= 1 && c.filter.resampling.kld.n_min <= c.filter.resampling.kld.n_max,
+  raymcl::fuzz::require(
+      c.filter.likelihood.d_min > 0 && c.filter.likelihood.d_min < c.filter.likelihood.d_max,
+      "d_min/d_max out of order");
+  raymcl::fuzz::require(c.filter.resampling.kld.n_min >= 1 &&
+                            c.filter.resampling.kld.n_min <= c.filter.resampling.kld.n_max,
                         "kld bounds out of order");
   raymcl::fuzz::require(c.init.height_min <= c.init.height_max, "init height range empty");
   raymcl::fuzz::require(c.T_body_cam.matrix().allFinite(), "T_body_cam not finite");

@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const char* const kExtensions[] = {".ply", ".obj", ".stl"};
   static const std::string base = [] {
     const std::filesystem::path shm("/dev/shm");
-    const auto dir = std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
+    const auto dir =
+        std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
     return (dir / ("raymcl_fuzz_mesh_" + std::to_string(getpid()))).string();
   }();
   const std::string path = base + kExtensions[data[0] % 3];

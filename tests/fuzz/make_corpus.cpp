@@ -34,7 +34,8 @@ void write(const std::string& target, const std::string& name, const Bytes& byte
   const auto dir = g_out / target;
   std::filesystem::create_directories(dir);
   std::ofstream out(dir / name, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 void write_text(const std::string& target, const std::string& name, const std::string& text,
@@ -68,7 +69,8 @@ Bytes depth_le16(int w, int h, bool big_endian = false, std::size_t stride = 0) 
   return out;
 }
 
-kinect::frame_msg_t kinect_frame(std::int64_t utime, int w, int h, std::int8_t format, bool zipped) {
+kinect::frame_msg_t kinect_frame(std::int64_t utime, int w, int h, std::int8_t format,
+                                 bool zipped) {
   kinect::frame_msg_t f{};
   f.timestamp = utime;
   f.image.timestamp = utime;
@@ -91,14 +93,15 @@ kinect::frame_msg_t kinect_frame(std::int64_t utime, int w, int h, std::int8_t f
   f.depth.depth_data = zipped ? zlib(raw) : raw;
   f.depth.depth_data_nbytes = static_cast<std::int32_t>(f.depth.depth_data.size());
   f.depth.depth_data_format = format;
-  f.depth.compression = zipped ? kinect::depth_msg_t::COMPRESSION_ZLIB : kinect::depth_msg_t::COMPRESSION_NONE;
+  f.depth.compression =
+      zipped ? kinect::depth_msg_t::COMPRESSION_ZLIB : kinect::depth_msg_t::COMPRESSION_NONE;
   f.raw_accel[2] = 819;
   f.accel[2] = 9.81;
   return f;
 }
 
-bot_core::images_t openni_frame(std::int64_t utime, int w, int h, bool zipped, std::int32_t pixelformat,
-                                std::size_t stride, bool with_rgb) {
+bot_core::images_t openni_frame(std::int64_t utime, int w, int h, bool zipped,
+                                std::int32_t pixelformat, std::size_t stride, bool with_rgb) {
   bot_core::images_t m{};
   m.utime = utime;
   if (with_rgb) {
@@ -125,12 +128,14 @@ bot_core::images_t openni_frame(std::int64_t utime, int w, int h, bool zipped, s
   d.height = h;
   d.row_stride = static_cast<std::int32_t>(stride);
   d.pixelformat = pixelformat;
-  const Bytes raw = depth_le16(w, h, pixelformat == bot_core::image_t::PIXEL_FORMAT_BE_GRAY16, stride);
+  const Bytes raw =
+      depth_le16(w, h, pixelformat == bot_core::image_t::PIXEL_FORMAT_BE_GRAY16, stride);
   d.data = zipped ? zlib(raw) : raw;
   d.size = static_cast<std::int32_t>(d.data.size());
   d.nmetadata = 0;
   m.images.push_back(d);
-  m.image_types.push_back(zipped ? bot_core::images_t::DEPTH_MM_ZIPPED : bot_core::images_t::DEPTH_MM);
+  m.image_types.push_back(zipped ? bot_core::images_t::DEPTH_MM_ZIPPED
+                                 : bot_core::images_t::DEPTH_MM);
   m.n_images = static_cast<std::int32_t>(m.images.size());
   return m;
 }
@@ -185,15 +190,18 @@ void record(Bytes& out, int selector, const Bytes& msg) {
 }
 
 const char* kPlyAscii =
-    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
     "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
     "0 0 0\n1 0 0\n1 1 0\n0 1 1\n3 0 1 2\n3 0 2 3\n";
 const char* kPlyColours =
-    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
     "property uchar red\nproperty uchar green\nproperty uchar blue\n"
     "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
     "0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n";
-const char* kObj = "# box corner\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nf 1 2 5\n";
+const char* kObj =
+    "# box corner\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nf 1 2 5\n";
 const char* kStlAscii =
     "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
     "endfacet\nendsolid t\n";
@@ -236,23 +244,30 @@ int main(int argc, char** argv) {
   g_out = argv[1];
   const int w = 40, h = 30;  // The bus pipeline target's camera: 640×480 scaled by 1/16.
 
-  write("kinect_frame", "mm_raw", encode(kinect_frame(1000, w, h, kinect::depth_msg_t::DEPTH_MM, false)));
-  write("kinect_frame", "mm_zlib", encode(kinect_frame(2000, w, h, kinect::depth_msg_t::DEPTH_MM, true)));
-  write("kinect_frame", "11bit_raw", encode(kinect_frame(3000, 8, 6, kinect::depth_msg_t::DEPTH_11BIT, false)));
+  write("kinect_frame", "mm_raw",
+        encode(kinect_frame(1000, w, h, kinect::depth_msg_t::DEPTH_MM, false)));
+  write("kinect_frame", "mm_zlib",
+        encode(kinect_frame(2000, w, h, kinect::depth_msg_t::DEPTH_MM, true)));
+  write("kinect_frame", "11bit_raw",
+        encode(kinect_frame(3000, 8, 6, kinect::depth_msg_t::DEPTH_11BIT, false)));
   write("kinect_frame", "registered_zlib",
         encode(kinect_frame(4000, 8, 6, kinect::depth_msg_t::DEPTH_REGISTERED, true)));
 
-  write("openni_images", "depth_mm", encode(openni_frame(1000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0, false)));
+  write(
+      "openni_images", "depth_mm",
+      encode(openni_frame(1000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0, false)));
   write("openni_images", "zipped_with_rgb",
         encode(openni_frame(2000, w, h, true, bot_core::image_t::PIXEL_FORMAT_INVALID, 0, true)));
-  write("openni_images", "be_gray16_stride",
-        encode(openni_frame(3000, 8, 6, false, bot_core::image_t::PIXEL_FORMAT_BE_GRAY16, 20, true)));
+  write(
+      "openni_images", "be_gray16_stride",
+      encode(openni_frame(3000, 8, 6, false, bot_core::image_t::PIXEL_FORMAT_BE_GRAY16, 20, true)));
 
   {
     Bytes chain;
-    for (const auto& u : {vo(0, 100000, 0.05, 0.01, true), vo(100000, 200000, 0.05, 0.0, false),
-                          vo(200000, 300000, 0.04, -0.02, true),
-                          vo(300000, 400000, 0.0, 0.0, false, fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES)}) {
+    for (const auto& u :
+         {vo(0, 100000, 0.05, 0.01, true), vo(100000, 200000, 0.05, 0.0, false),
+          vo(200000, 300000, 0.04, -0.02, true),
+          vo(300000, 400000, 0.0, 0.0, false, fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES)}) {
       const Bytes b = encode(u);
       chain.insert(chain.end(), b.begin(), b.end());
     }
@@ -270,16 +285,23 @@ int main(int argc, char** argv) {
     record(seq, 2, encode(vo(1000000, 1100000, 0.05, 0.02, true)));
     record(seq, 0, encode(kinect_frame(1100000, w, h, kinect::depth_msg_t::DEPTH_MM, false)));
     record(seq, 2, encode(vo(1100000, 1200000, 0.05, 0.0, false)));
-    record(seq, 1, encode(openni_frame(1200000, w, h, true, bot_core::image_t::PIXEL_FORMAT_INVALID, 0, false)));
+    record(seq, 1,
+           encode(openni_frame(1200000, w, h, true, bot_core::image_t::PIXEL_FORMAT_INVALID, 0,
+                               false)));
     record(seq, 4, Bytes{1, 2, 3});
     write("bus_pipeline", "pose_vo_frames", seq);
     Bytes global;
     record(global, 3, encode(init_global()));
-    record(global, 1, encode(openni_frame(5000000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0, true)));
-    record(global, 1, encode(openni_frame(5100000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0, false)));
+    record(global, 1,
+           encode(openni_frame(5000000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0,
+                               true)));
+    record(global, 1,
+           encode(openni_frame(5100000, w, h, false, bot_core::image_t::PIXEL_FORMAT_LE_GRAY16, 0,
+                               false)));
     write("bus_pipeline", "global_openni", global);
     Bytes frame_only;
-    record(frame_only, 0, encode(kinect_frame(7000000, w, h, kinect::depth_msg_t::DEPTH_11BIT, false)));
+    record(frame_only, 0,
+           encode(kinect_frame(7000000, w, h, kinect::depth_msg_t::DEPTH_11BIT, false)));
     write("bus_pipeline", "frame_11bit", frame_only);
     // A wheel/IMU pose stream on the odometry channel (an auto input: told by fingerprint), one
     // pose NaN and one a jump.
@@ -294,8 +316,8 @@ int main(int argc, char** argv) {
       record(wheel, 2, encode(p));
       if (i == 1 || i == 11)
         record(wheel, 0,
-               encode(kinect_frame(1000000 + 100000 * (i / 11), w, h,
-                                   kinect::depth_msg_t::DEPTH_MM, i == 1)));
+               encode(kinect_frame(1000000 + 100000 * (i / 11), w, h, kinect::depth_msg_t::DEPTH_MM,
+                                   i == 1)));
     }
     write("bus_pipeline", "wheel_pose_frames", wheel);
   }
@@ -323,9 +345,10 @@ int main(int argc, char** argv) {
              "  T_body_cam:\n    xyz: [0.1, 0, 0.2]\n    quaternion_wxyz: [0.5, -0.5, 0.5, -0.5]\n"
              "init:\n  mode: pose\n  pose: [1, 2, 1.5, 1, 0, 0, 0]\n  height: [1.2]\n"
              "lcm:\n  channels:\n    kinect_frame: CAM\n");
-  write_text("config", "odometry.yaml",
-             "odometry:\n  - {channel: POSE_BODY, type: pose, trans_per_metre: 0.05, max_speed: 3}\n"
-             "  - channel: KINECT_REL_ODOMETRY\n");
+  write_text(
+      "config", "odometry.yaml",
+      "odometry:\n  - {channel: POSE_BODY, type: pose, trans_per_metre: 0.05, max_speed: 3}\n"
+      "  - channel: KINECT_REL_ODOMETRY\n");
   write_text("config", "empty.yaml", "");
   write_text("config", "bad_key.yaml", "filter:\n  particles: 10\n  partcles: 3\n");
   {
@@ -337,7 +360,8 @@ int main(int argc, char** argv) {
     state.written_utime = 1797498406804981;
     write_text("state_file", "valid.state", raymcl::service::state_file_text(state));
   }
-  write_text("state_file", "truncated.state", "raymcl-state 1\nwritten_utime 5\nestimate_utime 3\n");
+  write_text("state_file", "truncated.state",
+             "raymcl-state 1\nwritten_utime 5\nestimate_utime 3\n");
   write_text("state_file", "other_version.state", "raymcl-state 2\nend\n");
   std::printf("corpora written to %s\n", g_out.c_str());
   return 0;

@@ -2,27 +2,24 @@
 /// \file pipeline_test_support.hpp
 /// Helpers for tests that run the programs: shell commands, simulated logs, LCM log reading.
 #include <gtest/gtest.h>
-
-#include "test_support.hpp"
-#include <lcm/lcm-cpp.hpp>
-
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <lcm/lcm-cpp.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <zlib.h>
 
 #include "fovis/update_t.hpp"
 #include "kinect/frame_msg_t.hpp"
 #include "program_runner.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
+#include "test_support.hpp"
 
 namespace raymcl::test {
 
@@ -124,8 +121,9 @@ inline std::vector<std::uint8_t> encode(const auto& msg) {
   return bytes;
 }
 
-inline kinect::frame_msg_t depth_frame(std::int64_t utime, int w, int h, std::vector<std::uint8_t> payload,
-                                std::int8_t compression, std::int32_t uncompressed) {
+inline kinect::frame_msg_t depth_frame(std::int64_t utime, int w, int h,
+                                       std::vector<std::uint8_t> payload, std::int8_t compression,
+                                       std::int32_t uncompressed) {
   kinect::frame_msg_t f{};
   f.timestamp = utime;
   f.image.timestamp = utime;
@@ -162,7 +160,8 @@ inline int write_corrupted_log(const std::string& in_path, const std::string& ou
     wrong_hash[0] ^= 0x5a;
     corrupted.push_back({t, "KINECT_FRAME", wrong_hash});
     // A depth payload claiming 2^31-1 bytes in a tiny message.
-    auto claim = encode(depth_frame(t, 320, 240, std::vector<std::uint8_t>(16, 0), 0, 320 * 240 * 2));
+    auto claim =
+        encode(depth_frame(t, 320, 240, std::vector<std::uint8_t>(16, 0), 0, 320 * 240 * 2));
     const std::size_t nbytes_offset = 8 + 8 + (8 + 2 + 2 + 4 + 0 + 1) + (8 + 2 + 2);
     claim[nbytes_offset] = 0x7f;
     claim[nbytes_offset + 1] = claim[nbytes_offset + 2] = claim[nbytes_offset + 3] = 0xff;
@@ -172,13 +171,15 @@ inline int write_corrupted_log(const std::string& in_path, const std::string& ou
     uLongf packed_size = packed.size();
     compress(packed.data(), &packed_size, zeros.data(), zeros.size());
     packed.resize(packed_size);
-    corrupted.push_back({t, "KINECT_FRAME",
-                         encode(depth_frame(t, 320, 240, packed, kinect::depth_msg_t::COMPRESSION_ZLIB,
-                                            320 * 240 * 2))});
+    corrupted.push_back(
+        {t, "KINECT_FRAME",
+         encode(depth_frame(t, 320, 240, packed, kinect::depth_msg_t::COMPRESSION_ZLIB,
+                            320 * 240 * 2))});
     // A frame of the wrong size for the intrinsics.
-    corrupted.push_back({t, "KINECT_FRAME",
-                         encode(depth_frame(t, 100, 100, std::vector<std::uint8_t>(100 * 100 * 2, 1), 0,
-                                            100 * 100 * 2))});
+    corrupted.push_back(
+        {t, "KINECT_FRAME",
+         encode(depth_frame(t, 100, 100, std::vector<std::uint8_t>(100 * 100 * 2, 1), 0,
+                            100 * 100 * 2))});
     // NaN visual odometry.
     fovis::update_t vo{};
     vo.timestamp = t + 5;

@@ -159,8 +159,9 @@ TEST(CameraRig, BadCamerasAreOneLineErrorsNamingTheKey) {
   EXPECT_EQ(error_of("cameras: [{channel: A}]\nlcm: {channels: {kinect_frame: K}}"),
             "rig.yaml: lcm.channels.kinect_frame: not used with a cameras: list (give each "
             "camera's channel there)");
-  EXPECT_EQ(error_of("cameras: [{channel: KINECT_REL_ODOMETRY}]"),
-            "rig.yaml: cameras: channel 'KINECT_REL_ODOMETRY' is also an odometry or the init channel");
+  EXPECT_EQ(
+      error_of("cameras: [{channel: KINECT_REL_ODOMETRY}]"),
+      "rig.yaml: cameras: channel 'KINECT_REL_ODOMETRY' is also an odometry or the init channel");
 }
 
 // ---- Decoding and routing.

@@ -32,7 +32,8 @@ const std::string& sim_dir() {
 
 /// Runs a shell script inside a fresh private network namespace (written to a file, so that the
 /// outer shell expands nothing).
-CommandResult run_in_netns(const std::string& dir, const std::string& name, const std::string& script) {
+CommandResult run_in_netns(const std::string& dir, const std::string& name,
+                           const std::string& script) {
   const std::string path = dir + "/" + name + ".sh";
   std::ofstream(path) << script << "\n";
   return run("unshare -n sh " + path);
@@ -40,7 +41,8 @@ CommandResult run_in_netns(const std::string& dir, const std::string& name, cons
 
 /// True when this process may create a network namespace (root, or unprivileged userns).
 bool have_netns() {
-  return run("unshare -n sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo'").exit_code == 0;
+  return run("unshare -n sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo'").exit_code ==
+         0;
 }
 
 std::string daemon_flags() {
@@ -51,17 +53,23 @@ std::string daemon_flags() {
 }  // namespace
 
 TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
-  if (!have_netns()) RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here (needs root or user namespaces)");
+  if (!have_netns())
+    RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here (needs root or user namespaces)");
   const std::string dir = sim_dir();
   const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
   // Everything runs inside one private namespace: loopback up, multicast routed over it.
   const std::string script =
       "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
       "sysctl -q -w net.core.rmem_max=16777216 2>/dev/null || true; "
-      "lcm-logger -q -f --lcm-url='" + url + "' -c 'RAYMCL_.*' " + dir + "/daemon_out.lcm & LOGGER=$!; " +
-      "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url '" + url + "' & DAEMON=$!; "
-      "sleep 2; lcm-logplayer -l '" + url + "' -s 1 " + dir + "/sim.lcm; sleep 1.5; "
-      "kill -INT $DAEMON; wait $DAEMON && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.3; kill -INT $LOGGER; wait $LOGGER || true; "
+      "lcm-logger -q -f --lcm-url='" +
+      url + "' -c 'RAYMCL_.*' " + dir + "/daemon_out.lcm & LOGGER=$!; " + "timeout 60 " +
+      bin("raymcl-daemon") + daemon_flags() + " --lcm-url '" + url +
+      "' & DAEMON=$!; "
+      "sleep 2; lcm-logplayer -l '" +
+      url + "' -s 1 " + dir +
+      "/sim.lcm; sleep 1.5; "
+      "kill -INT $DAEMON; wait $DAEMON && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.3; kill -INT "
+      "$LOGGER; wait $LOGGER || true; "
       "exit $DAEMON_RC";
   const auto r = run_in_netns(dir, "multicast", script);
   ASSERT_EQ(r.exit_code, 0) << "daemon did not exit cleanly on SIGINT: " << r.output;
@@ -75,18 +83,18 @@ TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
   EXPECT_EQ(poses.size(), estimates.size());
   ASSERT_FALSE(status.empty());
   EXPECT_GE(status.back().frames_received, kFrames * 0.9);
-  EXPECT_EQ(status.back().frames_received,
-            status.back().frames_processed + status.back().frames_dropped + status.back().frames_rejected);
+  EXPECT_EQ(status.back().frames_received, status.back().frames_processed +
+                                               status.back().frames_dropped +
+                                               status.back().frames_rejected);
   std::vector<service::StampedPose> cameras;
   for (const auto& e : estimates) {
     // A latency is measured (how long it is depends on the machine: raymcl-bench's business).
     EXPECT_GT(e.latency_ms, 0.0);
     EXPECT_TRUE(std::isfinite(e.latency_ms));
-    cameras.push_back({e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
-                                          Eigen::Quaterniond(e.camera_orientation[0],
-                                                             e.camera_orientation[1],
-                                                             e.camera_orientation[2],
-                                                             e.camera_orientation[3]))});
+    cameras.push_back(
+        {e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
+                            Eigen::Quaterniond(e.camera_orientation[0], e.camera_orientation[1],
+                                               e.camera_orientation[2], e.camera_orientation[3]))});
   }
   const auto errors = position_errors(cameras, service::read_tum(dir + "/gt.txt"));
   EXPECT_LT(median_of(errors), 0.2);
@@ -98,9 +106,9 @@ TEST(Daemon, LocalizesOverUdpMulticastWithLogplayerAndLogger) {
     EXPECT_EQ(poses[i].utime, e.utime);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(poses[i].pos[k], e.pos[k]) << i;
     for (int k = 0; k < 4; ++k) EXPECT_EQ(poses[i].orientation[k], e.orientation[k]) << i;
-    const Pose3d T_map_body = make_pose({e.pos[0], e.pos[1], e.pos[2]},
-                                        Eigen::Quaterniond(e.orientation[0], e.orientation[1],
-                                                           e.orientation[2], e.orientation[3]));
+    const Pose3d T_map_body = make_pose(
+        {e.pos[0], e.pos[1], e.pos[2]},
+        Eigen::Quaterniond(e.orientation[0], e.orientation[1], e.orientation[2], e.orientation[3]));
     const Pose3d expected_camera = T_map_body * default_T_body_cam();
     EXPECT_NEAR((expected_camera.matrix() - cameras[i].T_map_cam.matrix()).norm(), 0.0, 1e-9) << i;
   }
@@ -112,9 +120,12 @@ TEST(Daemon, ReadsAFileUrlAndExitsAtItsEnd) {
   const std::string out_url = "udpm://239.255.76.68:7668?ttl=0";
   const std::string script =
       "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
-      "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/file_out.lcm & LOGGER=$!; sleep 0.5; " +
-      "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir + "/sim.lcm?speed=1' --lcm-out-url '" +
-      out_url + "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
+      "lcm-logger -q -f --lcm-url='" +
+      out_url + "' " + dir + "/file_out.lcm & LOGGER=$!; sleep 0.5; " + "timeout 60 " +
+      bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir +
+      "/sim.lcm?speed=1' --lcm-out-url '" + out_url +
+      "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit "
+      "$DAEMON_RC";
   const auto r = run_in_netns(dir, "file_url", script);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto out = read_log(dir + "/file_out.lcm");
@@ -126,7 +137,8 @@ TEST(Daemon, ReadsAFileUrlAndExitsAtItsEnd) {
 }
 
 TEST(Daemon, FileInputNeedsAnOutputUrl) {
-  const auto r = run(bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + sim_dir() + "/sim.lcm'");
+  const auto r =
+      run(bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + sim_dir() + "/sim.lcm'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("--lcm-out-url"), std::string::npos) << r.output;
 }
@@ -153,10 +165,14 @@ TEST(Daemon, CountsBadMessagesAndKeepsLocalizing) {
   const std::string out_url = "udpm://239.255.76.69:7669?ttl=0";
   const std::string script =
       "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
-      "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/bad_out.lcm & LOGGER=$!; sleep 0.5; "
-      "timeout 60 " + bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir +
+      "lcm-logger -q -f --lcm-url='" +
+      out_url + "' " + dir +
+      "/bad_out.lcm & LOGGER=$!; sleep 0.5; "
+      "timeout 60 " +
+      bin("raymcl-daemon") + daemon_flags() + " --lcm-url 'file://" + dir +
       "/corrupted.lcm?speed=1' --lcm-out-url '" + out_url +
-      "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $DAEMON_RC";
+      "' && DAEMON_RC=0 || DAEMON_RC=$?; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit "
+      "$DAEMON_RC";
   const auto r = run_in_netns(dir, "bad_messages", script);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto out = read_log(dir + "/bad_out.lcm");
@@ -171,9 +187,10 @@ TEST(Daemon, CountsBadMessagesAndKeepsLocalizing) {
   EXPECT_NE(std::string(s.last_error), "");
   std::vector<service::StampedPose> estimated;
   for (const auto& e : decode_channel<raymcl::estimate_t>(out, "RAYMCL_ESTIMATE"))
-    estimated.push_back({e.utime, make_pose({e.pos[0], e.pos[1], e.pos[2]},
-                                            Eigen::Quaterniond(e.orientation[0], e.orientation[1],
-                                                               e.orientation[2], e.orientation[3]))});
+    estimated.push_back(
+        {e.utime, make_pose({e.pos[0], e.pos[1], e.pos[2]},
+                            Eigen::Quaterniond(e.orientation[0], e.orientation[1], e.orientation[2],
+                                               e.orientation[3]))});
   EXPECT_GE(estimated.size(), static_cast<std::size_t>(kFrames * 0.8));
   EXPECT_LT(median_of(position_errors(estimated, service::read_tum(dir + "/gt.txt"))), 0.2);
 }
@@ -207,11 +224,10 @@ LoggedEvent init_event(std::int64_t utime, const Pose3d& T_map_cam) {
 std::vector<service::StampedPose> camera_poses(const std::vector<raymcl::estimate_t>& estimates) {
   std::vector<service::StampedPose> cameras;
   for (const auto& e : estimates)
-    cameras.push_back({e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
-                                          Eigen::Quaterniond(e.camera_orientation[0],
-                                                             e.camera_orientation[1],
-                                                             e.camera_orientation[2],
-                                                             e.camera_orientation[3]))});
+    cameras.push_back(
+        {e.utime, make_pose({e.camera_pos[0], e.camera_pos[1], e.camera_pos[2]},
+                            Eigen::Quaterniond(e.camera_orientation[0], e.camera_orientation[1],
+                                               e.camera_orientation[2], e.camera_orientation[3]))});
   return cameras;
 }
 
@@ -256,16 +272,29 @@ TEST(Daemon, ResumesFromItsStateFileAfterSigkill) {
       "sysctl -q -w net.core.rmem_max=16777216 2>/dev/null || true; "
       // First daemon, live: wait until it has subscribed, play the first half, let it save (1 Hz).
       // (Not under timeout(1), which would take the SIGKILL itself: --max-runtime is the net.)
-      + daemon + " --max-runtime 60 --lcm-url '" + url + "' 2> " + dir + "/first.err & FIRST=$!; "
+      + daemon + " --max-runtime 60 --lcm-url '" + url + "' 2> " + dir +
+      "/first.err & FIRST=$!; "
       "trap 'kill -KILL $FIRST 2>/dev/null || true' EXIT; "
-      "i=0; until grep -q 'running on map' " + dir + "/first.err; do "
-      "  sleep 0.1; i=$((i+1)); [ $i -lt 300 ] || { cat " + dir + "/first.err; exit 3; }; done; "
-      "lcm-logplayer -l '" + url + "' -s 1 " + dir + "/first.lcm; sleep 1.5; "
-      "kill -KILL $FIRST; wait $FIRST || true; cp " + state + " " + dir + "/state_at_kill; "
+      "i=0; until grep -q 'running on map' " +
+      dir +
+      "/first.err; do "
+      "  sleep 0.1; i=$((i+1)); [ $i -lt 300 ] || { cat " +
+      dir +
+      "/first.err; exit 3; }; done; "
+      "lcm-logplayer -l '" +
+      url + "' -s 1 " + dir +
+      "/first.lcm; sleep 1.5; "
+      "kill -KILL $FIRST; wait $FIRST || true; cp " +
+      state + " " + dir +
+      "/state_at_kill; "
       // Second daemon: the rest of the walk, from its start, published for the logger.
-      "lcm-logger -q -f --lcm-url='" + out_url + "' " + dir + "/rest_out.lcm & LOGGER=$!; sleep 0.5; "
-      "timeout 60 " + daemon + " --lcm-url 'file://" + dir + "/rest.lcm?speed=1' --lcm-out-url '" +
-      out_url + "' 2> " + dir + "/rest.err && RC=0 || RC=$?; "
+      "lcm-logger -q -f --lcm-url='" +
+      out_url + "' " + dir +
+      "/rest_out.lcm & LOGGER=$!; sleep 0.5; "
+      "timeout 60 " +
+      daemon + " --lcm-url 'file://" + dir + "/rest.lcm?speed=1' --lcm-out-url '" + out_url +
+      "' 2> " + dir +
+      "/rest.err && RC=0 || RC=$?; "
       "sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true; exit $RC";
   const auto r = run_in_netns(dir, "restart", script);
   const auto text_of = [](const std::string& path) {
@@ -276,7 +305,8 @@ TEST(Daemon, ResumesFromItsStateFileAfterSigkill) {
   };
   const std::string rest_err = text_of(dir + "/rest.err");
   ASSERT_EQ(r.exit_code, 0) << r.output << "\nfirst daemon:\n"
-                            << text_of(dir + "/first.err") << "\nsecond daemon:\n" << rest_err;
+                            << text_of(dir + "/first.err") << "\nsecond daemon:\n"
+                            << rest_err;
 
   // The first daemon saved a TRACKING estimate of the first half's end before it was killed.
   const auto saved = service::read_state_file(dir + "/state_at_kill");

@@ -1,4 +1,5 @@
-// Depth payload decoding (docs/lcm_interface.md "Depth payloads"): formats, sizes, zlib and its bombs.
+// Depth payload decoding (docs/lcm_interface.md "Depth payloads"): formats, sizes, zlib and its
+// bombs.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -89,10 +90,10 @@ TEST(DepthDecoder, DisparityConversionValues) {
   EXPECT_EQ(disparity_to_mm(0, p), 304);
   EXPECT_EQ(disparity_to_mm(600, p), 674);
   EXPECT_EQ(disparity_to_mm(1000, p), 3557);
-  EXPECT_EQ(disparity_to_mm(1090, p), 0);   // 95.7 m: beyond uint16 millimetres
-  EXPECT_EQ(disparity_to_mm(1094, p), 0);   // past the offset: negative depth
-  EXPECT_EQ(disparity_to_mm(2047, p), 0);   // the invalid marker
-  EXPECT_EQ(disparity_to_mm(4000, p), 0);   // out of the 11-bit range
+  EXPECT_EQ(disparity_to_mm(1090, p), 0);  // 95.7 m: beyond uint16 millimetres
+  EXPECT_EQ(disparity_to_mm(1094, p), 0);  // past the offset: negative depth
+  EXPECT_EQ(disparity_to_mm(2047, p), 0);  // the invalid marker
+  EXPECT_EQ(disparity_to_mm(4000, p), 0);  // out of the 11-bit range
 }
 
 TEST(DepthDecoder, Kinect11BitFrame) {
@@ -156,8 +157,8 @@ TEST(DepthDecoder, WrongSizesRejected) {
   Rejection why;
   // Payload one pixel short.
   EXPECT_FALSE(decode_depth(
-      kinect_frame(4, 3, std::vector<std::uint8_t>(raw.begin(), raw.end() - 2), kMm, kNone, 0),
-      img, why));
+      kinect_frame(4, 3, std::vector<std::uint8_t>(raw.begin(), raw.end() - 2), kMm, kNone, 0), img,
+      why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
   // uncompressed_size disagrees with width·height·2: refused before inflating.
   EXPECT_FALSE(decode_depth(kinect_frame(4, 3, zlib_compress(raw), kMm, kZlib, 1 << 30), img, why));
@@ -190,8 +191,8 @@ TEST(DepthDecoder, UnsupportedFormatAndCompression) {
   EXPECT_FALSE(decode_depth(kinect_frame(4, 3, raw, kMm, 7, 0), img, why));
   EXPECT_EQ(why.reason, Reason::kBadCompression);
   // DEPTH_REGISTERED is millimetres unless disabled.
-  EXPECT_TRUE(decode_depth(
-      kinect_frame(4, 3, raw, kinect::depth_msg_t::DEPTH_REGISTERED, kNone, 0), img, why));
+  EXPECT_TRUE(decode_depth(kinect_frame(4, 3, raw, kinect::depth_msg_t::DEPTH_REGISTERED, kNone, 0),
+                           img, why));
   DecodeLimits strict;
   strict.accept_registered = false;
   EXPECT_FALSE(decode_depth(
@@ -245,10 +246,10 @@ TEST(DepthDecoder, ImagesZippedWithRowStride) {
   const auto px = pattern(w, h);
   DepthImage img;
   Rejection why;
-  ASSERT_TRUE(decode_depth(openni_frame(w, h, stride, zlib_compress(padded(px, w, h, stride)),
-                                        bot_core::images_t::DEPTH_MM_ZIPPED,
-                                        bot_core::image_t::PIXEL_FORMAT_INVALID),
-                           img, why))
+  ASSERT_TRUE(decode_depth(
+      openni_frame(w, h, stride, zlib_compress(padded(px, w, h, stride)),
+                   bot_core::images_t::DEPTH_MM_ZIPPED, bot_core::image_t::PIXEL_FORMAT_INVALID),
+      img, why))
       << why.message;
   EXPECT_EQ(img.utime, 99);
   EXPECT_EQ(img.width, w);
@@ -297,17 +298,16 @@ TEST(DepthDecoder, ImagesRejections) {
                             img, why));
   EXPECT_EQ(why.reason, Reason::kNoDepthImage);
   EXPECT_NE(why.message.find("OPENNI_FRAME"), std::string::npos);
-  EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, raw, bot_core::images_t::DEPTH_MM,
-                                         bot_core::image_t::PIXEL_FORMAT_RGB),
-                            img, why));
+  EXPECT_FALSE(decode_depth(
+      openni_frame(w, h, 0, raw, bot_core::images_t::DEPTH_MM, bot_core::image_t::PIXEL_FORMAT_RGB),
+      img, why));
   EXPECT_EQ(why.reason, Reason::kBadFormat);
   EXPECT_FALSE(decode_depth(openni_frame(w, h, 2 * w - 1, raw, bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
   const std::vector<std::uint8_t> short_raw(raw.begin() + 1, raw.end());
-  EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, short_raw,
-                                         bot_core::images_t::DEPTH_MM,
+  EXPECT_FALSE(decode_depth(openni_frame(w, h, 0, short_raw, bot_core::images_t::DEPTH_MM,
                                          bot_core::image_t::PIXEL_FORMAT_INVALID),
                             img, why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
@@ -318,10 +318,10 @@ TEST(DepthDecoder, ImagesRejections) {
                             img, why));
   EXPECT_EQ(why.reason, Reason::kZlib);
   // A huge row_stride on a thin image must not buy a huge inflate buffer.
-  EXPECT_FALSE(decode_depth(openni_frame(1, 4000, 1 << 30, bomb,
-                                         bot_core::images_t::DEPTH_MM_ZIPPED,
-                                         bot_core::image_t::PIXEL_FORMAT_INVALID),
-                            img, why));
+  EXPECT_FALSE(
+      decode_depth(openni_frame(1, 4000, 1 << 30, bomb, bot_core::images_t::DEPTH_MM_ZIPPED,
+                                bot_core::image_t::PIXEL_FORMAT_INVALID),
+                   img, why));
   EXPECT_EQ(why.reason, Reason::kOversized);
   // n_images disagreeing with the arrays.
   auto m = openni_frame(w, h, 0, raw, bot_core::images_t::DEPTH_MM,

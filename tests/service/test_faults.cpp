@@ -99,7 +99,7 @@ std::vector<std::uint8_t> vo(std::int64_t prev, std::int64_t curr, double tx) {
 
 /// Position errors of a replay's estimates (TUM out) against ground truth, in time order.
 std::vector<std::pair<std::int64_t, double>> errors_over_time(const std::string& tum,
-                                                             const std::string& gt) {
+                                                              const std::string& gt) {
   const auto truth = service::read_tum(gt);
   std::vector<std::pair<std::int64_t, double>> out;
   for (const auto& e : service::read_tum(tum)) {
@@ -111,8 +111,8 @@ std::vector<std::pair<std::int64_t, double>> errors_over_time(const std::string&
 }
 
 /// Time (s after `from`) after which every error stays below `threshold`; inf if never.
-double converged_after(const std::vector<std::pair<std::int64_t, double>>& errors, std::int64_t from,
-                       double threshold) {
+double converged_after(const std::vector<std::pair<std::int64_t, double>>& errors,
+                       std::int64_t from, double threshold) {
   std::int64_t last_bad = from;
   bool any = false;
   for (const auto& [t, err] : errors) {
@@ -136,7 +136,8 @@ TEST(Faults, VoDropoutOfTwoSecondsKeepsTracking) {
   std::vector<LoggedEvent> edited;
   int removed = 0;
   for (const auto& e : events) {
-    if (e.channel == "KINECT_REL_ODOMETRY" && e.timestamp > t0 + 3000000 && e.timestamp <= t0 + 5000000) {
+    if (e.channel == "KINECT_REL_ODOMETRY" && e.timestamp > t0 + 3000000 &&
+        e.timestamp <= t0 + 5000000) {
       ++removed;
       continue;
     }
@@ -174,8 +175,10 @@ TEST(Faults, BadInputsAreCountedReportedAndSkipped) {
   const auto events = read_log(dir + "/sim.lcm");
   std::vector<LoggedEvent> frames, vos, others;
   for (const auto& e : events) {
-    if (e.channel == "KINECT_FRAME") frames.push_back(e);
-    else if (e.channel == "KINECT_REL_ODOMETRY") vos.push_back(e);
+    if (e.channel == "KINECT_FRAME")
+      frames.push_back(e);
+    else if (e.channel == "KINECT_REL_ODOMETRY")
+      vos.push_back(e);
   }
   ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
   ASSERT_EQ(vos.size(), static_cast<std::size_t>(kFrames - 1));
@@ -195,7 +198,8 @@ TEST(Faults, BadInputsAreCountedReportedAndSkipped) {
       continue;
     }
     out.push_back(f);
-    if (kind == 9 && k + 1 < kFrames) {  // VO of the next frame first: this frame's is out of order.
+    if (kind == 9 &&
+        k + 1 < kFrames) {  // VO of the next frame first: this frame's is out of order.
       out.push_back(vos[k]);
       out.push_back(vos[k - 1]);
       vo_sent_early = true;
@@ -241,7 +245,8 @@ TEST(Faults, BadInputsAreCountedReportedAndSkipped) {
   // coming after that, is stale. No VO in order is ever stale.
   EXPECT_EQ(s.reasons.at("stale"), swapped);
   EXPECT_EQ(s.reasons.count("out_of_order"), 0u);
-  EXPECT_EQ(s.msg.odometry_received, (kFrames - 1) + 8 + 8 + 16);  // + duplicates, backwards, NaN/inf
+  EXPECT_EQ(s.msg.odometry_received,
+            (kFrames - 1) + 8 + 8 + 16);  // + duplicates, backwards, NaN/inf
   EXPECT_EQ(s.msg.odometry_rejected, 8 + 8 + 16 + swapped);
   const auto errors = errors_over_time(dir + "/est.txt", dir + "/gt.txt");
   ASSERT_EQ(errors.size(), static_cast<std::size_t>(kFrames));
@@ -274,7 +279,8 @@ TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
   // the middle of each room.
   const auto circle = [](Eigen::Vector2d centre, double radius, double phase, double t) {
     const double a = phase + 0.5 * t / radius;
-    const Eigen::Vector3d p(centre.x() + radius * std::cos(a), centre.y() + radius * std::sin(a), 1.4);
+    const Eigen::Vector3d p(centre.x() + radius * std::cos(a), centre.y() + radius * std::sin(a),
+                            1.4);
     const Eigen::Matrix3d R = rpy_to_rotation(0.0, 0.14, a + M_PI / 2) * R_body_optical();
     return make_pose(p, Eigen::Quaterniond(R));
   };
@@ -286,8 +292,8 @@ TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
     walk.push_back({t0 + (50 + i) * 100000, circle({15.9, 2.1}, 1.4, 0.0, 0.1 * i)});
   service::write_tum(dir + "/walk.txt", walk);
   auto r = run(bin("raymcl-sim") + " --map " + map_file + " --trajectory " + dir +
-               "/walk.txt --seed 4 --intrinsics " + kTestIntrinsics + " --no-rgb --quiet --out-log " +
-               dir + "/raw.lcm --gt-tum " + dir + "/gt.txt");
+               "/walk.txt --seed 4 --intrinsics " + kTestIntrinsics +
+               " --no-rgb --quiet --out-log " + dir + "/raw.lcm --gt-tum " + dir + "/gt.txt");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::int64_t t_jump = walk[50].utime;
   // The VO across the jump saw no motion.
@@ -306,9 +312,10 @@ TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
   ASSERT_EQ(edited, 1);
   write_log(dir + "/kidnap.lcm", events);
 
-  r = run(bin("raymcl-replay") + " --config " + source("maps/room/raymcl.yaml") + " --map " + map_file +
-          " --intrinsics " + kTestIntrinsics + " --log " + dir + "/kidnap.lcm --init-tum " + dir +
-          "/gt.txt --particles 500 --quiet --tum-out " + dir + "/est.txt --out-log " + dir + "/est.lcm");
+  r = run(bin("raymcl-replay") + " --config " + source("maps/room/raymcl.yaml") + " --map " +
+          map_file + " --intrinsics " + kTestIntrinsics + " --log " + dir +
+          "/kidnap.lcm --init-tum " + dir + "/gt.txt --particles 500 --quiet --tum-out " + dir +
+          "/est.txt --out-log " + dir + "/est.lcm");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto errors = errors_over_time(dir + "/est.txt", dir + "/gt.txt");
   ASSERT_EQ(errors.size(), walk.size());
@@ -321,7 +328,8 @@ TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
   const double found_after = converged_after(errors, t_jump, 0.3);
   EXPECT_LT(found_after, 5.0) << "kidnapped camera not found again within 5 s";
   // Between the jump and recovery the filter says it is not sure; once found, it tracks.
-  const auto estimates = decode_channel<raymcl::estimate_t>(read_log(dir + "/est.lcm"), "RAYMCL_ESTIMATE");
+  const auto estimates =
+      decode_channel<raymcl::estimate_t>(read_log(dir + "/est.lcm"), "RAYMCL_ESTIMATE");
   ASSERT_EQ(estimates.size(), walk.size());
   int unsure = 0, confident_and_wrong = 0;
   for (std::size_t i = 50; i < estimates.size(); ++i) {
@@ -330,16 +338,20 @@ TEST(Faults, KidnappedCameraIsFoundAgainWithin5s) {
     if (errors[i].second < 0.3) continue;
     unsure += unsure_now;
     // The frames right after the jump may still say TRACKING: w_fast needs a few to react.
-    if (!unsure_now && errors[i].second > 1.0 && estimates[i].utime > t_jump + 500000) ++confident_and_wrong;
+    if (!unsure_now && errors[i].second > 1.0 && estimates[i].utime > t_jump + 500000)
+      ++confident_and_wrong;
   }
   EXPECT_GE(unsure, 1);
-  EXPECT_EQ(confident_and_wrong, 0) << "TRACKING more than 1 m away from the camera 0.5 s after the jump";
-  std::printf("kidnap: jump %.1f m, found again after %.1f s, %d unsure estimates, final error %.3f m\n",
-              errors[50].second, found_after, unsure, errors.back().second);
+  EXPECT_EQ(confident_and_wrong, 0)
+      << "TRACKING more than 1 m away from the camera 0.5 s after the jump";
+  std::printf(
+      "kidnap: jump %.1f m, found again after %.1f s, %d unsure estimates, final error %.3f m\n",
+      errors[50].second, found_after, unsure, errors.back().second);
   if (std::getenv("RAYMCL_TEST_VERBOSE"))
     for (std::size_t i = 45; i < estimates.size(); ++i)
       std::printf("  %zu status %d particles %d ll %.3f error %.2f\n", i, estimates[i].status,
-                  estimates[i].particle_count, estimates[i].mean_pixel_log_likelihood, errors[i].second);
+                  estimates[i].particle_count, estimates[i].mean_pixel_log_likelihood,
+                  errors[i].second);
 }
 
 // Global initialisation (--init-global) over the room's free space converges within 10 s.
@@ -383,15 +395,17 @@ TEST(Faults, GlobalInitialisationInTheOfficeWithAndWithoutTheSearch) {
   int within_10s[2] = {0, 0};
   for (int seed = 7; seed <= 12; ++seed) {
     const std::string tour = dir + "/tour" + std::to_string(seed);
-    auto r = run(bin("raymcl-sim") + " --map " + office + " --path random --frames 100 --rate 10 --seed " +
-                 std::to_string(seed) + " --intrinsics " + kTestIntrinsics + " --no-rgb --quiet --out-log " + tour +
+    auto r = run(bin("raymcl-sim") + " --map " + office +
+                 " --path random --frames 100 --rate 10 --seed " + std::to_string(seed) +
+                 " --intrinsics " + kTestIntrinsics + " --no-rgb --quiet --out-log " + tour +
                  ".lcm --gt-tum " + tour + "_gt.txt");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (int search = 0; search < 2; ++search) {
-      const std::string config = search ? source("maps/office/raymcl.yaml") : dir + "/no_search.yaml";
+      const std::string config =
+          search ? source("maps/office/raymcl.yaml") : dir + "/no_search.yaml";
       const std::string est = tour + "_est" + std::to_string(search) + ".txt";
-      r = run(bin("raymcl-replay") + " --config " + config + " --map " + office + " --intrinsics " + kTestIntrinsics +
-              " --log " + tour + ".lcm --init-global --quiet --tum-out " + est);
+      r = run(bin("raymcl-replay") + " --config " + config + " --map " + office + " --intrinsics " +
+              kTestIntrinsics + " --log " + tour + ".lcm --init-global --quiet --tum-out " + est);
       ASSERT_EQ(r.exit_code, 0) << r.output;
       const auto errors = errors_over_time(est, tour + "_gt.txt");
       ASSERT_EQ(errors.size(), 100u);
@@ -413,18 +427,21 @@ TEST(Faults, MissingEmptyOrCorruptFilesGiveOneErrorNamingTheFile) {
     return dir + "/" + name;
   };
   const std::string empty_map = write("empty.ply", "");
-  const std::string corrupt_map = write("corrupt.ply", "ply\nformat ascii 1.0\nelement vertex 3\n\x01\x02garbage");
+  const std::string corrupt_map =
+      write("corrupt.ply", "ply\nformat ascii 1.0\nelement vertex 3\n\x01\x02garbage");
   const std::string empty_config = write("empty.yaml", "");
   const std::string corrupt_config = write("corrupt.yaml", "filter: [1, 2\n  particles: {{{\n");
   const std::string empty_log = write("empty.lcm", "");
   const std::string corrupt_log = write("corrupt.lcm", std::string(4096, '\x5a'));
   const std::string room = source("maps/room/room.ply");
   // A small valid log for the map/config cases.
-  auto r = run(bin("raymcl-sim") + " --map " + room + " --path random --frames 3 --rate 10 --intrinsics " +
-               kTestIntrinsics + " --no-rgb --quiet --out-log " + dir + "/ok.lcm");
+  auto r = run(bin("raymcl-sim") + " --map " + room +
+               " --path random --frames 3 --rate 10 --intrinsics " + kTestIntrinsics +
+               " --no-rgb --quiet --out-log " + dir + "/ok.lcm");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string ok_log = dir + "/ok.lcm";
-  const std::string init = " --intrinsics " + std::string(kTestIntrinsics) + " --init-pose 3,2.5,1.4,0.5,-0.5,0.5,-0.5 --quiet";
+  const std::string init = " --intrinsics " + std::string(kTestIntrinsics) +
+                           " --init-pose 3,2.5,1.4,0.5,-0.5,0.5,-0.5 --quiet";
 
   struct Case {
     std::string what, args, file;
@@ -441,10 +458,12 @@ TEST(Faults, MissingEmptyOrCorruptFilesGiveOneErrorNamingTheFile) {
     for (const std::string program : {"raymcl-replay", "raymcl-daemon"}) {
       const std::string input = program == std::string("raymcl-replay")
                                     ? " --log " + ok_log
-                                    : " --lcm-url 'file://" + ok_log + "' --lcm-out-url 'file://" + dir + "/out.lcm?mode=w'";
+                                    : " --lcm-url 'file://" + ok_log + "' --lcm-out-url 'file://" +
+                                          dir + "/out.lcm?mode=w'";
       r = run(bin(program) + c.args + init + input);
       EXPECT_EQ(r.exit_code, 1) << program << ", " << c.what << ": " << r.output;
-      EXPECT_NE(r.output.find(c.file), std::string::npos) << program << ", " << c.what << ": " << r.output;
+      EXPECT_NE(r.output.find(c.file), std::string::npos)
+          << program << ", " << c.what << ": " << r.output;
       EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1)
           << program << ", " << c.what << ": not one line: " << r.output;
       EXPECT_EQ(r.output.rfind(program + ": ", 0), 0u) << r.output;

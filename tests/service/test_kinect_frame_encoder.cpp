@@ -1,6 +1,6 @@
-// kinect.frame_msg_t encoding (docs/lcm_interface.md), shared by raymcl-sim and raymcl-openni2: every
-// encoding decodes back to the same depth and colour through the service decoders and the wire
-// guard, and bad colour payloads are refused.
+// kinect.frame_msg_t encoding (docs/lcm_interface.md), shared by raymcl-sim and raymcl-openni2:
+// every encoding decodes back to the same depth and colour through the service decoders and the
+// wire guard, and bad colour payloads are refused.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -19,7 +19,8 @@ using namespace raymcl::service;
 
 std::vector<std::uint16_t> depth_pattern(int w, int h) {
   std::vector<std::uint16_t> d(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = static_cast<std::uint16_t>(i % 7 == 0 ? 0 : 400 + 13 * i);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = static_cast<std::uint16_t>(i % 7 == 0 ? 0 : 400 + 13 * i);
   return d;
 }
 
@@ -64,7 +65,8 @@ TEST(KinectFrameEncoder, ZlibDepthAndRawRgbRoundTrip) {
 TEST(KinectFrameEncoder, UncompressedDepthIsLittleEndian) {
   const int w = 5, h = 3;
   const auto depth = depth_pattern(w, h);
-  const auto msg = round_trip(encode_kinect_frame(7, w, h, depth.data(), ColourPayload{}, DepthEncoding{false, 1}));
+  const auto msg = round_trip(
+      encode_kinect_frame(7, w, h, depth.data(), ColourPayload{}, DepthEncoding{false, 1}));
   EXPECT_EQ(msg.depth.compression, kinect::depth_msg_t::COMPRESSION_NONE);
   ASSERT_EQ(msg.depth.depth_data.size(), depth.size() * 2);
   EXPECT_EQ(msg.depth.depth_data[2], depth[1] & 0xff);
@@ -91,7 +93,8 @@ TEST(KinectFrameEncoder, ColourMayDifferInSizeFromDepth) {
 TEST(KinectFrameEncoder, JpegPayloadIsCarriedAsIs) {
   const auto depth = depth_pattern(4, 4);
   const std::vector<std::uint8_t> jpeg{0xff, 0xd8, 1, 2, 3, 0xff, 0xd9};
-  const auto msg = round_trip(encode_kinect_frame(1, 4, 4, depth.data(), ColourPayload{4, 4, kinect::image_msg_t::VIDEO_RGB_JPEG, jpeg}));
+  const auto msg = round_trip(encode_kinect_frame(
+      1, 4, 4, depth.data(), ColourPayload{4, 4, kinect::image_msg_t::VIDEO_RGB_JPEG, jpeg}));
   EXPECT_EQ(msg.image.image_data_format, kinect::image_msg_t::VIDEO_RGB_JPEG);
   EXPECT_EQ(msg.image.image_data, jpeg);
 }
@@ -99,9 +102,11 @@ TEST(KinectFrameEncoder, JpegPayloadIsCarriedAsIs) {
 TEST(KinectFrameEncoder, RefusesRawRgbOfTheWrongSize) {
   const auto depth = depth_pattern(4, 4);
   const std::vector<std::uint8_t> short_rgb(10);
-  EXPECT_THROW(encode_kinect_frame(1, 4, 4, depth.data(), ColourPayload{4, 4, kinect::image_msg_t::VIDEO_RGB, short_rgb}),
+  EXPECT_THROW(encode_kinect_frame(1, 4, 4, depth.data(),
+                                   ColourPayload{4, 4, kinect::image_msg_t::VIDEO_RGB, short_rgb}),
                std::invalid_argument);
-  EXPECT_THROW(encode_kinect_frame(1, 40000, 1, depth.data(), ColourPayload{}), std::invalid_argument);
+  EXPECT_THROW(encode_kinect_frame(1, 40000, 1, depth.data(), ColourPayload{}),
+               std::invalid_argument);
 }
 
 }  // namespace

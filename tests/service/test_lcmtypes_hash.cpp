@@ -1,5 +1,5 @@
-// Pins the LCM fingerprints of the ecosystem types (docs/lcm_interface.md). A mismatch means a .lcm file's
-// field order, names or types differ from the original: fix the .lcm, never these numbers.
+// Pins the LCM fingerprints of the ecosystem types (docs/lcm_interface.md). A mismatch means a .lcm
+// file's field order, names or types differ from the original: fix the .lcm, never these numbers.
 #include <gtest/gtest.h>
 
 #include <cstdint>

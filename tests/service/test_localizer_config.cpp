@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <fstream>
-
 #include <boost/program_options.hpp>
+#include <fstream>
 
 #include "raymcl/service/localizer_cli.hpp"
 #include "raymcl/service/localizer_config.hpp"
@@ -35,7 +34,8 @@ po::variables_map parse(std::vector<std::string> args) {
 
 TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
   for (const std::string name : {"office", "room"}) {
-    const auto c = load_localizer_config(std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name + "/raymcl.yaml");
+    const auto c =
+        load_localizer_config(std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name + "/raymcl.yaml");
     EXPECT_EQ(c.map_file, std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name + "/" + name + ".ply");
     EXPECT_TRUE(c.T_body_cam.linear().isApprox(R_body_optical(), 1e-12)) << name;
     // The file documents the defaults: it must agree with the structs.
@@ -98,7 +98,8 @@ TEST(LocalizerConfig, StateFileKeys) {
   EXPECT_EQ(c.state.max_age_s, 5.5);
   EXPECT_EQ(error_of("state:\n  save_rate_hz: 0\n"),
             "test.yaml: state.save_rate_hz: must be a positive number");
-  EXPECT_EQ(error_of("state:\n  save_rate_hz: 2000\n"), "test.yaml: state.save_rate_hz: at most 1000");
+  EXPECT_EQ(error_of("state:\n  save_rate_hz: 2000\n"),
+            "test.yaml: state.save_rate_hz: at most 1000");
   EXPECT_EQ(error_of("state:\n  max_age_s: -1\n"),
             "test.yaml: state.max_age_s: must be a positive number");
   EXPECT_EQ(error_of("state:\n  path: x\n"), "test.yaml: state.path: unknown key");
@@ -106,19 +107,28 @@ TEST(LocalizerConfig, StateFileKeys) {
 
 TEST(LocalizerConfig, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of("filter:\n  particlez: 10\n"), "test.yaml: filter.particlez: unknown key");
-  EXPECT_EQ(error_of("filter:\n  particles: many\n"), "test.yaml: filter.particles: bad value 'many'");
-  EXPECT_EQ(error_of("filter:\n  particles: -3\n"), "test.yaml: filter.particles: must be a positive integer");
+  EXPECT_EQ(error_of("filter:\n  particles: many\n"),
+            "test.yaml: filter.particles: bad value 'many'");
+  EXPECT_EQ(error_of("filter:\n  particles: -3\n"),
+            "test.yaml: filter.particles: must be a positive integer");
   EXPECT_EQ(error_of("filter:\n  global_particles: 2000000\n"),
             "test.yaml: filter.global_particles: at most 1000000");
   EXPECT_EQ(error_of("kld:\n  n_max: 1000001\n"), "test.yaml: kld.n_max: at most 1000000");
   EXPECT_EQ(error_of("likelihood:\n  window: 4\n"), "test.yaml: likelihood.window: must be odd");
-  EXPECT_EQ(error_of("global_search:\n  rounds: 101\n"), "test.yaml: global_search.rounds: must be in [0, 100]");
-  EXPECT_EQ(error_of("global_search:\n  ess_fraction: 0\n"), "test.yaml: global_search.ess_fraction: must be in (0, 1]");
-  EXPECT_EQ(error_of("global_search:\n  sigma_yaw: -1\n"), "test.yaml: global_search.sigma_yaw: must be in [0, 100]");
-  EXPECT_EQ(error_of("global_search:\n  shrink: 2\n"), "test.yaml: global_search.shrink: must be in [0, 1]");
-  EXPECT_EQ(error_of("global_search:\n  roundz: 2\n"), "test.yaml: global_search.roundz: unknown key");
-  EXPECT_EQ(error_of("init:\n  mode: lost\n"), "test.yaml: init.mode: expected none, pose or global, got 'lost'");
-  EXPECT_EQ(error_of("camera:\n  intrinsics: [1, 2]\n"), "test.yaml: camera.intrinsics: expected 6 numbers");
+  EXPECT_EQ(error_of("global_search:\n  rounds: 101\n"),
+            "test.yaml: global_search.rounds: must be in [0, 100]");
+  EXPECT_EQ(error_of("global_search:\n  ess_fraction: 0\n"),
+            "test.yaml: global_search.ess_fraction: must be in (0, 1]");
+  EXPECT_EQ(error_of("global_search:\n  sigma_yaw: -1\n"),
+            "test.yaml: global_search.sigma_yaw: must be in [0, 100]");
+  EXPECT_EQ(error_of("global_search:\n  shrink: 2\n"),
+            "test.yaml: global_search.shrink: must be in [0, 1]");
+  EXPECT_EQ(error_of("global_search:\n  roundz: 2\n"),
+            "test.yaml: global_search.roundz: unknown key");
+  EXPECT_EQ(error_of("init:\n  mode: lost\n"),
+            "test.yaml: init.mode: expected none, pose or global, got 'lost'");
+  EXPECT_EQ(error_of("camera:\n  intrinsics: [1, 2]\n"),
+            "test.yaml: camera.intrinsics: expected 6 numbers");
   EXPECT_NE(error_of("filter: [1, 2\n").find("YAML syntax error"), std::string::npos);
   EXPECT_EQ(error_of(""), "");
 }
@@ -140,9 +150,10 @@ TEST(LocalizerConfig, RelativePathsResolveAgainstTheFile) {
 }
 
 TEST(LocalizerCli, FlagsOverrideTheConfig) {
-  const auto vm = parse({"--config", std::string(RAYMCL_SOURCE_DIR) + "/maps/room/raymcl.yaml",
-                         "--particles", "321", "--seed", "9", "--init-pose", "1,2,1.5,1,0,0,0",
-                         "--init-sigma", "0.1,0.2,0.3,1,2,3", "--intrinsics", "320,240,262.5,262.5,159.5,119.5"});
+  const auto vm =
+      parse({"--config", std::string(RAYMCL_SOURCE_DIR) + "/maps/room/raymcl.yaml", "--particles",
+             "321", "--seed", "9", "--init-pose", "1,2,1.5,1,0,0,0", "--init-sigma",
+             "0.1,0.2,0.3,1,2,3", "--intrinsics", "320,240,262.5,262.5,159.5,119.5"});
   const auto c = localizer_config_from(vm);
   EXPECT_EQ(c.filter.initial_particles, 321);
   EXPECT_EQ(c.filter.seed, 9u);
@@ -156,7 +167,8 @@ TEST(LocalizerCli, FlagsOverrideTheConfig) {
 
 TEST(LocalizerCli, BadFlagsAreOneLineErrors) {
   EXPECT_THROW(localizer_config_from(parse({"--init-pose", "1,2,3"})), std::invalid_argument);
-  EXPECT_THROW(localizer_config_from(parse({"--init-sigma", "a,b,c,d,e,f"})), std::invalid_argument);
+  EXPECT_THROW(localizer_config_from(parse({"--init-sigma", "a,b,c,d,e,f"})),
+               std::invalid_argument);
   EXPECT_THROW(localizer_config_from(parse({"--init-height", "2,1"})), std::invalid_argument);
   EXPECT_THROW(localizer_config_from(parse({"--init-global", "--init-pose", "0,0,0,1,0,0,0"})),
                std::invalid_argument);
@@ -219,9 +231,9 @@ TEST(LocalizerCli, OdometryChannelFlagsGiveTheListInOrder) {
   const std::string dir = ::testing::TempDir();
   const std::string file = dir + "/odometry.yaml";
   std::ofstream(file) << "odometry:\n  - {channel: ODOMETRY, type: pose, max_speed: 1.5}\n";
-  const auto c = localizer_config_from(parse({"--config", file, "--odometry-channel",
-                                              "KINECT_REL_ODOMETRY", "--odometry-channel",
-                                              "ODOMETRY"}));
+  const auto c =
+      localizer_config_from(parse({"--config", file, "--odometry-channel", "KINECT_REL_ODOMETRY",
+                                   "--odometry-channel", "ODOMETRY"}));
   ASSERT_EQ(c.odometry_inputs.size(), 2u);
   EXPECT_EQ(c.odometry_inputs[0].channel, "KINECT_REL_ODOMETRY");
   EXPECT_EQ(c.odometry_inputs[0].type, OdometryType::kAuto);

@@ -82,8 +82,8 @@ TEST(OdometryAccumulator, ComposesThreeDeltas) {
         for (int i = 0; i < 3; ++i) P = P * factors[i] * (i == k ? perturb(x) : Pose3d::Identity());
         return P;
       };
-      J.col(j) = (local_error(expected, product(xi)) - local_error(expected, product(-xi))) /
-                 (2 * eps);
+      J.col(j) =
+          (local_error(expected, product(xi)) - local_error(expected, product(-xi))) / (2 * eps);
     }
     expected_cov += J * (Matrix6d::Identity() * 1e-4) * J.transpose();
   }

@@ -57,8 +57,10 @@ TEST(Replay, MedianErrorUnder15cmWith500Particles) {
 }
 
 TEST(Replay, DeterministicForAnyThreadCount) {
-  const auto a = run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det1", "--threads 1 --quiet"));
-  const auto b = run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det2", "--threads 2 --quiet"));
+  const auto a =
+      run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det1", "--threads 1 --quiet"));
+  const auto b =
+      run(replay_command(sim_dir() + "/sim.lcm", sim_dir() + "/det2", "--threads 2 --quiet"));
   ASSERT_EQ(a.exit_code, 0) << a.output;
   ASSERT_EQ(b.exit_code, 0) << b.output;
   const std::string t1 = file_text(sim_dir() + "/det1.txt");
@@ -84,8 +86,9 @@ TEST(Replay, OutLogCarriesEveryOutputWithInputTimestamps) {
   for (std::size_t i = 0; i < estimates.size(); ++i) {
     EXPECT_EQ(estimates[i].frame_index, static_cast<std::int64_t>(i));
     EXPECT_EQ(estimates[i].utime, poses[i].utime);
-    const double qn = std::hypot(std::hypot(estimates[i].orientation[0], estimates[i].orientation[1]),
-                                 std::hypot(estimates[i].orientation[2], estimates[i].orientation[3]));
+    const double qn =
+        std::hypot(std::hypot(estimates[i].orientation[0], estimates[i].orientation[1]),
+                   std::hypot(estimates[i].orientation[2], estimates[i].orientation[3]));
     EXPECT_NEAR(qn, 1.0, 1e-9);
     EXPECT_GT(estimates[i].particle_count, 0);
     EXPECT_GE(estimates[i].covariance[0][0], 0.0);
@@ -131,7 +134,8 @@ TEST(Replay, BadMessagesAreCountedAndSkipped) {
   EXPECT_EQ(reasons["wrong_size"], injected);
   EXPECT_EQ(reasons["non_finite"], injected);
   // And it kept localizing.
-  const auto errors = position_errors(service::read_tum(out + ".txt"), service::read_tum(sim_dir() + "/gt.txt"));
+  const auto errors =
+      position_errors(service::read_tum(out + ".txt"), service::read_tum(sim_dir() + "/gt.txt"));
   EXPECT_LT(median_of(errors), 0.15);
 }
 
@@ -142,14 +146,15 @@ TEST(Replay, BadArgumentsAndFiles) {
   r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--log is required"), std::string::npos) << r.output;
-  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") + " --log /nonexistent.lcm");
+  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") +
+          " --log /nonexistent.lcm");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("/nonexistent.lcm"), std::string::npos) << r.output;
   r = run(bin("raymcl-replay") + " --map /nonexistent.ply --log " + sim_dir() + "/sim.lcm");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("/nonexistent.ply"), std::string::npos) << r.output;
-  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") + " --log " +
-          sim_dir() + "/sim.lcm --init-pose 1,2");
+  r = run(bin("raymcl-replay") + " --map " + source("maps/room/room.ply") + " --log " + sim_dir() +
+          "/sim.lcm --init-pose 1,2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--init-pose"), std::string::npos) << r.output;
 }

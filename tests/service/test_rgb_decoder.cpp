@@ -50,9 +50,12 @@ TEST(RgbDecoder, RawRgb) {
 TEST(RgbDecoder, RawRgbOfTheWrongSize) {
   RgbImage out;
   Rejection why;
-  EXPECT_FALSE(decode_rgb(frame(3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(17)), out, why));
+  EXPECT_FALSE(decode_rgb(
+      frame(3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(17)), out, why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
-  EXPECT_NE(why.message.find("KINECT_FRAME: kinect.image_msg_t.image_data_nbytes"), std::string::npos) << why.message;
+  EXPECT_NE(why.message.find("KINECT_FRAME: kinect.image_msg_t.image_data_nbytes"),
+            std::string::npos)
+      << why.message;
 }
 
 TEST(RgbDecoder, NoImage) {
@@ -69,11 +72,14 @@ TEST(RgbDecoder, ClaimsAreChecked) {
   f.image.image_data_nbytes = 5;
   EXPECT_FALSE(decode_rgb(f, out, why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
-  EXPECT_FALSE(decode_rgb(frame(-3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(18)), out, why));
+  EXPECT_FALSE(decode_rgb(
+      frame(-3, 2, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(18)), out, why));
   EXPECT_EQ(why.reason, Reason::kBadSize);
-  EXPECT_FALSE(decode_rgb(frame(5000, 1, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(15000)), out, why));
+  EXPECT_FALSE(decode_rgb(
+      frame(5000, 1, kinect::image_msg_t::VIDEO_RGB, std::vector<std::uint8_t>(15000)), out, why));
   EXPECT_EQ(why.reason, Reason::kOversized);
-  EXPECT_FALSE(decode_rgb(frame(3, 2, kinect::image_msg_t::VIDEO_BAYER, std::vector<std::uint8_t>(6)), out, why));
+  EXPECT_FALSE(decode_rgb(
+      frame(3, 2, kinect::image_msg_t::VIDEO_BAYER, std::vector<std::uint8_t>(6)), out, why));
   EXPECT_EQ(why.reason, Reason::kBadFormat);
 }
 
@@ -91,12 +97,17 @@ TEST(RgbDecoder, JpegNeedsADecoder) {
 TEST(RgbDecoder, JpegFailuresAreRejections) {
   RgbImage out;
   Rejection why;
-  EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0x00, 1, 2}), out, why, fake_jpeg(4, 2)));
+  EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0x00, 1, 2}), out, why,
+                          fake_jpeg(4, 2)));
   EXPECT_EQ(why.reason, Reason::kJpeg);
-  EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why, fake_jpeg(5, 2)));
+  EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why,
+                          fake_jpeg(5, 2)));
   EXPECT_EQ(why.reason, Reason::kBadSize);
-  const JpegDecoder throws = [](const std::uint8_t*, std::size_t, RgbImage&) -> bool { throw std::runtime_error("boom"); };
-  EXPECT_FALSE(decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why, throws));
+  const JpegDecoder throws = [](const std::uint8_t*, std::size_t, RgbImage&) -> bool {
+    throw std::runtime_error("boom");
+  };
+  EXPECT_FALSE(
+      decode_rgb(frame(4, 2, kinect::image_msg_t::VIDEO_RGB_JPEG, {0xff, 1, 2}), out, why, throws));
   EXPECT_EQ(why.reason, Reason::kInternal);
 }
 

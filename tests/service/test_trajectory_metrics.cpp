@@ -77,8 +77,9 @@ TEST(TrajectoryMetrics, RotationErrorIsTheAngleOfTheRelativeRotation) {
   std::vector<StampedEstimate> est;
   for (const auto& t : truth) {
     StampedEstimate e{t.utime, t.T_map_cam, diag_cov(0.1), 1.0};
-    e.T_map_cam.linear() = e.T_map_cam.linear() * Eigen::AngleAxisd(2.0 * M_PI / 180.0,
-                                                                    Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+    e.T_map_cam.linear() =
+        e.T_map_cam.linear() *
+        Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
     est.push_back(e);
   }
   const RunMetrics m = evaluate_run(est, truth);
@@ -92,9 +93,7 @@ TEST(TrajectoryMetrics, WithinThreeSigmaRewardsAnHonestCovariance) {
   const int n = 4000;
   const auto truth = truth_walk(n);
   Eigen::Matrix3d A;
-  A << 0.20, 0.00, 0.00,
-       0.08, 0.10, 0.00,
-       0.01, 0.02, 0.03;
+  A << 0.20, 0.00, 0.00, 0.08, 0.10, 0.00, 0.01, 0.02, 0.03;
   const Eigen::Matrix3d P = A * A.transpose();
   std::mt19937_64 rng(42);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -128,7 +127,8 @@ TEST(TrajectoryMetrics, LostNeedsALongContinuousExcursion) {
     std::vector<StampedEstimate> est;
     for (const auto& t : truth) {
       StampedEstimate e{t.utime, t.T_map_cam, diag_cov(0.2), 1.0};
-      const auto start = std::llround(start_s * 1e6), end = std::llround((start_s + length_s) * 1e6);
+      const auto start = std::llround(start_s * 1e6),
+                 end = std::llround((start_s + length_s) * 1e6);
       if (t.utime >= start && t.utime < end) e.T_map_cam.translation().x() += 2.0;
       est.push_back(e);
     }

@@ -1,11 +1,11 @@
 #include "test_support.hpp"
 
-#include "raymcl/mesh_builder.hpp"
-
 #include <unistd.h>
 
 #include <filesystem>
 #include <string>
+
+#include "raymcl/mesh_builder.hpp"
 
 namespace raymcl::test {
 

@@ -10,10 +10,10 @@
 /// Skips a test that cannot run here — or, under CI=true, fails it: CI runs everything but what
 /// needs hardware or ../shared/data (RAYMCL_SKIP_ALLOWED), so a missing package, a network
 /// namespace that cannot be made or a tool that was not built is a CI failure, not a quiet pass.
-#define RAYMCL_SKIP_UNLESS_CI(reason)                                                        \
-  do {                                                                                       \
-    if (raymcl::test::running_in_ci()) FAIL() << "needed in CI (CI=true): " << reason;       \
-    GTEST_SKIP() << reason;                                                                  \
+#define RAYMCL_SKIP_UNLESS_CI(reason)                                                  \
+  do {                                                                                 \
+    if (raymcl::test::running_in_ci()) FAIL() << "needed in CI (CI=true): " << reason; \
+    GTEST_SKIP() << reason;                                                            \
   } while (false)
 
 /// A skip CI accepts too: the test needs hardware CI cannot have, or ../shared/data.

@@ -2,7 +2,6 @@
 // per-run JSON with every key and values in range, PNG plots and pictures of the stated size,
 // one-line errors with exit 2 for bad arguments and 1 for bad files.
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <lcm/lcm-cpp.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
@@ -18,10 +18,10 @@
 
 #include "fovis/update_t.hpp"
 #include "kinect/frame_msg_t.hpp"
+#include "program_runner.hpp"
 #include "raymcl/depth_renderer.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
-#include "program_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -80,7 +80,8 @@ void write_synthetic_log(const std::string& log_path, const std::string& gt_path
     frame.depth.depth_data_format = kinect::depth_msg_t::DEPTH_MM;
     frame.depth.compression = kinect::depth_msg_t::COMPRESSION_NONE;
     for (const float d : rendered.depth_m) {
-      const auto mm = static_cast<std::uint16_t>(std::isfinite(d) && d < 8.0f ? std::lround(d * 1000.0f) : 0);
+      const auto mm =
+          static_cast<std::uint16_t>(std::isfinite(d) && d < 8.0f ? std::lround(d * 1000.0f) : 0);
       frame.depth.depth_data.push_back(static_cast<std::uint8_t>(mm & 0xff));
       frame.depth.depth_data.push_back(static_cast<std::uint8_t>(mm >> 8));
     }
@@ -94,7 +95,8 @@ void write_synthetic_log(const std::string& log_path, const std::string& gt_path
       vo.timestamp = utime;
       vo.prev_timestamp = truth[i - 1].utime;
       for (int k = 0; k < 3; ++k) vo.translation[k] = delta.translation()[k];
-      vo.rotation[0] = q.w(), vo.rotation[1] = q.x(), vo.rotation[2] = q.y(), vo.rotation[3] = q.z();
+      vo.rotation[0] = q.w(), vo.rotation[1] = q.x(), vo.rotation[2] = q.y(),
+      vo.rotation[3] = q.z();
       for (int r = 0; r < 6; ++r) vo.covariance[r][r] = r < 3 ? 1e-4 : 1e-5;
       vo.estimate_status = fovis::update_t::ESTIMATE_VALID;
       write("KINECT_REL_ODOMETRY", vo, utime);
@@ -111,9 +113,9 @@ class EvalView : public ::testing::Test {
     log_ = dir_ + "/room.lcm";
     gt_ = dir_ + "/room_gt.txt";
     if (fs::exists(kBin + "raymcl-sim")) {
-      const std::string cmd = kBin + "raymcl-sim --map " + kRoom + " --path tour --frames " + std::to_string(kFrames) +
-                              " --no-rgb --seed 5 --quiet --out-log " + log_ + " --gt-tum " + gt_ + " >" + dir_ +
-                              "/sim.txt 2>&1";
+      const std::string cmd = kBin + "raymcl-sim --map " + kRoom + " --path tour --frames " +
+                              std::to_string(kFrames) + " --no-rgb --seed 5 --quiet --out-log " +
+                              log_ + " --gt-tum " + gt_ + " >" + dir_ + "/sim.txt 2>&1";
       ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir_ + "/sim.txt");
     } else {
       write_synthetic_log(log_, gt_);
@@ -134,7 +136,8 @@ class EvalView : public ::testing::Test {
   }
 
   // A failing run: the exit code and exactly one stderr line naming the tool.
-  static void expect_error(const std::string& tool, const std::string& args, int code, const std::string& needle = "") {
+  static void expect_error(const std::string& tool, const std::string& args, int code,
+                           const std::string& needle = "") {
     test::expect_one_line_error(run(tool, args), tool, code, needle, tool + " " + args);
   }
 
@@ -160,9 +163,10 @@ class EvalView : public ::testing::Test {
 
 TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
   const std::string json = path("runs.json"), plots = path("plots");
-  const ProgramResult r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
-                                          " --particles 25,50 --runs 2 --jobs 2 --seed 7 --json " + json +
-                                          " --plot-dir " + plots + " --plot-size 800,500 --quiet");
+  const ProgramResult r =
+      run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
+                             " --particles 25,50 --runs 2 --jobs 2 --seed 7 --json " + json +
+                             " --plot-dir " + plots + " --plot-size 800,500 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   // The table: a header, a rule and one row per count.
   EXPECT_NE(r.out.find("| particles |"), std::string::npos) << r.out;
@@ -173,7 +177,8 @@ TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
   const std::string text = read_file(json);
   const std::regex object(R"(\{[^{}]*\})");
   std::vector<std::string> runs;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), object); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), object);
+       it != std::sregex_iterator(); ++it)
     runs.push_back(it->str());
   ASSERT_EQ(runs.size(), 4u) << text;
   const auto number = [](const std::string& obj, const std::string& key) {
@@ -184,12 +189,13 @@ TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
   };
   std::vector<std::pair<int, int>> seen;
   for (const std::string& obj : runs) {
-    for (const char* key : {"particles", "seed", "median_error_m", "rms_error_m", "median_rot_deg", "within_3sigma",
-                            "ms_per_frame"})
+    for (const char* key : {"particles", "seed", "median_error_m", "rms_error_m", "median_rot_deg",
+                            "within_3sigma", "ms_per_frame"})
       EXPECT_TRUE(std::isfinite(number(obj, key))) << key << " in " << obj;
     EXPECT_TRUE(std::regex_search(obj, std::regex(R"("lost": (true|false))"))) << obj;
     EXPECT_NE(obj.find("\"ok\": true"), std::string::npos) << obj;
-    seen.emplace_back(static_cast<int>(number(obj, "particles")), static_cast<int>(number(obj, "seed")));
+    seen.emplace_back(static_cast<int>(number(obj, "particles")),
+                      static_cast<int>(number(obj, "seed")));
     EXPECT_GE(number(obj, "median_error_m"), 0.0);
     EXPECT_LT(number(obj, "median_error_m"), 0.5) << obj;  // tracking from the true start pose
     EXPECT_GE(number(obj, "rms_error_m"), 0.0);
@@ -210,13 +216,15 @@ TEST_F(EvalView, EvalWritesTableJsonAndPlots) {
 TEST_F(EvalView, EvalRunsAreDeterministicPerSeed) {
   // Same seed, jobs 1 vs 2 (single- vs multi-threaded runs): the same accuracy numbers.
   const auto errors = [&](const std::string& jobs) {
-    const ProgramResult r = run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
-                                            " --particles 20 --runs 2 --jobs " + jobs + " --quiet --json " +
-                                            path("det" + jobs + ".json"));
+    const ProgramResult r =
+        run("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --config " + kConfig +
+                               " --particles 20 --runs 2 --jobs " + jobs + " --quiet --json " +
+                               path("det" + jobs + ".json"));
     EXPECT_EQ(r.code, 0) << r.err;
     std::string text = read_file(path("det" + jobs + ".json"));
     // Drop the timing fields, which differ run to run.
-    text = std::regex_replace(text, std::regex(R"re("(ms_per_frame|wall_ms_per_frame)": [^,}]*)re"), "");
+    text = std::regex_replace(text, std::regex(R"re("(ms_per_frame|wall_ms_per_frame)": [^,}]*)re"),
+                              "");
     return text;
   };
   EXPECT_EQ(errors("1"), errors("2"));
@@ -234,22 +242,28 @@ TEST_F(EvalView, EvalErrors) {
   expect_error("raymcl-eval", base + " --init-pose 1,2", 2, "--init-pose");
   expect_error("raymcl-eval", base + " --no-such-flag", 2);
   expect_error("raymcl-eval", "--log " + log_ + " --gt " + gt_, 2, "map");
-  expect_error("raymcl-eval", "--log " + path("missing.lcm") + " --gt " + gt_ + " --map " + kRoom, 1, "missing.lcm");
-  expect_error("raymcl-eval", "--log " + log_ + " --gt " + path("missing.txt") + " --map " + kRoom, 1, "missing.txt");
-  expect_error("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --map " + path("missing.ply"), 1, "missing.ply");
-  expect_error("raymcl-eval", "--log " + gt_ + " --gt " + gt_ + " --map " + kRoom, 1, "room_gt.txt");
+  expect_error("raymcl-eval", "--log " + path("missing.lcm") + " --gt " + gt_ + " --map " + kRoom,
+               1, "missing.lcm");
+  expect_error("raymcl-eval", "--log " + log_ + " --gt " + path("missing.txt") + " --map " + kRoom,
+               1, "missing.txt");
+  expect_error("raymcl-eval", "--log " + log_ + " --gt " + gt_ + " --map " + path("missing.ply"), 1,
+               "missing.ply");
+  expect_error("raymcl-eval", "--log " + gt_ + " --gt " + gt_ + " --map " + kRoom, 1,
+               "room_gt.txt");
   EXPECT_EQ(run("raymcl-eval", "--help").code, 0);
 }
 
 TEST_F(EvalView, ViewMapWritesAPictureOfTheStatedSize) {
   const std::string est = path("est.txt"), out_log = path("out.lcm");
-  const ProgramResult replay = run("raymcl-replay", "--log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
-                                                 " --tum-out " + est + " --out-log " + out_log + " --quiet");
+  const ProgramResult replay =
+      run("raymcl-replay", "--log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
+                               " --tum-out " + est + " --out-log " + out_log + " --quiet");
   ASSERT_EQ(replay.code, 0) << replay.err;
 
   const std::string png = path("map.png");
-  ProgramResult r = run("raymcl-view", "map --config " + kConfig + " --tum " + est + " --gt " + gt_ + " --particles-log " +
-                                    out_log + " --out " + png + " --size 640");
+  ProgramResult r =
+      run("raymcl-view", "map --config " + kConfig + " --tum " + est + " --gt " + gt_ +
+                             " --particles-log " + out_log + " --out " + png + " --size 640");
   ASSERT_EQ(r.code, 0) << r.err;
   const cv::Mat image = cv::imread(png);
   ASSERT_FALSE(image.empty());
@@ -266,25 +280,30 @@ TEST_F(EvalView, ViewMapWritesAPictureOfTheStatedSize) {
   ASSERT_EQ(r.code, 0) << r.err;
   expect_png(png, 1000, 0);
 
-  expect_error("raymcl-view", "map --map " + kRoom + " --particles-log " + out_log + " --frame 999 --out " + png, 1,
-               "999");
-  expect_error("raymcl-view", "map --map " + kRoom + " --particles-log " + log_ + " --out " + png, 1,
-               "RAYMCL_PARTICLES");
-  expect_error("raymcl-view", "map --map " + path("missing.ply") + " --out " + png, 1, "missing.ply");
+  expect_error("raymcl-view",
+               "map --map " + kRoom + " --particles-log " + out_log + " --frame 999 --out " + png,
+               1, "999");
+  expect_error("raymcl-view", "map --map " + kRoom + " --particles-log " + log_ + " --out " + png,
+               1, "RAYMCL_PARTICLES");
+  expect_error("raymcl-view", "map --map " + path("missing.ply") + " --out " + png, 1,
+               "missing.ply");
 }
 
 TEST_F(EvalView, ViewDepthWritesAPictureOfTheStatedSize) {
   const std::string png = path("depth.png");
-  ProgramResult r = run("raymcl-view", "depth --log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
-                                    " --frame 10 --out " + png + " --size 800");
+  ProgramResult r =
+      run("raymcl-view", "depth --log " + log_ + " --config " + kConfig + " --init-tum " + gt_ +
+                             " --frame 10 --out " + png + " --size 800");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_png(png, 800, 0);
   r = run("raymcl-view", "depth --log " + log_ + " --map " + kRoom + " --init-tum " + gt_ +
                              " --pose best --out " + png + " --size 500");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_png(png, 500, 0);
-  expect_error("raymcl-view", "depth --log " + log_ + " --map " + kRoom + " --init-tum " + gt_ +
-                                  " --frame 500 --out " + png, 1, "past the last frame");
+  expect_error("raymcl-view",
+               "depth --log " + log_ + " --map " + kRoom + " --init-tum " + gt_ +
+                   " --frame 500 --out " + png,
+               1, "past the last frame");
 }
 
 TEST_F(EvalView, ViewErrors) {
@@ -297,10 +316,14 @@ TEST_F(EvalView, ViewErrors) {
   expect_error("raymcl-view", "map --map " + kRoom + " --out " + png + " --size 5", 2, "--size");
   expect_error("raymcl-view", "map --map " + kRoom + " --out " + png + " --frame 3", 2, "--frame");
   expect_error("raymcl-view", "depth --map " + kRoom + " --out " + png, 2, "--log");
-  expect_error("raymcl-view", "depth --log " + log_ + " --map " + kRoom + " --out " + png + " --pose foo", 2, "--pose");
-  expect_error("raymcl-view", "depth --log " + log_ + " --map " + kRoom + " --out " + png + " --intrinsics 1,2", 2,
+  expect_error("raymcl-view",
+               "depth --log " + log_ + " --map " + kRoom + " --out " + png + " --pose foo", 2,
+               "--pose");
+  expect_error("raymcl-view",
+               "depth --log " + log_ + " --map " + kRoom + " --out " + png + " --intrinsics 1,2", 2,
                "intrinsics");
-  expect_error("raymcl-view", "map --map " + kRoom + " --tum " + path("missing.txt") + " --out " + png, 1,
+  expect_error("raymcl-view",
+               "map --map " + kRoom + " --tum " + path("missing.txt") + " --out " + png, 1,
                "missing.txt");
   expect_error("raymcl-view", "map --map " + kRoom + " --out /nonexistent/dir/x.png", 1, "x.png");
   EXPECT_EQ(run("raymcl-view", "--help").code, 0);
@@ -322,21 +345,26 @@ TEST_F(EvalView, PublishedCovarianceCoversTheErrorOverSeeds) {
     const std::string log = path("cal" + std::to_string(tour) + ".lcm");
     const std::string gt = path("cal" + std::to_string(tour) + ".txt");
     const std::string json = path("cal" + std::to_string(tour) + ".json");
-    const ProgramResult sim = run("raymcl-sim", "--map " + kRoom + " --path tour --frames 60 --no-rgb --seed " +
-                                                    std::to_string(tour) + " --quiet --out-log " + log + " --gt-tum " + gt);
+    const ProgramResult sim = run(
+        "raymcl-sim", "--map " + kRoom + " --path tour --frames 60 --no-rgb --seed " +
+                          std::to_string(tour) + " --quiet --out-log " + log + " --gt-tum " + gt);
     ASSERT_EQ(sim.code, 0) << sim.err;
-    const ProgramResult r = run("raymcl-eval", "--log " + log + " --gt " + gt + " --config " + kConfig +
-                                                   " --particles 200 --runs 8 --jobs 2 --seed 1 --json " + json + " --quiet");
+    const ProgramResult r =
+        run("raymcl-eval", "--log " + log + " --gt " + gt + " --config " + kConfig +
+                               " --particles 200 --runs 8 --jobs 2 --seed 1 --json " + json +
+                               " --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string text = read_file(json);
     const std::regex share(R"("within_3sigma": ([0-9.eE+-]+))");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), share); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), share);
+         it != std::sregex_iterator(); ++it) {
       covered += std::stod((*it)[1]);
       ++runs;
     }
   }
   ASSERT_EQ(runs, 24);
   const double pooled = covered / runs;
-  std::printf("published 3-sigma ellipsoid covers %.1f %% of estimates (24 runs)\n", 100.0 * pooled);
+  std::printf("published 3-sigma ellipsoid covers %.1f %% of estimates (24 runs)\n",
+              100.0 * pooled);
   EXPECT_GE(pooled, 0.75);
 }

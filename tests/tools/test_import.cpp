@@ -4,8 +4,6 @@
 // VO against the folder; bad folders give one line, a non-zero exit and no log.
 #include <gtest/gtest.h>
 
-#include "test_support.hpp"
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +21,7 @@
 #include "raymcl/pose.hpp"
 #include "raymcl/service/depth_decoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
+#include "test_support.hpp"
 
 namespace {
 

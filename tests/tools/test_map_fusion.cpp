@@ -5,8 +5,6 @@
 // exit and no half-written file.
 #include <gtest/gtest.h>
 
-#include "test_support.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +21,7 @@
 #include "raymcl/service/tum_trajectory.hpp"
 #include "rigid_transform_file.hpp"
 #include "surface_distance.hpp"
+#include "test_support.hpp"
 
 namespace {
 

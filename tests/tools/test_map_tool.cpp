@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "raymcl/mesh_io.hpp"
 #include "program_runner.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -90,9 +90,11 @@ TEST_F(MapTool, ConvertRewritesAsBinaryPly) {
 
 TEST_F(MapTool, ExtrudesAsciiPgmWithRowOrderAndNegate) {
   // 4 × 3 pixels, P2 with comments. Top image row black = occupied = the largest map y.
-  write(path("top.pgm"), "P2\n# a comment\n4 3\n# another\n255\n0 0 0 0\n254 254 254 254\n254 254 254 254\n");
+  write(path("top.pgm"),
+        "P2\n# a comment\n4 3\n# another\n255\n0 0 0 0\n254 254 254 254\n254 254 254 254\n");
   write(path("top.yaml"), "image: top.pgm\nresolution: 1.0\norigin: [10.0, 20.0, 0.0]\n");
-  ProgramResult r = run("extrude " + path("top.yaml") + " " + path("top.ply") + " --no-floor --no-ceiling");
+  ProgramResult r =
+      run("extrude " + path("top.yaml") + " " + path("top.ply") + " --no-floor --no-ceiling");
   ASSERT_EQ(r.code, 0) << r.err;
   auto mesh = raymcl::load_mesh(path("top.ply"));
   // One 4 × 1 wall block: 4 sides + top.
@@ -102,7 +104,8 @@ TEST_F(MapTool, ExtrudesAsciiPgmWithRowOrderAndNegate) {
 
   // negate: white is occupied, so the two bottom rows become the wall block.
   write(path("neg.yaml"), "image: top.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n");
-  r = run("extrude " + path("neg.yaml") + " " + path("neg.ply") + " --height 3 --no-floor --no-ceiling");
+  r = run("extrude " + path("neg.yaml") + " " + path("neg.ply") +
+          " --height 3 --no-floor --no-ceiling");
   ASSERT_EQ(r.code, 0) << r.err;
   mesh = raymcl::load_mesh(path("neg.ply"));
   EXPECT_EQ(mesh.triangles.size(), 10u);
@@ -110,8 +113,10 @@ TEST_F(MapTool, ExtrudesAsciiPgmWithRowOrderAndNegate) {
 
   // A box list in both forms.
   write(path("boxes.yaml"),
-        "boxes:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n  - {name: b, center: [3, 3, 1], size: [1, 2, 2]}\n");
-  r = run("extrude " + path("top.yaml") + " " + path("boxes.ply") + " --boxes " + path("boxes.yaml"));
+        "boxes:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n  - {name: b, center: [3, 3, 1], size: [1, "
+        "2, 2]}\n");
+  r = run("extrude " + path("top.yaml") + " " + path("boxes.ply") + " --boxes " +
+          path("boxes.yaml"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("2 boxes"), std::string::npos) << r.out;
   mesh = raymcl::load_mesh(path("boxes.ply"));
@@ -186,23 +191,28 @@ TEST_F(MapTool, BadFilesExitOneNamingTheFile) {
   write(path("badorigin.yaml"), "image: x.pgm\nresolution: 0.1\norigin: [0, 0]\n");
   expect_error("extrude " + path("badorigin.yaml") + " " + path("o.ply"), 1, "key 'origin'");
   write(path("syntax.yaml"), "image: [x.pgm\n");
-  expect_error("extrude " + path("syntax.yaml") + " " + path("o.ply"), 1, path("syntax.yaml") + ": line");
+  expect_error("extrude " + path("syntax.yaml") + " " + path("o.ply"), 1,
+               path("syntax.yaml") + ": line");
 
   // The image is resolved next to the YAML.
   write(path("noimage.yaml"), "image: absent.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-  expect_error("extrude " + path("noimage.yaml") + " " + path("o.ply"), 1, path("absent.pgm") + ": no such file");
+  expect_error("extrude " + path("noimage.yaml") + " " + path("o.ply"), 1,
+               path("absent.pgm") + ": no such file");
   write(path("short.pgm"), std::string("P5\n4 4\n255\n") + std::string(5, '\0'));
   write(path("short.yaml"), "image: short.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-  expect_error("extrude " + path("short.yaml") + " " + path("o.ply"), 1, path("short.pgm") + ": truncated");
+  expect_error("extrude " + path("short.yaml") + " " + path("o.ply"), 1,
+               path("short.pgm") + ": truncated");
   write(path("notpgm.pgm"), "P6\n1 1\n255\nabc");
   write(path("notpgm.yaml"), "image: notpgm.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
   expect_error("extrude " + path("notpgm.yaml") + " " + path("o.ply"), 1, "not a PGM");
 
   write(path("ok.pgm"), "P2 2 1 255 0 254\n");
   write(path("ok.yaml"), "image: ok.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-  write(path("boxes.yaml"), "boxes:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n  - {min: [0, 0, 0], max: [1, 1]}\n");
-  expect_error("extrude " + path("ok.yaml") + " " + path("o.ply") + " --boxes " + path("boxes.yaml"), 1,
-               path("boxes.yaml") + ": key 'boxes[1].max'");
+  write(path("boxes.yaml"),
+        "boxes:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n  - {min: [0, 0, 0], max: [1, 1]}\n");
+  expect_error(
+      "extrude " + path("ok.yaml") + " " + path("o.ply") + " --boxes " + path("boxes.yaml"), 1,
+      path("boxes.yaml") + ": key 'boxes[1].max'");
   expect_error("extrude " + path("ok.yaml") + " " + path("nodir/o.ply"), 1, path("nodir/o.ply"));
   EXPECT_EQ(run("extrude " + path("ok.yaml") + " " + path("o.ply")).code, 0);
 }

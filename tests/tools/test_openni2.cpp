@@ -8,15 +8,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -87,13 +86,15 @@ std::vector<Frame> read_frames(const std::string& path) {
 class Openni2Test : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kTool)) RAYMCL_SKIP_UNLESS_CI("raymcl-openni2 not built (OpenNI2 not found at configure time)");
+    if (!std::filesystem::exists(kTool))
+      RAYMCL_SKIP_UNLESS_CI("raymcl-openni2 not built (OpenNI2 not found at configure time)");
     dir_ = fresh_dir(unique_test_dir_name("openni2"));
   }
   /// Runs the tool on the Dummy device; skips the test when this OpenNI2 has no Dummy driver.
   CommandResult run_dummy(const std::string& args) {
     const CommandResult r = run(kTool + " --device Dummy " + args);
-    if (r.exit_code != 0 && r.output.find("cannot open OpenNI2 device 'Dummy'") != std::string::npos)
+    if (r.exit_code != 0 &&
+        r.output.find("cannot open OpenNI2 device 'Dummy'") != std::string::npos)
       skip_ = true;
     return r;
   }
@@ -101,10 +102,13 @@ class Openni2Test : public ::testing::Test {
   bool skip_ = false;
 };
 
-#define SKIP_WITHOUT_DUMMY(r)                                                                    \
-  if (skip_) RAYMCL_SKIP_UNLESS_CI("this OpenNI2 installation has no Dummy device driver: " << (r).output)
+#define SKIP_WITHOUT_DUMMY(r) \
+  if (skip_)                  \
+  RAYMCL_SKIP_UNLESS_CI("this OpenNI2 installation has no Dummy device driver: " << (r).output)
 
-int count_lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 TEST_F(Openni2Test, DummyFramesDecode) {
   const auto r = run_dummy("--frames 12 --zlib --quiet --out-log " + dir_ + "/d.lcm");
@@ -140,13 +144,15 @@ TEST_F(Openni2Test, DummyFramesDecode) {
   EXPECT_NE(frames.front().depth.depth_mm, frames.back().depth.depth_mm);
   // The base is the wall clock when the first frame arrived (epoch microseconds).
   const auto now = std::chrono::duration_cast<std::chrono::microseconds>(
-                       std::chrono::system_clock::now().time_since_epoch()).count();
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();
   EXPECT_LT(std::abs(now - frames.front().msg.timestamp), 60'000'000);
 }
 
 TEST_F(Openni2Test, PublishesOnTheBus) {
   // LCM's file:// provider in write mode stands in for the bus: what is published lands in a log.
-  const auto r = run_dummy("--frames 5 --quiet --channel CAMERA_X --lcm-url 'file://" + dir_ + "/bus.lcm?mode=w'");
+  const auto r = run_dummy("--frames 5 --quiet --channel CAMERA_X --lcm-url 'file://" + dir_ +
+                           "/bus.lcm?mode=w'");
   SKIP_WITHOUT_DUMMY(r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto events = read_log(dir_ + "/bus.lcm");
@@ -200,8 +206,9 @@ void unrepair(const std::string& path) {
     const std::size_t at = static_cast<std::size_t>(it - data.begin());
     const std::size_t header = at - 4 - 28;
     data[header + 4] = 3;  // RECORD_INT_PROPERTY
-    const char fields[] = {15, 0, 0, 0, 'x', 'n', 'I', 's', 'G', 'e', 'n', 'e', 'r', 'a', 't', 'i', 'n', 'g', 0,
-                           8, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+    const char fields[] = {15,  0,   0,   0,   'x', 'n', 'I', 's', 'G', 'e', 'n',
+                           'e', 'r', 'a', 't', 'i', 'n', 'g', 0,   8,   0,   0,
+                           0,   1,   0,   0,   0,   0,   0,   0,   0};
     std::memcpy(&data[header + 28], fields, sizeof fields);
     ++restored;
   }
@@ -229,8 +236,9 @@ TEST_F(Openni2Test, RecordingPlaysBack) {
   std::size_t skipped = 0;
   auto first = play.end();
   for (; skipped < live.size() && first == play.end(); ++skipped)
-    first = std::find_if(play.begin(), play.end(),
-                         [&](const Frame& p) { return p.depth.depth_mm == live[skipped].depth.depth_mm; });
+    first = std::find_if(play.begin(), play.end(), [&](const Frame& p) {
+      return p.depth.depth_mm == live[skipped].depth.depth_mm;
+    });
   --skipped;
   ASSERT_NE(first, play.end()) << "no live frame is in the recording";
   EXPECT_LE(skipped, 2u);
@@ -252,7 +260,8 @@ TEST_F(Openni2Test, RecordingPlaysBack) {
     if (p.has_colour) {
       EXPECT_EQ(p.colour.width, 320);
       EXPECT_EQ(p.colour.at(0, 0)[2], 255);
-      colour_seen_live += std::any_of(live.begin(), live.end(), [&](const Frame& l) { return l.colour.rgb == p.colour.rgb; });
+      colour_seen_live += std::any_of(live.begin(), live.end(),
+                                      [&](const Frame& l) { return l.colour.rgb == p.colour.rgb; });
     }
   }
   EXPECT_GE(colour_seen_live, static_cast<int>(live.size()) / 2);
@@ -260,13 +269,16 @@ TEST_F(Openni2Test, RecordingPlaysBack) {
 
 TEST_F(Openni2Test, UnplayableRecordingTimesOut) {
   const std::string oni = dir_ + "/rec.oni";
-  const auto r = run_dummy("--frames 3 --quiet --record " + oni + " --out-log " + dir_ + "/live.lcm");
+  const auto r =
+      run_dummy("--frames 3 --quiet --record " + oni + " --out-log " + dir_ + "/live.lcm");
   SKIP_WITHOUT_DUMMY(r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   unrepair(oni);
   const auto start = std::chrono::steady_clock::now();
-  const auto p = run(kTool + " --quiet --timeout 1 --device " + oni + " --out-log " + dir_ + "/play.lcm");
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto p =
+      run(kTool + " --quiet --timeout 1 --device " + oni + " --out-log " + dir_ + "/play.lcm");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(p.exit_code, 1) << p.output;
   EXPECT_NE(p.output.find("no frame from " + oni + " for 1.0 s"), std::string::npos) << p.output;
   EXPECT_EQ(count_lines(p.output), 1) << p.output;
@@ -277,14 +289,17 @@ TEST_F(Openni2Test, NoDevice) {
   const auto r = run(kTool + " --out-log " + dir_ + "/x.lcm");
   if (r.exit_code == 0) RAYMCL_SKIP_ALLOWED("a real OpenNI2 device is connected");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("raymcl-openni2: no OpenNI2 device found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("raymcl-openni2: no OpenNI2 device found"), std::string::npos)
+      << r.output;
   EXPECT_EQ(count_lines(r.output), 1) << r.output;
 }
 
 TEST_F(Openni2Test, BadUriAndMissingRecording) {
   auto r = run(kTool + " --device NoSuchDevice --out-log " + dir_ + "/x.lcm");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("raymcl-openni2: cannot open OpenNI2 device 'NoSuchDevice'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("raymcl-openni2: cannot open OpenNI2 device 'NoSuchDevice'"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(count_lines(r.output), 1) << r.output;
   r = run(kTool + " --device " + dir_ + "/missing.oni --out-log " + dir_ + "/x.lcm");
   EXPECT_EQ(r.exit_code, 1);
@@ -292,13 +307,15 @@ TEST_F(Openni2Test, BadUriAndMissingRecording) {
   EXPECT_EQ(count_lines(r.output), 1) << r.output;
   r = run(kTool + " --device Dummy --out-log /nonexistent/dir/x.lcm");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("/nonexistent/dir/x.lcm: cannot write LCM log"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/dir/x.lcm: cannot write LCM log"), std::string::npos)
+      << r.output;
   EXPECT_EQ(count_lines(r.output), 1) << r.output;
 }
 
 TEST_F(Openni2Test, BadArguments) {
-  for (const std::string args : {"--rate -1", "--jpeg 0", "--jpeg 101", "--frames -2", "--timeout 0", "--bogus",
-                                 "--zlib-level 12", "--no-rgb --jpeg 50", "--out-log a.lcm --lcm-url udpm://"}) {
+  for (const std::string args :
+       {"--rate -1", "--jpeg 0", "--jpeg 101", "--frames -2", "--timeout 0", "--bogus",
+        "--zlib-level 12", "--no-rgb --jpeg 50", "--out-log a.lcm --lcm-url udpm://"}) {
     const auto r = run(kTool + " " + args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
     EXPECT_EQ(r.output.rfind("raymcl-openni2: ", 0), 0u) << r.output;

@@ -24,9 +24,9 @@ TEST(TimestampMapper, KeepsDeviceSpacingFromTheBase) {
 TEST(TimestampMapper, BridgesStepsBackAndJumps) {
   TimestampMapper m(33'333, 1'000'000);
   const std::int64_t t0 = m.map(500'000, 0);
-  const std::int64_t t1 = m.map(0, 0);            // a recording looped: back to its start
-  const std::int64_t t2 = m.map(0, 0);            // the same stamp twice
-  const std::int64_t t3 = m.map(9'000'000, 0);    // a 9 s jump (device reset)
+  const std::int64_t t1 = m.map(0, 0);          // a recording looped: back to its start
+  const std::int64_t t2 = m.map(0, 0);          // the same stamp twice
+  const std::int64_t t3 = m.map(9'000'000, 0);  // a 9 s jump (device reset)
   const std::int64_t t4 = m.map(9'033'000, 0);
   EXPECT_EQ(t1 - t0, 33'333);
   EXPECT_EQ(t2 - t1, 33'333);

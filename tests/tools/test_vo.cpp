@@ -15,7 +15,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -40,11 +39,13 @@ const std::string kVo = bin("raymcl-vo");
 const std::string kSmallIntrinsics = std::string(" --intrinsics ") + kTestIntrinsics;
 
 /// A tour through the office without simulated VO (dir/sim.lcm, dir/gt.txt).
-CommandResult simulate(const std::string& dir, int frames, int seed, const std::string& extra = "") {
-  return run(bin("raymcl-sim") + " --map " + source("maps/office/office.ply") + " --path tour --frames " +
-             std::to_string(frames) + " --rate 10 --seed " + std::to_string(seed) + kSmallIntrinsics +
-             " --quiet --vo-dropout 1 --vo-dropout-status missing --out-log " + dir + "/sim.lcm --gt-tum " + dir +
-             "/gt.txt " + extra);
+CommandResult simulate(const std::string& dir, int frames, int seed,
+                       const std::string& extra = "") {
+  return run(bin("raymcl-sim") + " --map " + source("maps/office/office.ply") +
+             " --path tour --frames " + std::to_string(frames) + " --rate 10 --seed " +
+             std::to_string(seed) + kSmallIntrinsics +
+             " --quiet --vo-dropout 1 --vo-dropout-status missing --out-log " + dir +
+             "/sim.lcm --gt-tum " + dir + "/gt.txt " + extra);
 }
 
 Pose3d delta_of(const fovis::update_t& u) {
@@ -58,7 +59,9 @@ std::map<std::int64_t, Pose3d> truth_by_time(const std::string& gt_path) {
   return m;
 }
 
-double rotation_deg(const Pose3d& T) { return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / M_PI; }
+double rotation_deg(const Pose3d& T) {
+  return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / M_PI;
+}
 
 struct DriftReport {
   int updates = 0, valid = 0;
@@ -69,7 +72,8 @@ struct DriftReport {
 
 /// Composes the VO deltas where they are ESTIMATE_VALID and the true deltas elsewhere (a
 /// localizer uses its own motion model there), so the error is what the VO claimed.
-DriftReport drift(const std::vector<fovis::update_t>& updates, const std::map<std::int64_t, Pose3d>& truth) {
+DriftReport drift(const std::vector<fovis::update_t>& updates,
+                  const std::map<std::int64_t, Pose3d>& truth) {
   DriftReport r;
   Pose3d estimate = Pose3d::Identity(), last_truth = Pose3d::Identity();
   bool started = false;
@@ -110,7 +114,9 @@ std::vector<kinect::frame_msg_t> frames_of(const std::vector<LoggedEvent>& event
   return out;
 }
 
-int count_lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 class VoTest : public ::testing::Test {
  protected:
@@ -120,14 +126,16 @@ class VoTest : public ::testing::Test {
 
 TEST_F(VoTest, DeltaConventionMatchesGroundTruth) {
   // Depth only (--method icp, a log without colour) and the default colour method (rgbd-icp).
-  for (const auto& [method, sim_extra] : {std::pair<std::string, std::string>{"icp", "--noise none --no-rgb"},
-                                          std::pair<std::string, std::string>{"rgbd-icp", "--noise none"}}) {
+  for (const auto& [method, sim_extra] :
+       {std::pair<std::string, std::string>{"icp", "--noise none --no-rgb"},
+        std::pair<std::string, std::string>{"rgbd-icp", "--noise none"}}) {
     SCOPED_TRACE(method);
     ASSERT_EQ(simulate(dir_, 40, 1, sim_extra).exit_code, 0);
     const auto sim = read_log(dir_ + "/sim.lcm");
-    ASSERT_TRUE(decode_channel<fovis::update_t>(sim, "KINECT_REL_ODOMETRY").empty()) << "--vo-dropout 1 left VO in";
-    const auto r = run(kVo + " --method " + method + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" +
-                       kSmallIntrinsics);
+    ASSERT_TRUE(decode_channel<fovis::update_t>(sim, "KINECT_REL_ODOMETRY").empty())
+        << "--vo-dropout 1 left VO in";
+    const auto r = run(kVo + " --method " + method + " --log " + dir_ + "/sim.lcm --out-log " +
+                       dir_ + "/vo.lcm" + kSmallIntrinsics);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto events = read_log(dir_ + "/vo.lcm");
     const auto frames = frames_of(events);
@@ -138,7 +146,7 @@ TEST_F(VoTest, DeltaConventionMatchesGroundTruth) {
     std::vector<double> err_t, err_r, inverted_t;
     for (std::size_t k = 0; k < updates.size(); ++k) {
       const auto& u = updates[k];
-      EXPECT_EQ(u.timestamp, frames[k + 1].timestamp);  // the current frame's time
+      EXPECT_EQ(u.timestamp, frames[k + 1].timestamp);   // the current frame's time
       EXPECT_EQ(u.prev_timestamp, frames[k].timestamp);  // and the previous frame's
       if (u.estimate_status != fovis::update_t::ESTIMATE_VALID) continue;
       const Pose3d T_prev_curr = truth.at(u.prev_timestamp).inverse() * truth.at(u.timestamp);
@@ -152,29 +160,34 @@ TEST_F(VoTest, DeltaConventionMatchesGroundTruth) {
     EXPECT_LT(median_of(err_t), 0.005);
     EXPECT_LT(median_of(err_r), 0.1);
     EXPECT_GT(median_of(inverted_t), 0.08);  // the inverse convention would be twice the step off
-    std::printf("%s on noise-free depth: median error %.2f mm, %.3f deg over %zu valid deltas\n", method.c_str(),
-                1e3 * median_of(err_t), median_of(err_r), err_t.size());
+    std::printf("%s on noise-free depth: median error %.2f mm, %.3f deg over %zu valid deltas\n",
+                method.c_str(), 1e3 * median_of(err_t), median_of(err_r), err_t.size());
   }
 }
 
 class VoTour : public ::testing::TestWithParam<int> {
  protected:
-  void SetUp() override { dir_ = fresh_dir(unique_test_dir_name("vo_tour" + std::to_string(GetParam()))); }
+  void SetUp() override {
+    dir_ = fresh_dir(unique_test_dir_name("vo_tour" + std::to_string(GetParam())));
+  }
   std::string dir_;
 };
 
 TEST_P(VoTour, DriftAndLocalizerOnIt) {
   const int seed = GetParam();
   ASSERT_EQ(simulate(dir_, 150, seed).exit_code, 0);
-  const auto r = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm --tum-out " + dir_ +
-                     "/vo.txt" + kSmallIntrinsics);
+  const auto r = run(kVo + " --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm --tum-out " +
+                     dir_ + "/vo.txt" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto updates = decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
+  const auto updates =
+      decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
   const DriftReport d = drift(updates, truth_by_time(dir_ + "/gt.txt"));
-  std::printf("raymcl-vo on the office tour (seed %d): %d of %d deltas valid, %.2f m travelled, final error %.3f m "
-              "(%.2f%%), mean NEES %.2f\n",
-              seed, d.valid, d.updates, d.distance_m, d.final_error_m, 100.0 * d.final_error_m / d.distance_m,
-              d.mean_nees);
+  std::printf(
+      "raymcl-vo on the office tour (seed %d): %d of %d deltas valid, %.2f m travelled, final "
+      "error %.3f m "
+      "(%.2f%%), mean NEES %.2f\n",
+      seed, d.valid, d.updates, d.distance_m, d.final_error_m,
+      100.0 * d.final_error_m / d.distance_m, d.mean_nees);
   EXPECT_EQ(d.updates, 149);
   EXPECT_GE(d.valid, 0.8 * d.updates);  // measured 90–100 % on seeds 1–8
   EXPECT_GT(d.distance_m, 6.0);
@@ -184,9 +197,11 @@ TEST_P(VoTour, DriftAndLocalizerOnIt) {
   EXPECT_LT(d.mean_nees, 20.0);
   EXPECT_EQ(service::read_tum(dir_ + "/vo.txt").size(), 150u);
 
-  // The localizer moved by raymcl-vo's deltas (its own constant-velocity model where they are not valid).
-  const auto l = run(bin("raymcl-replay") + " --log " + dir_ + "/vo.lcm --config " + source("maps/office/raymcl.yaml") +
-                     kSmallIntrinsics + " --init-tum " + dir_ + "/gt.txt --gt " + dir_ + "/gt.txt --quiet");
+  // The localizer moved by raymcl-vo's deltas (its own constant-velocity model where they are not
+  // valid).
+  const auto l = run(bin("raymcl-replay") + " --log " + dir_ + "/vo.lcm --config " +
+                     source("maps/office/raymcl.yaml") + kSmallIntrinsics + " --init-tum " + dir_ +
+                     "/gt.txt --gt " + dir_ + "/gt.txt --quiet");
   ASSERT_EQ(l.exit_code, 0) << l.output;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(l.output, m, std::regex("median ([0-9.]+) m"))) << l.output;
@@ -195,20 +210,24 @@ TEST_P(VoTour, DriftAndLocalizerOnIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Office, VoTour, ::testing::Values(1, 3, 5, 6),
-                         [](const ::testing::TestParamInfo<int>& info) { return "seed" + std::to_string(info.param); });
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "seed" + std::to_string(info.param);
+                         });
 
 TEST_F(VoTest, ReplacesTheLogsVoAndKeepsEverythingElse) {
   // The simulator's own VO in, raymcl-vo's out: one update per frame after the first, each right
   // after its frame and stamped with it.
   ASSERT_EQ(run(bin("raymcl-sim") + " --map " + source("maps/office/office.ply") +
-                " --path tour --frames 12 --rate 10 --seed 1" + kSmallIntrinsics + " --no-rgb --quiet --out-log " +
-                dir_ + "/sim.lcm")
+                " --path tour --frames 12 --rate 10 --seed 1" + kSmallIntrinsics +
+                " --no-rgb --quiet --out-log " + dir_ + "/sim.lcm")
                 .exit_code,
             0);
   const auto in = read_log(dir_ + "/sim.lcm");
-  const auto r = run(kVo + " --method icp --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
+  const auto r = run(kVo + " --method icp --log " + dir_ + "/sim.lcm --out-log " + dir_ +
+                     "/vo.lcm" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("11 KINECT_REL_ODOMETRY events of the input replaced"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("11 KINECT_REL_ODOMETRY events of the input replaced"), std::string::npos)
+      << r.output;
   const auto out = read_log(dir_ + "/vo.lcm");
   std::map<std::string, int> in_count, out_count;
   for (const auto& e : in) ++in_count[e.channel];
@@ -228,8 +247,8 @@ TEST_F(VoTest, PublishesOnTheBus) {
   // LCM's file:// provider stands in for the bus: frames in from a log, updates out to another.
   ASSERT_EQ(simulate(dir_, 15, 1, "--no-rgb").exit_code, 0);
   const auto r = run("timeout 60 " + kVo + " --method icp --lcm-url 'file://" + dir_ +
-                     "/sim.lcm?speed=0' --lcm-out-url 'file://" +
-                     dir_ + "/bus.lcm?mode=w'" + kSmallIntrinsics);
+                     "/sim.lcm?speed=0' --lcm-out-url 'file://" + dir_ + "/bus.lcm?mode=w'" +
+                     kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("15 frames, 14 updates"), std::string::npos) << r.output;
   const auto events = read_log(dir_ + "/bus.lcm");
@@ -252,25 +271,30 @@ TEST_F(VoTest, BadFramesAreCountedAndSkipped) {
     }
   }
   write_log(dir_ + "/bad.lcm", events);
-  const auto r = run(kVo + " --method icp --log " + dir_ + "/bad.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
+  const auto r = run(kVo + " --method icp --log " + dir_ + "/bad.lcm --out-log " + dir_ +
+                     "/vo.lcm" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 frames skipped"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("last skipped frame"), std::string::npos) << r.output;
-  const auto updates = decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
+  const auto updates =
+      decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
   ASSERT_EQ(updates.size(), 8u);
   bool bridged = false;
   for (const auto& u : updates) {
     EXPECT_NE(u.timestamp, bad_time);
-    if (u.prev_timestamp == before_bad) bridged = u.timestamp > bad_time;  // next good frame from the last good
+    if (u.prev_timestamp == before_bad)
+      bridged = u.timestamp > bad_time;  // next good frame from the last good
   }
   EXPECT_TRUE(bridged);
 }
 
 TEST_F(VoTest, ColourMethodOnAColourLog) {
   ASSERT_EQ(simulate(dir_, 30, 1).exit_code, 0);
-  const auto r = run(kVo + " --method rgbd --log " + dir_ + "/sim.lcm --out-log " + dir_ + "/vo.lcm" + kSmallIntrinsics);
+  const auto r = run(kVo + " --method rgbd --log " + dir_ + "/sim.lcm --out-log " + dir_ +
+                     "/vo.lcm" + kSmallIntrinsics);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto updates = decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
+  const auto updates =
+      decode_channel<fovis::update_t>(read_log(dir_ + "/vo.lcm"), "KINECT_REL_ODOMETRY");
   ASSERT_EQ(updates.size(), 29u);
   const DriftReport d = drift(updates, truth_by_time(dir_ + "/gt.txt"));
   EXPECT_GE(d.valid, 15);
@@ -282,7 +306,8 @@ TEST_F(VoTest, ColourMethodOnAColourLog) {
     const auto n = run(kVo + method + " --log " + dir_ + "/sim.lcm" + kSmallIntrinsics);
     EXPECT_EQ(n.exit_code, 0) << n.output;
     EXPECT_NE(n.output.find("5 frames skipped"), std::string::npos) << method << ": " << n.output;
-    EXPECT_NE(n.output.find("carries no colour image"), std::string::npos) << method << ": " << n.output;
+    EXPECT_NE(n.output.find("carries no colour image"), std::string::npos)
+        << method << ": " << n.output;
   }
 }
 
@@ -300,11 +325,13 @@ TEST_F(VoTest, BadInput) {
 
   r = run(kVo + " --log " + dir_ + "/empty.lcm --out-log /nonexistent/dir/vo.lcm");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("/nonexistent/dir/vo.lcm: cannot write LCM log"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/dir/vo.lcm: cannot write LCM log"), std::string::npos)
+      << r.output;
 
-  for (const std::string args : {"--method sift", "--out-log x.lcm", "--intrinsics 1,2,3", "--max-depth 0.1",
-                                 "--covariance-scale 0", "--log a.lcm --lcm-url udpm://", "--bogus",
-                                 "--photometric-weight -1", "--max-photometric-rms 0"}) {
+  for (const std::string args :
+       {"--method sift", "--out-log x.lcm", "--intrinsics 1,2,3", "--max-depth 0.1",
+        "--covariance-scale 0", "--log a.lcm --lcm-url udpm://", "--bogus",
+        "--photometric-weight -1", "--max-photometric-rms 0"}) {
     r = run(kVo + " " + args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
     EXPECT_EQ(r.output.rfind("raymcl-vo: ", 0), 0u) << r.output;

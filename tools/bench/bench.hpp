@@ -1,6 +1,7 @@
 #pragma once
 /// \file bench.hpp
-/// raymcl-bench: per-stage timing of whole particle-filter steps (README.md "Programs", Fallon et al. figs 1.9/1.10).
+/// raymcl-bench: per-stage timing of whole particle-filter steps (README.md "Programs", Fallon et
+/// al. figs 1.9/1.10).
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -1,6 +1,7 @@
 // raymcl-bench: times each stage of whole particle-filter steps (prediction, ray casting with
 // fused scoring, weight normalisation, resampling, estimate) over maps × spreads × image sizes ×
-// thread counts × particle counts (README.md "Programs"; Fallon et al. figs 1.9, 1.10). Table, JSON lines, PNG chart.
+// thread counts × particle counts (README.md "Programs"; Fallon et al. figs 1.9, 1.10). Table, JSON
+// lines, PNG chart.
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>

@@ -48,8 +48,7 @@ cv::Mat draw_bar_chart(const BarChart& chart, int width, int height) {
   const cv::Rect plot(left, top, width - left - right, height - top - bottom);
   // Headroom for the turned total above the tallest bar.
   const double headroom = std::min(0.5, (widest_total + 8.0) / std::max(plot.height, 1));
-  const double y_max =
-      chart.y_max > 0.0 ? chart.y_max : std::max(tallest / (1.0 - headroom), 1e-3);
+  const double y_max = chart.y_max > 0.0 ? chart.y_max : std::max(tallest / (1.0 - headroom), 1e-3);
   const auto y_of = [&](double v) {
     return plot.y + plot.height -
            static_cast<int>(std::lround(std::clamp(v, 0.0, y_max) / y_max * plot.height));
@@ -99,12 +98,13 @@ cv::Mat draw_bar_chart(const BarChart& chart, int width, int height) {
         const double v = std::isfinite(bar.values[s]) ? std::max(bar.values[s], 0.0) : 0.0;
         const int y0 = y_of(base), y1 = y_of(base + v);
         const cv::Scalar color = s < chart.segments.size() ? chart.segments[s].color : dark;
-        if (y0 > y1) cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), color, cv::FILLED);
+        if (y0 > y1)
+          cv::rectangle(canvas, cv::Rect(cx - bar_w / 2, y1, bar_w, y0 - y1), color, cv::FILLED);
         base += v;
       }
       const bool clipped = base > y_max;
-      put_vertical_text(canvas, total_text(bar) + (clipped ? " ^" : ""), {cx, y_of(base) - 3}, false,
-                        kLabelScale, clipped ? red : dark);
+      put_vertical_text(canvas, total_text(bar) + (clipped ? " ^" : ""), {cx, y_of(base) - 3},
+                        false, kLabelScale, clipped ? red : dark);
       if (i % label_every == 0)
         put_vertical_text(canvas, bar.label, {cx, plot.y + plot.height + 6}, true, kLabelScale,
                           black);

@@ -26,14 +26,14 @@ struct Bar {
 };
 
 struct BarChart {
-  std::string title;              ///< First line, top left.
-  std::string subtitle;           ///< Second line (e.g. what all bars share).
-  std::string y_label;            ///< Turned, left of the axis.
+  std::string title;                 ///< First line, top left.
+  std::string subtitle;              ///< Second line (e.g. what all bars share).
+  std::string y_label;               ///< Turned, left of the axis.
   std::vector<BarSegment> segments;  ///< Legend, top right.
   std::vector<Bar> bars;
-  double y_max = 0.0;             ///< Top of the axis (≤ 0 = fit the tallest bar and its text).
-  double reference_y = NAN;       ///< A dashed line at this value (NaN = none) ...
-  std::string reference_label;    ///< ... and its legend entry.
+  double y_max = 0.0;           ///< Top of the axis (≤ 0 = fit the tallest bar and its text).
+  double reference_y = NAN;     ///< A dashed line at this value (NaN = none) ...
+  std::string reference_label;  ///< ... and its legend entry.
 };
 
 /// Draws `chart` on a white `width`×`height` image (at least 200×200, else

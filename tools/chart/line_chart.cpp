@@ -12,16 +12,19 @@ namespace {
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kGrid(225, 225, 225);
 
-void triangle_marker(cv::Mat& img, cv::Point at, int r, const cv::Scalar& color, bool up, int thickness) {
+void triangle_marker(cv::Mat& img, cv::Point at, int r, const cv::Scalar& color, bool up,
+                     int thickness) {
   const int s = up ? -1 : 1;
-  std::vector<cv::Point> tri{{at.x, at.y + s * r}, {at.x - r, at.y - s * r}, {at.x + r, at.y - s * r}};
+  std::vector<cv::Point> tri{
+      {at.x, at.y + s * r}, {at.x - r, at.y - s * r}, {at.x + r, at.y - s * r}};
   cv::polylines(img, tri, true, color, thickness, cv::LINE_AA);
 }
 
 }  // namespace
 
 void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes,
-                const std::vector<ChartSeries>& series, const std::vector<ChartReference>& references) {
+                     const std::vector<ChartSeries>& series,
+                     const std::vector<ChartReference>& references) {
   cv::Mat canvas = image(area);
   canvas.setTo(cv::Scalar(255, 255, 255));
   const double scale = std::clamp(std::min(area.width / 540.0, area.height / 420.0), 0.5, 3.0);
@@ -60,13 +63,16 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
 
   // Plot rectangle inside the area: room for the title, tick labels and axis labels.
   const int left = static_cast<int>(70 * scale), right = static_cast<int>(20 * scale);
-  const int top = static_cast<int>(3.2 * text_h + 10 * scale), bottom = static_cast<int>(5.5 * text_h + 10 * scale);
-  const cv::Rect plot(left, top, std::max(10, area.width - left - right), std::max(10, area.height - top - bottom));
+  const int top = static_cast<int>(3.2 * text_h + 10 * scale),
+            bottom = static_cast<int>(5.5 * text_h + 10 * scale);
+  const cv::Rect plot(left, top, std::max(10, area.width - left - right),
+                      std::max(10, area.height - top - bottom));
   const auto px = [&](double x) {
     return plot.x + static_cast<int>(std::lround((fx(x) - u_lo) / (u_hi - u_lo) * plot.width));
   };
   const auto py = [&](double y) {
-    return plot.y + plot.height - static_cast<int>(std::lround((y - v_lo) / (v_hi - v_lo) * plot.height));
+    return plot.y + plot.height -
+           static_cast<int>(std::lround((y - v_lo) / (v_hi - v_lo) * plot.height));
   };
 
   // Ticks and grid.
@@ -84,7 +90,8 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
     const int x = px(t);
     cv::line(canvas, {x, plot.y}, {x, plot.y + plot.height}, kGrid, 1);
     cv::line(canvas, {x, plot.y + plot.height}, {x, plot.y + plot.height + 5 * thin}, kInk, thin);
-    put_text(canvas, tick_text(t), {x, plot.y + plot.height + 6 * thin + text_h + 4}, font, kInk, thin, 0.5);
+    put_text(canvas, tick_text(t), {x, plot.y + plot.height + 6 * thin + text_h + 4}, font, kInk,
+             thin, 0.5);
   }
   for (const double t : nice_ticks(v_lo, v_hi, 6)) {
     const int y = py(t);
@@ -99,10 +106,12 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
   for (const ChartReference& r : references) {
     if (r.y < v_lo || r.y > v_hi) continue;
     const int y = py(r.y);
-    dashed_line(canvas, {plot.x, y}, {plot.x + plot.width, y}, r.color, thin, static_cast<int>(8 * scale));
+    dashed_line(canvas, {plot.x, y}, {plot.x + plot.width, y}, r.color, thin,
+                static_cast<int>(8 * scale));
     put_text(canvas, r.label, {plot.x + 6 * thin, y - 4 * thin}, 0.85 * font, r.color, thin);
     const int w = cv::getTextSize(r.label, kFont, 0.85 * font, thin, nullptr).width;
-    for (int k = 0; k <= 8; ++k) reference_labels.emplace_back(plot.x + 6 * thin + w * k / 8, y - 4 * thin - text_h / 2);
+    for (int k = 0; k <= 8; ++k)
+      reference_labels.emplace_back(plot.x + 6 * thin + w * k / 8, y - 4 * thin - text_h / 2);
   }
 
   // Series, clipped to the plot; out-of-range points pinned to the edge as hollow triangles.
@@ -119,11 +128,13 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
       points.emplace_back(px(s.x[i]), py(y));
       pinned.push_back(s.y[i] > v_hi ? 1 : s.y[i] < v_lo ? -1 : 0);
     }
-    if (s.line && points.size() > 1) cv::polylines(inner, points, false, s.color, thickness, cv::LINE_AA);
+    if (s.line && points.size() > 1)
+      cv::polylines(inner, points, false, s.color, thickness, cv::LINE_AA);
     for (std::size_t i = 0; i < points.size(); ++i) {
       occupied.push_back(points[i]);
       if (s.line && i + 1 < points.size())
-        for (int k = 1; k < 16; ++k) occupied.push_back(points[i] + (points[i + 1] - points[i]) * (k / 16.0));
+        for (int k = 1; k < 16; ++k)
+          occupied.push_back(points[i] + (points[i + 1] - points[i]) * (k / 16.0));
     }
     if (radius > 0)
       for (std::size_t i = 0; i < points.size(); ++i) {
@@ -136,16 +147,17 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
   }
 
   // Title and axis labels.
-  put_text(canvas, axes.title, {area.width / 2, static_cast<int>(6 * scale) + text_h + 4}, 1.15 * font, kInk,
-           thin + (scale > 1.2 ? 1 : 0), 0.5);
-  put_text(canvas, axes.x_label, {plot.x + plot.width / 2, area.height - static_cast<int>(8 * scale)}, font, kInk,
-           thin, 0.5);
+  put_text(canvas, axes.title, {area.width / 2, static_cast<int>(6 * scale) + text_h + 4},
+           1.15 * font, kInk, thin + (scale > 1.2 ? 1 : 0), 0.5);
+  put_text(canvas, axes.x_label,
+           {plot.x + plot.width / 2, area.height - static_cast<int>(8 * scale)}, font, kInk, thin,
+           0.5);
   {
     // The y label reads bottom to top, centred on the plot's height, at the left edge.
     const int label_w = cv::getTextSize(axes.y_label, kFont, font, thin, nullptr).width;
     const int bottom_end = std::min(area.height, plot.y + plot.height / 2 + label_w / 2);
-    put_vertical_text(canvas, axes.y_label, {static_cast<int>(4 * scale) + text_h, bottom_end}, false,
-                      font, kInk, thin);
+    put_vertical_text(canvas, axes.y_label, {static_cast<int>(4 * scale) + text_h, bottom_end},
+                      false, font, kInk, thin);
   }
 
   // Legend, top right inside the plot.
@@ -158,17 +170,19 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
       width = std::max(width, cv::getTextSize(s->label, kFont, 0.9 * font, thin, nullptr).width);
     const int row = static_cast<int>(text_h * 1.9), swatch = static_cast<int>(26 * scale);
     const int pad = static_cast<int>(8 * scale);
-    const cv::Size box_size(width + swatch + static_cast<int>(16 * scale), row * static_cast<int>(entries.size()) + row / 2);
+    const cv::Size box_size(width + swatch + static_cast<int>(16 * scale),
+                            row * static_cast<int>(entries.size()) + row / 2);
     // The corner that hides the fewest data (ties: top right, top left, bottom right, bottom left).
     const int x_right = plot.x + plot.width - box_size.width - pad, x_left = plot.x + pad;
     const int y_top = plot.y + pad, y_bottom = plot.y + plot.height - box_size.height - pad;
     cv::Rect box;
     std::size_t best = SIZE_MAX;
-    for (const cv::Point corner : {cv::Point(x_right, y_top), cv::Point(x_left, y_top), cv::Point(x_right, y_bottom),
-                                   cv::Point(x_left, y_bottom)}) {
+    for (const cv::Point corner : {cv::Point(x_right, y_top), cv::Point(x_left, y_top),
+                                   cv::Point(x_right, y_bottom), cv::Point(x_left, y_bottom)}) {
       const cv::Rect candidate(corner, box_size);
-      const std::size_t hidden = static_cast<std::size_t>(std::count_if(
-          occupied.begin(), occupied.end(), [&](const cv::Point& q) { return candidate.contains(q); }));
+      const std::size_t hidden = static_cast<std::size_t>(
+          std::count_if(occupied.begin(), occupied.end(),
+                        [&](const cv::Point& q) { return candidate.contains(q); }));
       if (hidden < best) best = hidden, box = candidate;
     }
     cv::rectangle(canvas, box, cv::Scalar(255, 255, 255), cv::FILLED);
@@ -176,12 +190,16 @@ void draw_line_chart(cv::Mat& image, const cv::Rect& area, const ChartAxes& axes
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const ChartSeries& s = *entries[i];
       const int y = box.y + row * static_cast<int>(i) + row * 3 / 4;
-      const cv::Point a(box.x + static_cast<int>(6 * scale), y), b(a.x + swatch - static_cast<int>(6 * scale), y);
-      if (s.line) cv::line(canvas, a, b, s.color, std::max(1, static_cast<int>(s.thickness * scale)), cv::LINE_AA);
+      const cv::Point a(box.x + static_cast<int>(6 * scale), y),
+          b(a.x + swatch - static_cast<int>(6 * scale), y);
+      if (s.line)
+        cv::line(canvas, a, b, s.color, std::max(1, static_cast<int>(s.thickness * scale)),
+                 cv::LINE_AA);
       if (s.marker_radius > 0)
         cv::circle(canvas, (a + b) / 2, static_cast<int>(s.marker_radius * scale), s.color,
                    s.filled ? cv::FILLED : thin, cv::LINE_AA);
-      put_text(canvas, s.label, {b.x + static_cast<int>(8 * scale), y}, 0.9 * font, kInk, thin, 0.0, 0.5);
+      put_text(canvas, s.label, {b.x + static_cast<int>(8 * scale), y}, 0.9 * font, kInk, thin, 0.0,
+               0.5);
     }
   }
 }

@@ -13,13 +13,13 @@
 namespace raymcl::chart {
 
 struct ChartSeries {
-  std::string label;                ///< Legend text ("" = not in the legend).
-  cv::Scalar color{0, 0, 0};        ///< BGR.
-  std::vector<double> x, y;         ///< Points; non-finite ones are skipped.
-  bool line = true;                 ///< Join consecutive points.
-  int thickness = 2;                ///< Line thickness (pixels at scale 1).
-  int marker_radius = 4;            ///< Circle markers (0 = none).
-  bool filled = true;               ///< Filled or hollow markers.
+  std::string label;          ///< Legend text ("" = not in the legend).
+  cv::Scalar color{0, 0, 0};  ///< BGR.
+  std::vector<double> x, y;   ///< Points; non-finite ones are skipped.
+  bool line = true;           ///< Join consecutive points.
+  int thickness = 2;          ///< Line thickness (pixels at scale 1).
+  int marker_radius = 4;      ///< Circle markers (0 = none).
+  bool filled = true;         ///< Filled or hollow markers.
 };
 
 /// A horizontal dashed line, e.g. the expected 99.7 % or the 100 ms real-time budget.

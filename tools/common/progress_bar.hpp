@@ -9,7 +9,8 @@ namespace raymcl::tools {
 
 class ProgressBar {
  public:
-  /// total = 0: unknown (shows a count). Disabled when stderr is not a terminal or `enabled` is false.
+  /// total = 0: unknown (shows a count). Disabled when stderr is not a terminal or `enabled` is
+  /// false.
   ProgressBar(std::string label, std::uint64_t total, bool enabled = true);
   ~ProgressBar();
   /// Sets the current position; redraws at most 10 times a second.

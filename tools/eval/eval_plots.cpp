@@ -47,7 +47,8 @@ RunPoints run_points(const std::vector<RunRecord>& runs, bool log_x) {
   return p;
 }
 
-ChartSeries dots(std::vector<double> x, std::vector<double> y, const cv::Scalar& color, const std::string& label) {
+ChartSeries dots(std::vector<double> x, std::vector<double> y, const cv::Scalar& color,
+                 const std::string& label) {
   ChartSeries s;
   s.label = label;
   s.color = color;
@@ -73,11 +74,14 @@ ChartSeries line(const std::vector<CountSummary>& rows, double CountSummary::*fi
 
 }  // namespace
 
-std::vector<std::string> write_eval_plots(const std::string& dir, const std::vector<RunRecord>& runs,
-                                          const std::vector<CountSummary>& rows, const PlotOptions& options) {
+std::vector<std::string> write_eval_plots(const std::string& dir,
+                                          const std::vector<RunRecord>& runs,
+                                          const std::vector<CountSummary>& rows,
+                                          const PlotOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir + ": cannot create plot directory");
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error(dir + ": cannot create plot directory");
 
   std::vector<double> counts;
   for (const CountSummary& r : rows) counts.push_back(r.particles);
@@ -104,10 +108,11 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
         if (std::isfinite(v)) top = std::max(top, v);
     error_axes.y_min = 0.0;
     error_axes.y_max = 1.6 * top;
-    draw_line_chart(image, cv::Rect(0, 0, half, options.height), error_axes,
-               {dots(p.x, p.median, kLightBlue, "median error, each run"),
-                line(rows, &CountSummary::median_error_m, 1.0, kBlue, "median over runs"),
-                line(rows, &CountSummary::rms_error_m, 1.0, kOrange, "RMS error, median over runs")});
+    draw_line_chart(
+        image, cv::Rect(0, 0, half, options.height), error_axes,
+        {dots(p.x, p.median, kLightBlue, "median error, each run"),
+         line(rows, &CountSummary::median_error_m, 1.0, kBlue, "median over runs"),
+         line(rows, &CountSummary::rms_error_m, 1.0, kOrange, "RMS error, median over runs")});
 
     ChartAxes within_axes;
     within_axes.title = "Estimates within 3 sigma" + suffix;
@@ -118,9 +123,9 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
     within_axes.y_min = 0.0;
     within_axes.y_max = 105.0;
     draw_line_chart(image, cv::Rect(half, 0, options.width - half, options.height), within_axes,
-               {dots(p.x, p.within, kLightGreen, "each run"),
-                line(rows, &CountSummary::within_3sigma, 100.0, kGreen, "mean over runs")},
-               {{99.73, "consistent covariance: 99.7 %", kGrey}});
+                    {dots(p.x, p.within, kLightGreen, "each run"),
+                     line(rows, &CountSummary::within_3sigma, 100.0, kGreen, "mean over runs")},
+                    {{99.73, "consistent covariance: 99.7 %", kGrey}});
     written.push_back(dir + "/accuracy.png");
     tools::save_png(written.back(), image);
   }
@@ -141,13 +146,16 @@ std::vector<std::string> write_eval_plots(const std::string& dir, const std::vec
     for (const double v : p.ms) top = std::max(top, v);
     const double budget = 1000.0 / options.frame_rate_hz;
     if (budget <= 2.0 * top)  // only when it is in the picture's range
-      refs.push_back({budget, "real time at " + std::to_string(static_cast<int>(options.frame_rate_hz)) + " Hz",
-                      kRed});
-    draw_line_chart(image, cv::Rect(0, 0, options.width, options.height), axes,
-               {dots(p.x, p.ms, kLightBlue, "each run"),
-                line(rows, &CountSummary::ms_per_frame, 1.0, kBlue, "filter step, mean over runs"),
-                line(rows, &CountSummary::wall_ms_per_frame, 1.0, kGrey, "wall clock incl. decoding")},
-               refs);
+      refs.push_back(
+          {budget,
+           "real time at " + std::to_string(static_cast<int>(options.frame_rate_hz)) + " Hz",
+           kRed});
+    draw_line_chart(
+        image, cv::Rect(0, 0, options.width, options.height), axes,
+        {dots(p.x, p.ms, kLightBlue, "each run"),
+         line(rows, &CountSummary::ms_per_frame, 1.0, kBlue, "filter step, mean over runs"),
+         line(rows, &CountSummary::wall_ms_per_frame, 1.0, kGrey, "wall clock incl. decoding")},
+        refs);
     written.push_back(dir + "/timing.png");
     tools::save_png(written.back(), image);
   }

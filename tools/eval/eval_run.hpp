@@ -22,10 +22,11 @@ struct RunSpec {
 struct RunResult {
   RunSpec spec;
   service::RunMetrics metrics;
-  std::int64_t frames = 0;          ///< Depth frames processed.
-  double wall_ms_per_frame = 0.0;   ///< Wall-clock time of the whole replay (decoding included)
-                                    ///< per processed frame; metrics.ms_per_frame is the filter step.
-  double final_particles = 0.0;     ///< Particle count after the last frame.
+  std::int64_t frames = 0;  ///< Depth frames processed.
+  double wall_ms_per_frame =
+      0.0;                       ///< Wall-clock time of the whole replay (decoding included)
+                                 ///< per processed frame; metrics.ms_per_frame is the filter step.
+  double final_particles = 0.0;  ///< Particle count after the last frame.
 };
 
 /// The config of one run: `base` with the run's seed and count. Not adaptive: initial and

@@ -1,7 +1,6 @@
-// raymcl-eval: Monte Carlo evaluation (README.md "Programs", Fallon et al. §1.4): the localizer over one log for
-// particle counts × seeds, each run in its own process, scored against ground truth; a markdown
-// table on stdout, per-run JSON, and Fallon et al.'s figs. 1.5/1.6 as PNGs.
-#include <lcm/lcm-cpp.hpp>
+// raymcl-eval: Monte Carlo evaluation (README.md "Programs", Fallon et al. §1.4): the localizer
+// over one log for particle counts × seeds, each run in its own process, scored against ground
+// truth; a markdown table on stdout, per-run JSON, and Fallon et al.'s figs. 1.5/1.6 as PNGs.
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -9,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <thread>
 #include <type_traits>
@@ -39,7 +39,8 @@ int fail(const std::string& what, int code) { return tools::report_error(kProgra
 /// Depth frames in the log on the configured channels; throws naming the file when unreadable.
 std::int64_t count_frames(const std::string& path, const service::LocalizerConfig& config) {
   struct stat st {};
-  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) throw std::runtime_error(path + ": no such log file");
+  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    throw std::runtime_error(path + ": no such log file");
   lcm::LogFile log(path, "r");
   if (!log.good()) throw std::runtime_error(path + ": cannot open LCM log");
   std::int64_t frames = 0;
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
   std::int64_t log_frames = 0;
   try {
     truth = service::read_tum(options.gt_path);
-    std::sort(truth.begin(), truth.end(), [](const auto& a, const auto& b) { return a.utime < b.utime; });
+    std::sort(truth.begin(), truth.end(),
+              [](const auto& a, const auto& b) { return a.utime < b.utime; });
     if (!base.init.tum_file.empty()) service::read_tum(base.init.tum_file);
     log_frames = count_frames(options.log_path, base);
     if (log_frames == 0) {
@@ -89,14 +91,17 @@ int main(int argc, char** argv) {
   counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
   std::vector<RunSpec> specs;
   for (auto it = counts.rbegin(); it != counts.rend(); ++it)
-    for (int r = 0; r < options.runs; ++r) specs.push_back({*it, base.filter.seed + static_cast<std::uint64_t>(r)});
+    for (int r = 0; r < options.runs; ++r)
+      specs.push_back({*it, base.filter.seed + static_cast<std::uint64_t>(r)});
   const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int jobs = std::min<int>(options.jobs > 0 ? options.jobs : hardware, static_cast<int>(specs.size()));
+  const int jobs =
+      std::min<int>(options.jobs > 0 ? options.jobs : hardware, static_cast<int>(specs.size()));
 
   if (!options.quiet) {
-    std::cerr << "raymcl-eval: " << specs.size() << " runs (" << counts.size() << " particle counts x "
-              << options.runs << " seeds from " << base.filter.seed << "), " << log_frames << " frames each, "
-              << jobs << " at a time; KLD adaptation " << (options.adaptive ? "on" : "off");
+    std::cerr << "raymcl-eval: " << specs.size() << " runs (" << counts.size()
+              << " particle counts x " << options.runs << " seeds from " << base.filter.seed
+              << "), " << log_frames << " frames each, " << jobs << " at a time; KLD adaptation "
+              << (options.adaptive ? "on" : "off");
     if (options.init_from_gt) std::cerr << "; starting at the first ground-truth pose";
     std::cerr << "\n";
   }
@@ -105,7 +110,8 @@ int main(int argc, char** argv) {
   std::vector<std::int64_t> progress(specs.size(), 0);
   for (std::size_t i = 0; i < specs.size(); ++i) records[i].spec = specs[i];
   int finished = 0;
-  tools::ProgressBar bar("eval", static_cast<std::uint64_t>(log_frames) * specs.size(), !options.quiet);
+  tools::ProgressBar bar("eval", static_cast<std::uint64_t>(log_frames) * specs.size(),
+                         !options.quiet);
   std::int64_t frames_done = 0;
 
   PoolCallbacks callbacks;
@@ -114,8 +120,9 @@ int main(int argc, char** argv) {
       // Parallel runs each get one thread: processes, not threads, share the cores.
       ThreadLimit threads(jobs > 1 ? 1 : 0);
       const service::LocalizerConfig config = run_config(base, specs[task], options.adaptive);
-      const RunResult result = run_once(config, specs[task], options.log_path, truth, options.metrics,
-                                        [&](std::int64_t frames) { channel.send(kProgress, &frames, sizeof frames); });
+      const RunResult result =
+          run_once(config, specs[task], options.log_path, truth, options.metrics,
+                   [&](std::int64_t frames) { channel.send(kProgress, &frames, sizeof frames); });
       channel.send(kResult, &result, sizeof result);
       return 0;
     } catch (const std::exception& e) {
@@ -146,7 +153,8 @@ int main(int argc, char** argv) {
     if (r.ok && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) r.ok = false;
     if (!r.ok && r.error.empty())
       r.error = WIFSIGNALED(status) ? std::string("killed by signal ") + strsignal(WTERMSIG(status))
-                                    : "exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result";
+                                    : "exited with code " + std::to_string(WEXITSTATUS(status)) +
+                                          " without a result";
     bar.update(static_cast<std::uint64_t>(frames_done),
                std::to_string(finished) + "/" + std::to_string(specs.size()) + " runs");
   };
@@ -158,7 +166,8 @@ int main(int argc, char** argv) {
   bar.finish();
 
   std::sort(records.begin(), records.end(), [](const RunRecord& a, const RunRecord& b) {
-    return a.spec.particles != b.spec.particles ? a.spec.particles < b.spec.particles : a.spec.seed < b.spec.seed;
+    return a.spec.particles != b.spec.particles ? a.spec.particles < b.spec.particles
+                                                : a.spec.seed < b.spec.seed;
   });
   const std::vector<CountSummary> rows = summarize(records);
   write_markdown_table(std::cout, rows);
@@ -187,9 +196,10 @@ int main(int argc, char** argv) {
   for (const RunRecord& r : records)
     if (!r.ok && ++failed == 1) first_failure = &r;
   if (failed > 0)
-    return fail(std::to_string(failed) + " of " + std::to_string(records.size()) + " runs failed; first (" +
-                    std::to_string(first_failure->spec.particles) + " particles, seed " +
-                    std::to_string(first_failure->spec.seed) + "): " + first_failure->error,
+    return fail(std::to_string(failed) + " of " + std::to_string(records.size()) +
+                    " runs failed; first (" + std::to_string(first_failure->spec.particles) +
+                    " particles, seed " + std::to_string(first_failure->spec.seed) +
+                    "): " + first_failure->error,
                 1);
   return 0;
 }

@@ -44,7 +44,8 @@ void deliver_records(Child& child, const PoolCallbacks& callbacks) {
     std::memcpy(&length, child.buffer.data() + pos + 1, sizeof length);
     if (child.buffer.size() - pos - kHeader < length) break;
     if (callbacks.on_record)
-      callbacks.on_record(child.task, child.buffer[pos], child.buffer.substr(pos + kHeader, length));
+      callbacks.on_record(child.task, child.buffer[pos],
+                          child.buffer.substr(pos + kHeader, length));
     pos += kHeader + length;
   }
   child.buffer.erase(0, pos);

@@ -116,9 +116,8 @@ int run(const ImportOptions& o) {
   std::vector<Pose3d> T_map_body;
   for (const Pose3d& T : T_map_cam) T_map_body.push_back(T * T_cam_body);
   const std::vector<bot_core::pose_t> ground_truth = sim::ground_truth_messages(utimes, T_map_body);
-  const sim::VoSimulator vo(
-      o.vo_noise, sim::schedule_vo_bursts(o.vo_noise.bursts, utimes.front(), utimes.back(),
-                                          o.vo_noise.seed));
+  const sim::VoSimulator vo(o.vo_noise, sim::schedule_vo_bursts(o.vo_noise.bursts, utimes.front(),
+                                                                utimes.back(), o.vo_noise.seed));
   std::unique_ptr<Map> check_map;
   std::unique_ptr<DepthRenderer> check_renderer;
   if (!o.check_map.empty()) {

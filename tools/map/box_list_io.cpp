@@ -24,7 +24,8 @@ std::vector<NamedBox> read_box_list(const std::string& path) {
     const bool corners = f.has("min") || f.has("max");
     const bool centred = f.has("center") || f.has("size");
     if (corners == centred)
-      throw std::runtime_error(path + ": " + where + ": give either min and max or center and size");
+      throw std::runtime_error(path + ": " + where +
+                               ": give either min and max or center and size");
     if (corners) {
       const auto a = f.required_numbers("min", 3), b = f.required_numbers("max", 3);
       lo = {a[0], a[1], a[2]};

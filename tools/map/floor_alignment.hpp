@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "raymcl/triangle_mesh.hpp"
 #include "raymcl/pose.hpp"
+#include "raymcl/triangle_mesh.hpp"
 
 namespace raymcl::map_tool {
 

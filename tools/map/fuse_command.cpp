@@ -82,8 +82,9 @@ int run_fuse(const std::vector<std::string>& args) {
       "voxel", po::value<double>()->default_value(0.015, "0.015"), "voxel size (m)")(
       "truncation", po::value<double>()->default_value(0.0),
       "signed-distance truncation (m); 0 = 4 voxels")(
-      "min-depth", po::value<double>()->default_value(0.3, "0.3"), "ignore depths nearer than this (m)")(
-      "max-depth", po::value<double>()->default_value(4.0), "ignore depths farther than this (m)")(
+      "min-depth", po::value<double>()->default_value(0.3, "0.3"),
+      "ignore depths nearer than this (m)")("max-depth", po::value<double>()->default_value(4.0),
+                                            "ignore depths farther than this (m)")(
       "min-cluster", po::value<int>()->default_value(200),
       "drop connected pieces of fewer triangles (0 = keep all)")(
       "gravity", po::value<std::string>(),

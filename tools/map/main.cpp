@@ -1,9 +1,8 @@
 // raymcl-map: map tools (README.md "Programs"): info, convert, extrude here; fuse, simplify and
 // transform-poses in their own files (map_commands.hpp).
 // Exit codes: 0 success, 1 a bad or unreadable file, 2 bad arguments.
-#include <boost/program_options.hpp>
-
 #include <algorithm>
+#include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,14 +12,14 @@
 #include <vector>
 
 #include "box_list_io.hpp"
+#include "json_text.hpp"
 #include "map_command_line.hpp"
 #include "map_commands.hpp"
 #include "occupancy_map_io.hpp"
-#include "json_text.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
-#include "raymcl/mesh_io.hpp"
 #include "raymcl/mesh_builder.hpp"
+#include "raymcl/mesh_io.hpp"
 #include "usage_error.hpp"
 
 namespace po = boost::program_options;
@@ -94,21 +93,23 @@ int run_info(const std::vector<std::string>& args) {
       ss << "[" << fixed(v.x(), 4) << ", " << fixed(v.y(), 4) << ", " << fixed(v.z(), 4) << "]";
       return ss.str();
     };
-    std::cout << "{\"map\": " << raymcl::tools::json_string(path) << ", \"triangles\": " << triangles
-              << ", \"vertices\": " << vertices << ", \"degenerate_dropped\": " << dropped
-              << ", \"colors\": " << (colored ? "true" : "false") << ", \"bounds\": {\"min\": "
-              << vec(b.min()) << ", \"max\": " << vec(b.max()) << "}, \"size\": " << vec(size)
-              << ", \"free_space\": {\"height\": " << fs.min_height << ", \"cell_size\": " << fs.cell_size
-              << ", \"wall_margin\": " << fs.wall_margin << ", \"cells\": " << free_space.cells().size()
+    std::cout << "{\"map\": " << raymcl::tools::json_string(path)
+              << ", \"triangles\": " << triangles << ", \"vertices\": " << vertices
+              << ", \"degenerate_dropped\": " << dropped
+              << ", \"colors\": " << (colored ? "true" : "false")
+              << ", \"bounds\": {\"min\": " << vec(b.min()) << ", \"max\": " << vec(b.max())
+              << "}, \"size\": " << vec(size) << ", \"free_space\": {\"height\": " << fs.min_height
+              << ", \"cell_size\": " << fs.cell_size << ", \"wall_margin\": " << fs.wall_margin
+              << ", \"cells\": " << free_space.cells().size()
               << ", \"area\": " << fixed(free_space.area(), 3) << "}}\n";
   } else {
     std::cout << "map:        " << path << "\n"
               << "triangles:  " << triangles << "\n"
               << "vertices:   " << vertices << (colored ? " (with colours)" : "") << "\n"
               << "degenerate: " << dropped << " dropped\n"
-              << "bounds:     x [" << fixed(b.min().x(), 3) << ", " << fixed(b.max().x(), 3) << "]  y ["
-              << fixed(b.min().y(), 3) << ", " << fixed(b.max().y(), 3) << "]  z [" << fixed(b.min().z(), 3)
-              << ", " << fixed(b.max().z(), 3) << "] m\n"
+              << "bounds:     x [" << fixed(b.min().x(), 3) << ", " << fixed(b.max().x(), 3)
+              << "]  y [" << fixed(b.min().y(), 3) << ", " << fixed(b.max().y(), 3) << "]  z ["
+              << fixed(b.min().z(), 3) << ", " << fixed(b.max().z(), 3) << "] m\n"
               << "size:       " << fixed(size.x(), 2) << " x " << fixed(size.y(), 2) << " x "
               << fixed(size.z(), 2) << " m\n"
               << "free space: " << fixed(free_space.area(), 2) << " m^2 at camera height "
@@ -134,7 +135,8 @@ int run_convert(const std::vector<std::string>& args) {
 
 int run_extrude(const std::vector<std::string>& args) {
   po::options_description options("options");
-  options.add_options()("height", po::value<double>()->default_value(2.5), "wall and ceiling height (m)")(
+  options.add_options()("height", po::value<double>()->default_value(2.5),
+                        "wall and ceiling height (m)")(
       "floor-z", po::value<double>()->default_value(0.0), "map z of the floor (m)")(
       "no-ceiling", "leave the ceiling out")("no-floor", "leave the floor out")(
       "no-wall-tops", "leave the tops of the walls open")(
@@ -143,7 +145,8 @@ int run_extrude(const std::vector<std::string>& args) {
       "YAML list of furniture boxes to add: boxes: [{min: [x,y,z], max: [x,y,z]} or "
       "{center: [x,y,z], size: [sx,sy,sz]}, ...]");
   po::variables_map vm;
-  if (!parse_command("extrude", "MAP.yaml OUT.ply [options]", options, {"MAP", "OUT"}, args, vm)) return 0;
+  if (!parse_command("extrude", "MAP.yaml OUT.ply [options]", options, {"MAP", "OUT"}, args, vm))
+    return 0;
   raymcl::ExtrudeOptions extrude;
   extrude.wall_height = vm["height"].as<double>();
   extrude.floor_z = vm["floor-z"].as<double>();

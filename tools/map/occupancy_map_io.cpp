@@ -108,8 +108,9 @@ GrayImage read_pgm(const std::string& path) {
   if (magic == "P5") {
     const std::size_t start = tokens.raster_start();
     if (data.size() < start + n)
-      tokens.fail("truncated pixel data (" + std::to_string(data.size() - std::min(start, data.size())) +
-                  " of " + std::to_string(n) + " bytes)");
+      tokens.fail("truncated pixel data (" +
+                  std::to_string(data.size() - std::min(start, data.size())) + " of " +
+                  std::to_string(n) + " bytes)");
     for (std::size_t i = 0; i < n; ++i) {
       const long v = static_cast<unsigned char>(data[start + i]);
       if (v > maxval) tokens.fail("pixel " + std::to_string(i) + " exceeds maxval");
@@ -131,9 +132,10 @@ MapYaml read_map_yaml(const std::string& path) {
   MapYaml yaml;
   const std::string image = f.required_string("image");
   const std::filesystem::path image_path(image);
-  yaml.image = image_path.is_absolute()
-                   ? image
-                   : (std::filesystem::path(path).parent_path() / image_path).lexically_normal().string();
+  yaml.image =
+      image_path.is_absolute()
+          ? image
+          : (std::filesystem::path(path).parent_path() / image_path).lexically_normal().string();
   yaml.resolution = f.required_number("resolution");
   if (!(yaml.resolution > 0.0) || !std::isfinite(yaml.resolution))
     f.fail("resolution", "must be a positive number");
@@ -157,8 +159,8 @@ OccupancyGrid to_occupancy_grid(const GrayImage& image, const MapYaml& yaml) {
   if (image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * image.height)
     throw std::invalid_argument("to_occupancy_grid: inconsistent image");
-  OccupancyGrid grid = OccupancyGrid::filled(image.width, image.height, yaml.resolution,
-                                             OccupancyGrid::kUnknown);
+  OccupancyGrid grid =
+      OccupancyGrid::filled(image.width, image.height, yaml.resolution, OccupancyGrid::kUnknown);
   grid.origin = yaml.origin.head<2>();
   grid.origin_yaw = yaml.origin.z();
   for (int row = 0; row < image.height; ++row) {

@@ -3,11 +3,10 @@
 /// Reading ROS map_server maps: the YAML description and its 8-bit PGM image (P5 binary or P2
 /// ascii), classified into an OccupancyGrid with map_server's trinary semantics.
 /// Every error is a std::runtime_error whose message starts with the offending file's path.
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "raymcl/mesh_builder.hpp"
 
@@ -25,13 +24,13 @@ GrayImage read_pgm(const std::string& path);
 
 /// The map_server YAML fields.
 struct MapYaml {
-  std::string image;                 ///< Image path, resolved relative to the YAML's directory.
-  double resolution = 0.0;           ///< Metres per pixel (required).
+  std::string image;        ///< Image path, resolved relative to the YAML's directory.
+  double resolution = 0.0;  ///< Metres per pixel (required).
   /// x, y, yaw of the lower-left pixel's outer corner (required).
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  bool negate = false;               ///< Swap black and white (default 0).
-  double occupied_thresh = 0.65;     ///< Occupied when p > this (default 0.65).
-  double free_thresh = 0.196;        ///< Free when p < this (default 0.196).
+  bool negate = false;            ///< Swap black and white (default 0).
+  double occupied_thresh = 0.65;  ///< Occupied when p > this (default 0.65).
+  double free_thresh = 0.196;     ///< Free when p < this (default 0.196).
 };
 
 /// Parses a map_server YAML. Required keys: image, resolution, origin; optional: negate,

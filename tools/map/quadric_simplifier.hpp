@@ -12,10 +12,10 @@
 namespace raymcl::map_tool {
 
 struct SimplifySettings {
-  std::size_t max_triangles = 0;  ///< --triangles: at most this many; 0 = no budget (then
-                                  ///< max_error_m must be set).
-  double max_error_m = 0.0;       ///< --max-error: the surface error (below) stays within this
-                                  ///< (m); 0 = no bound. Only one of the two is used.
+  std::size_t max_triangles = 0;    ///< --triangles: at most this many; 0 = no budget (then
+                                    ///< max_error_m must be set).
+  double max_error_m = 0.0;         ///< --max-error: the surface error (below) stays within this
+                                    ///< (m); 0 = no bound. Only one of the two is used.
   double boundary_weight = 1000.0;  ///< Weight of the planes that hold open borders in place.
                                     ///< Fused meshes have many borders; at Open3D's 1 they erode
                                     ///< (tools/map/README.md "simplify" has the figures).

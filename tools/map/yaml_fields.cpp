@@ -60,7 +60,9 @@ double YamlFields::to_number(const YAML::Node& n, const std::string& key) const 
   return v;
 }
 
-double YamlFields::required_number(const std::string& key) const { return to_number(get(key), key); }
+double YamlFields::required_number(const std::string& key) const {
+  return to_number(get(key), key);
+}
 
 double YamlFields::optional_number(const std::string& key, double fallback) const {
   return has(key) ? required_number(key) : fallback;
@@ -82,7 +84,8 @@ bool YamlFields::optional_flag(const std::string& key, bool fallback) const {
   bool b = false;
   if (n.IsScalar() && YAML::convert<int>::decode(n, i) && (i == 0 || i == 1)) return i == 1;
   if (n.IsScalar() && YAML::convert<bool>::decode(n, b)) return b;
-  fail(key, "expected 0, 1, true or false" + (n.IsScalar() ? ", got '" + n.Scalar() + "'" : std::string()));
+  fail(key, "expected 0, 1, true or false" +
+                (n.IsScalar() ? ", got '" + n.Scalar() + "'" : std::string()));
 }
 
 }  // namespace raymcl::map_tool

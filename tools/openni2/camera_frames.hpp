@@ -8,11 +8,11 @@
 namespace raymcl::openni2 {
 
 struct DepthFrame {
-  std::uint64_t device_us = 0;         ///< OpenNI2 frame timestamp (microseconds, device clock).
-  int index = 0;                       ///< OpenNI2 frame index.
-  int width = 0;                       ///< Columns.
-  int height = 0;                      ///< Rows.
-  std::vector<std::uint16_t> depth_mm; ///< width × height, millimetres, 0 = no return.
+  std::uint64_t device_us = 0;          ///< OpenNI2 frame timestamp (microseconds, device clock).
+  int index = 0;                        ///< OpenNI2 frame index.
+  int width = 0;                        ///< Columns.
+  int height = 0;                       ///< Rows.
+  std::vector<std::uint16_t> depth_mm;  ///< width × height, millimetres, 0 = no return.
 };
 
 struct ColourFrame {

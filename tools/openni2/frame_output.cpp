@@ -1,7 +1,6 @@
 #include "frame_output.hpp"
 
 #include <lcm/lcm-cpp.hpp>
-
 #include <stdexcept>
 
 namespace raymcl::openni2 {
@@ -14,13 +13,16 @@ FrameOutput::FrameOutput(const std::string& log_path, const std::string& lcm_url
   } else {
     description_ = "LCM " + (lcm_url.empty() ? std::string("(default URL)") : lcm_url);
     lcm_ = std::make_unique<lcm::LCM>(lcm_url);
-    if (!lcm_->good()) throw std::runtime_error("cannot open LCM " + (lcm_url.empty() ? std::string("(default URL)") : lcm_url));
+    if (!lcm_->good())
+      throw std::runtime_error("cannot open LCM " +
+                               (lcm_url.empty() ? std::string("(default URL)") : lcm_url));
   }
 }
 
 FrameOutput::~FrameOutput() = default;
 
-void FrameOutput::write(const std::string& channel, std::int64_t utime, const std::vector<std::uint8_t>& bytes) {
+void FrameOutput::write(const std::string& channel, std::int64_t utime,
+                        const std::vector<std::uint8_t>& bytes) {
   if (log_) {
     lcm::LogEvent event;
     event.eventnum = events_++;

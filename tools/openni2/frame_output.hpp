@@ -24,7 +24,8 @@ class FrameOutput {
   FrameOutput& operator=(const FrameOutput&) = delete;
 
   /// Throws std::runtime_error naming the destination on failure.
-  void write(const std::string& channel, std::int64_t utime, const std::vector<std::uint8_t>& bytes);
+  void write(const std::string& channel, std::int64_t utime,
+             const std::vector<std::uint8_t>& bytes);
 
   /// "log FILE" or "LCM URL", for messages.
   const std::string& describe() const { return description_; }

@@ -5,7 +5,9 @@
 namespace raymcl::openni2 {
 
 FramePairer::FramePairer(bool expect_colour, std::uint64_t max_skew_us, std::size_t max_pending)
-    : expect_colour_(expect_colour), max_skew_us_(max_skew_us), max_pending_(max_pending < 1 ? 1 : max_pending) {}
+    : expect_colour_(expect_colour),
+      max_skew_us_(max_skew_us),
+      max_pending_(max_pending < 1 ? 1 : max_pending) {}
 
 std::vector<PairedFrame> FramePairer::add_depth(DepthFrame frame) {
   std::vector<PairedFrame> out;
@@ -37,7 +39,8 @@ void FramePairer::drain(std::vector<PairedFrame>& out) {
     std::size_t best = colour_.size();
     for (std::size_t i = 0; i < colour_.size(); ++i) {
       const std::uint64_t d = distance(colour_[i].device_us, t);
-      if (d <= max_skew_us_ && (best == colour_.size() || d < distance(colour_[best].device_us, t))) best = i;
+      if (d <= max_skew_us_ && (best == colour_.size() || d < distance(colour_[best].device_us, t)))
+        best = i;
     }
     if (best < colour_.size()) {
       PairedFrame pair{std::move(depth_.front()), true, std::move(colour_[best])};

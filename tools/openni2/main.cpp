@@ -1,8 +1,8 @@
 // raymcl-openni2: an OpenNI2 camera (or .oni recording, or OpenNI2's Dummy test device) →
-// kinect.frame_msg_t on KINECT_FRAME (README.md "Programs"): depth in millimetres, registered to colour when
-// the device can, RGB raw or JPEG, published live or written to an LCM log.
-#include <csignal>
+// kinect.frame_msg_t on KINECT_FRAME (README.md "Programs"): depth in millimetres, registered to
+// colour when the device can, RGB raw or JPEG, published live or written to an LCM log.
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -30,11 +30,13 @@ void on_signal(int) { g_stop = 1; }
 
 std::int64_t wall_utime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch()).count();
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 std::string mode_text(const StreamMode& m) {
-  return std::to_string(m.width) + "x" + std::to_string(m.height) + " @" + std::to_string(m.fps) + " Hz " + m.format;
+  return std::to_string(m.width) + "x" + std::to_string(m.height) + " @" + std::to_string(m.fps) +
+         " Hz " + m.format;
 }
 
 std::vector<std::uint8_t> encode(const kinect::frame_msg_t& msg) {
@@ -55,7 +57,8 @@ extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
 
 int main(int argc, char** argv) {
   Openni2Options o;
-  if (const auto code = tools::parse_command_line<UsageError>("raymcl-openni2", parse_openni2_options, argc, argv, o))
+  if (const auto code = tools::parse_command_line<UsageError>("raymcl-openni2",
+                                                              parse_openni2_options, argc, argv, o))
     return *code;
 
   std::signal(SIGINT, on_signal);
@@ -65,25 +68,30 @@ int main(int argc, char** argv) {
   std::unique_ptr<Openni2Camera> camera;
   try {
     output = std::make_unique<FrameOutput>(o.out_log, o.lcm_url);
-    camera = std::make_unique<Openni2Camera>(CameraSettings{o.device, o.colour, o.registration, o.record});
+    camera = std::make_unique<Openni2Camera>(
+        CameraSettings{o.device, o.colour, o.registration, o.record});
   } catch (const std::exception& e) {
     std::cerr << "raymcl-openni2: " << e.what() << "\n";
     return 1;
   }
   const CameraInfo& info = camera->info();
   if (!o.quiet) {
-    std::cerr << "raymcl-openni2: " << info.uri << (info.vendor.empty() ? "" : " (" + info.vendor + ")")
-              << (info.is_file ? ", recording of " + std::to_string(info.file_depth_frames) + " depth frames" : "")
+    std::cerr << "raymcl-openni2: " << info.uri
+              << (info.vendor.empty() ? "" : " (" + info.vendor + ")")
+              << (info.is_file
+                      ? ", recording of " + std::to_string(info.file_depth_frames) + " depth frames"
+                      : "")
               << ": depth " << mode_text(info.depth)
               << (info.has_colour ? ", colour " + mode_text(info.colour) : ", no colour")
               << (info.registered ? ", registered to colour" : "")
-              << (info.notes.empty() ? "" : " [" + info.notes + "]") << " -> " << output->describe() << " "
-              << o.channel << "\n";
+              << (info.notes.empty() ? "" : " [" + info.notes + "]") << " -> " << output->describe()
+              << " " << o.channel << "\n";
   }
 
   const int fps = info.depth.fps > 0 ? info.depth.fps : 30;
   const std::int64_t period_us = 1'000'000 / fps;
-  const auto max_skew_us = static_cast<std::uint64_t>(o.max_skew_ms > 0 ? o.max_skew_ms * 1000.0 : period_us / 2.0);
+  const auto max_skew_us =
+      static_cast<std::uint64_t>(o.max_skew_ms > 0 ? o.max_skew_ms * 1000.0 : period_us / 2.0);
   FramePairer pairer(info.has_colour, max_skew_us);
   TimestampMapper clock(period_us);
   RateThrottle throttle(o.rate_hz);
@@ -111,8 +119,8 @@ int main(int argc, char** argv) {
       }
       ++with_colour;
     }
-    const kinect::frame_msg_t msg = service::encode_kinect_frame(utime, f.depth.width, f.depth.height,
-                                                                 f.depth.depth_mm.data(), colour, depth_encoding);
+    const kinect::frame_msg_t msg = service::encode_kinect_frame(
+        utime, f.depth.width, f.depth.height, f.depth.depth_mm.data(), colour, depth_encoding);
     output->write(o.channel, utime, encode(msg));
     if (published == 0) first_utime = utime;
     last_utime = utime;
@@ -134,7 +142,8 @@ int main(int argc, char** argv) {
         if (o.frames > 0 && published >= o.frames) done = true;
       }
     };
-    std::optional<std::chrono::steady_clock::time_point> depth_end;  // a recording's last depth frame
+    std::optional<std::chrono::steady_clock::time_point>
+        depth_end;  // a recording's last depth frame
     while (!done && !g_stop) {
       const Openni2Camera::Event ev = camera->wait(20, depth, colour);
       const auto now = std::chrono::steady_clock::now();
@@ -168,7 +177,8 @@ int main(int argc, char** argv) {
     try {
       const int patched = repair_oni_cropping(o.record);
       if (patched > 0 && !o.quiet)
-        std::cerr << "raymcl-openni2: " << o.record << ": added the cropping property to " << patched
+        std::cerr << "raymcl-openni2: " << o.record << ": added the cropping property to "
+                  << patched
                   << " stream(s), without which OpenNI2 2.2 cannot play the recording back\n";
     } catch (const std::exception& e) {
       if (error.empty()) error = e.what();
@@ -178,10 +188,15 @@ int main(int argc, char** argv) {
   if (!error.empty()) std::cerr << "raymcl-openni2: " << error << "\n";
   if (!o.quiet) {
     const double seconds = published > 1 ? (last_utime - first_utime) * 1e-6 : 0.0;
-    std::fprintf(stderr, "raymcl-openni2: %lld frames (%lld with colour, %lld skipped by --rate) over %.2f s%s\n",
-                 static_cast<long long>(published), static_cast<long long>(with_colour),
-                 static_cast<long long>(throttled), seconds,
-                 seconds > 0 ? (", " + std::to_string(static_cast<int>((published - 1) / seconds + 0.5)) + " Hz").c_str() : "");
+    std::fprintf(
+        stderr,
+        "raymcl-openni2: %lld frames (%lld with colour, %lld skipped by --rate) over %.2f s%s\n",
+        static_cast<long long>(published), static_cast<long long>(with_colour),
+        static_cast<long long>(throttled), seconds,
+        seconds > 0
+            ? (", " + std::to_string(static_cast<int>((published - 1) / seconds + 0.5)) + " Hz")
+                  .c_str()
+            : "");
   }
   return exit_code;
 }

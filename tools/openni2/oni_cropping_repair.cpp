@@ -60,17 +60,20 @@ int repair_oni_cropping(const std::string& path) {
   long offset = static_cast<long>(kFileHeaderBytes);
   for (int n = 0; n < kMaxRecords; ++n) {
     std::array<std::uint8_t, kRecordHeaderBytes> header{};
-    if (std::fseek(f, offset, SEEK_SET) != 0 || std::fread(header.data(), 1, header.size(), f) != header.size())
+    if (std::fseek(f, offset, SEEK_SET) != 0 ||
+        std::fread(header.data(), 1, header.size(), f) != header.size())
       break;  // a truncated recording: patch what was seen
     if (le32(header.data()) != kRecordMagic)
-      throw std::runtime_error(path + ": corrupt recording (bad record at byte " + std::to_string(offset) + ")");
+      throw std::runtime_error(path + ": corrupt recording (bad record at byte " +
+                               std::to_string(offset) + ")");
     const std::uint32_t type = le32(header.data() + 4);
     const std::uint32_t node = le32(header.data() + 8);
     const std::uint32_t fields = le32(header.data() + 12);
     const std::uint32_t payload = le32(header.data() + 16);
     if (type == kNewData || type == kEnd) break;
     if (fields < kRecordHeaderBytes)
-      throw std::runtime_error(path + ": corrupt recording (record at byte " + std::to_string(offset) + ")");
+      throw std::runtime_error(path + ": corrupt recording (record at byte " +
+                               std::to_string(offset) + ")");
     if (type == kIntProperty || type == kGeneralProperty) {
       std::array<char, 64> name{};
       std::uint8_t len_bytes[4];
@@ -100,8 +103,10 @@ int repair_oni_cropping(const std::string& path) {
     put_le32(fields.data() + 4 + sizeof(kCropping), kCroppingBytes);  // data: all zero = disabled
     std::uint8_t type[4];
     put_le32(type, kGeneralProperty);
-    if (std::fseek(f, state.is_generating_at + 4, SEEK_SET) != 0 || std::fwrite(type, 1, 4, f) != 4 ||
-        std::fseek(f, state.is_generating_at + static_cast<long>(kRecordHeaderBytes), SEEK_SET) != 0 ||
+    if (std::fseek(f, state.is_generating_at + 4, SEEK_SET) != 0 ||
+        std::fwrite(type, 1, 4, f) != 4 ||
+        std::fseek(f, state.is_generating_at + static_cast<long>(kRecordHeaderBytes), SEEK_SET) !=
+            0 ||
         std::fwrite(fields.data(), 1, fields.size(), f) != fields.size())
       throw std::runtime_error(path + ": cannot write the recording");
     ++patched;

@@ -28,16 +28,26 @@ std::string last_error() {
 
 const char* format_name(openni::PixelFormat f) {
   switch (f) {
-    case openni::PIXEL_FORMAT_DEPTH_1_MM: return "DEPTH_1_MM";
-    case openni::PIXEL_FORMAT_DEPTH_100_UM: return "DEPTH_100_UM";
-    case openni::PIXEL_FORMAT_SHIFT_9_2: return "SHIFT_9_2";
-    case openni::PIXEL_FORMAT_SHIFT_9_3: return "SHIFT_9_3";
-    case openni::PIXEL_FORMAT_RGB888: return "RGB888";
-    case openni::PIXEL_FORMAT_YUV422: return "YUV422";
-    case openni::PIXEL_FORMAT_GRAY8: return "GRAY8";
-    case openni::PIXEL_FORMAT_GRAY16: return "GRAY16";
-    case openni::PIXEL_FORMAT_JPEG: return "JPEG";
-    case openni::PIXEL_FORMAT_YUYV: return "YUYV";
+    case openni::PIXEL_FORMAT_DEPTH_1_MM:
+      return "DEPTH_1_MM";
+    case openni::PIXEL_FORMAT_DEPTH_100_UM:
+      return "DEPTH_100_UM";
+    case openni::PIXEL_FORMAT_SHIFT_9_2:
+      return "SHIFT_9_2";
+    case openni::PIXEL_FORMAT_SHIFT_9_3:
+      return "SHIFT_9_3";
+    case openni::PIXEL_FORMAT_RGB888:
+      return "RGB888";
+    case openni::PIXEL_FORMAT_YUV422:
+      return "YUV422";
+    case openni::PIXEL_FORMAT_GRAY8:
+      return "GRAY8";
+    case openni::PIXEL_FORMAT_GRAY16:
+      return "GRAY16";
+    case openni::PIXEL_FORMAT_JPEG:
+      return "JPEG";
+    case openni::PIXEL_FORMAT_YUYV:
+      return "YUYV";
   }
   return "unknown";
 }
@@ -49,7 +59,9 @@ StreamMode describe(const openni::VideoMode& m) {
 /// Makes the stream deliver one of `wanted` pixel formats: keeps the current mode when it does,
 /// else switches to a supported mode that does (same resolution preferred). False when none.
 bool choose_format(openni::VideoStream& stream, std::initializer_list<openni::PixelFormat> wanted) {
-  const auto ok = [&](openni::PixelFormat f) { return std::find(wanted.begin(), wanted.end(), f) != wanted.end(); };
+  const auto ok = [&](openni::PixelFormat f) {
+    return std::find(wanted.begin(), wanted.end(), f) != wanted.end();
+  };
   const openni::VideoMode current = stream.getVideoMode();
   if (ok(current.getPixelFormat())) return true;
   const auto& modes = stream.getSensorInfo().getSupportedVideoModes();
@@ -58,9 +70,11 @@ bool choose_format(openni::VideoStream& stream, std::initializer_list<openni::Pi
     if (!ok(modes[i].getPixelFormat())) continue;
     const bool same_size = modes[i].getResolutionX() == current.getResolutionX() &&
                            modes[i].getResolutionY() == current.getResolutionY();
-    if (best < 0 || (same_size && modes[best].getResolutionX() != current.getResolutionX())) best = i;
+    if (best < 0 || (same_size && modes[best].getResolutionX() != current.getResolutionX()))
+      best = i;
   }
-  return best >= 0 && stream.setVideoMode(modes[best]) == openni::STATUS_OK && ok(stream.getVideoMode().getPixelFormat());
+  return best >= 0 && stream.setVideoMode(modes[best]) == openni::STATUS_OK &&
+         ok(stream.getVideoMode().getPixelFormat());
 }
 
 bool looks_like_file(const std::string& uri) {
@@ -92,7 +106,8 @@ Openni2Camera::Openni2Camera(const CameraSettings& settings) : impl_(std::make_u
 void Openni2Camera::open(const CameraSettings& settings) {
   using openni::STATUS_OK;
   Impl& d = *impl_;
-  if (!settings.uri.empty() && looks_like_file(settings.uri) && !std::filesystem::is_regular_file(settings.uri))
+  if (!settings.uri.empty() && looks_like_file(settings.uri) &&
+      !std::filesystem::is_regular_file(settings.uri))
     throw DeviceError(settings.uri + ": no such recording");
   if (openni::OpenNI::initialize() != STATUS_OK)
     throw DeviceError("OpenNI2 initialisation failed: " + last_error());
@@ -111,7 +126,8 @@ void Openni2Camera::open(const CameraSettings& settings) {
   info_.vendor = di.getVendor();
   info_.is_file = d.device.isFile();
 
-  if (!d.device.hasSensor(openni::SENSOR_DEPTH) || d.depth.create(d.device, openni::SENSOR_DEPTH) != STATUS_OK)
+  if (!d.device.hasSensor(openni::SENSOR_DEPTH) ||
+      d.depth.create(d.device, openni::SENSOR_DEPTH) != STATUS_OK)
     throw DeviceError(info_.uri + ": no depth stream (" + last_error() + ")");
   if (!choose_format(d.depth, {openni::PIXEL_FORMAT_DEPTH_1_MM, openni::PIXEL_FORMAT_DEPTH_100_UM}))
     throw DeviceError(info_.uri + ": depth stream offers no millimetre (or 100 µm) mode");
@@ -151,15 +167,18 @@ void Openni2Camera::open(const CameraSettings& settings) {
       info_.file_depth_frames = playback->getNumberOfFrames(d.depth);
       if (d.has_colour) info_.file_colour_frames = playback->getNumberOfFrames(d.colour);
     }
-    info_.registered = d.device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
+    info_.registered =
+        d.device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
   }
 
   if (!settings.record_path.empty()) {
     if (d.recorder.create(settings.record_path.c_str()) != STATUS_OK)
-      throw DeviceError(settings.record_path + ": cannot create the recording (" + last_error() + ")");
+      throw DeviceError(settings.record_path + ": cannot create the recording (" + last_error() +
+                        ")");
     if (d.recorder.attach(d.depth, false) != STATUS_OK ||
         (d.has_colour && d.recorder.attach(d.colour, false) != STATUS_OK))
-      throw DeviceError(settings.record_path + ": cannot record the streams (" + last_error() + ")");
+      throw DeviceError(settings.record_path + ": cannot record the streams (" + last_error() +
+                        ")");
   }
   // The recorder starts first, so that the frames published are also in the recording. Its own
   // thread only starts taking frames when it has handled the start (OpenNI2 2.2 FileRecorder), so
@@ -169,7 +188,8 @@ void Openni2Camera::open(const CameraSettings& settings) {
       throw DeviceError(settings.record_path + ": cannot start recording (" + last_error() + ")");
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  if (d.depth.start() != STATUS_OK) throw DeviceError(info_.uri + ": depth stream does not start (" + last_error() + ")");
+  if (d.depth.start() != STATUS_OK)
+    throw DeviceError(info_.uri + ": depth stream does not start (" + last_error() + ")");
   if (d.has_colour && d.colour.start() != STATUS_OK) {
     note("colour stream does not start (" + last_error() + "): depth only");
     d.colour.destroy();
@@ -194,7 +214,8 @@ void Openni2Camera::close() {
   // A driver's frame thread may still be running when stop() returns: the Dummy driver only
   // clears a flag that its thread reads once per frame (33 ms). Destroying the stream or
   // unloading the driver under it crashes, so give it a few frames' time first.
-  if (d.depth.isValid() || d.colour.isValid()) std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  if (d.depth.isValid() || d.colour.isValid())
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
   d.recorder.destroy();  // before the streams it records: writes the file's index and closes it
   d.depth.destroy();
   d.colour.destroy();
@@ -207,9 +228,11 @@ Openni2Camera::Event Openni2Camera::wait(int timeout_ms, DepthFrame& depth, Colo
   Impl& d = *impl_;
   openni::VideoStream* streams[2] = {&d.depth, &d.colour};
   int index = -1;
-  const openni::Status st = openni::OpenNI::waitForAnyStream(streams, d.has_colour ? 2 : 1, &index, timeout_ms);
+  const openni::Status st =
+      openni::OpenNI::waitForAnyStream(streams, d.has_colour ? 2 : 1, &index, timeout_ms);
   if (st == openni::STATUS_TIME_OUT) return Event::kTimeout;
-  if (st != openni::STATUS_OK || index < 0) throw DeviceError(info_.uri + ": waiting for frames failed (" + last_error() + ")");
+  if (st != openni::STATUS_OK || index < 0)
+    throw DeviceError(info_.uri + ": waiting for frames failed (" + last_error() + ")");
 
   openni::VideoFrameRef frame;
   if (streams[index]->readFrame(&frame) != openni::STATUS_OK || !frame.isValid())
@@ -224,10 +247,12 @@ Openni2Camera::Event Openni2Camera::wait(int timeout_ms, DepthFrame& depth, Colo
     depth.width = w;
     depth.height = h;
     depth.depth_mm.resize(static_cast<std::size_t>(w) * h);
-    const bool tenth_mm = frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM;
+    const bool tenth_mm =
+        frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM;
     for (int v = 0; v < h; ++v) {
       std::uint16_t* dst = depth.depth_mm.data() + static_cast<std::size_t>(v) * w;
-      std::memcpy(dst, bytes + static_cast<std::size_t>(v) * stride, 2 * static_cast<std::size_t>(w));
+      std::memcpy(dst, bytes + static_cast<std::size_t>(v) * stride,
+                  2 * static_cast<std::size_t>(w));
       if (tenth_mm)
         for (int u = 0; u < w; ++u) dst[u] = static_cast<std::uint16_t>((dst[u] + 5) / 10);
     }
@@ -243,8 +268,8 @@ Openni2Camera::Event Openni2Camera::wait(int timeout_ms, DepthFrame& depth, Colo
   colour.height = h;
   colour.rgb.resize(3 * static_cast<std::size_t>(w) * h);
   for (int v = 0; v < h; ++v)
-    std::memcpy(colour.rgb.data() + 3 * static_cast<std::size_t>(v) * w, bytes + static_cast<std::size_t>(v) * stride,
-                3 * static_cast<std::size_t>(w));
+    std::memcpy(colour.rgb.data() + 3 * static_cast<std::size_t>(v) * w,
+                bytes + static_cast<std::size_t>(v) * stride, 3 * static_cast<std::size_t>(w));
   if (info_.is_file && info_.file_colour_frames > 0 && colour.index >= info_.file_colour_frames)
     colour_finished_ = true;
   return Event::kColour;

@@ -17,31 +17,31 @@ struct DeviceError : std::runtime_error {
 };
 
 struct CameraSettings {
-  std::string uri;            ///< OpenNI2 device URI or .oni path; empty = the first device found.
-  bool colour = true;         ///< Open the colour stream (when the device has one).
-  bool registration = true;   ///< Register depth to colour when the device supports it.
-  std::string record_path;    ///< Record both streams to this .oni file; empty = no recording.
+  std::string uri;           ///< OpenNI2 device URI or .oni path; empty = the first device found.
+  bool colour = true;        ///< Open the colour stream (when the device has one).
+  bool registration = true;  ///< Register depth to colour when the device supports it.
+  std::string record_path;   ///< Record both streams to this .oni file; empty = no recording.
 };
 
 struct StreamMode {
-  int width = 0;   ///< Pixels.
-  int height = 0;  ///< Pixels.
-  int fps = 0;     ///< Nominal frames per second.
+  int width = 0;       ///< Pixels.
+  int height = 0;      ///< Pixels.
+  int fps = 0;         ///< Nominal frames per second.
   std::string format;  ///< OpenNI2 pixel format, e.g. "DEPTH_1_MM", "RGB888".
 };
 
 struct CameraInfo {
-  std::string uri;           ///< The opened device's URI.
-  std::string name;          ///< Device name as OpenNI2 reports it (may be empty).
-  std::string vendor;        ///< Device vendor.
-  bool is_file = false;      ///< A .oni recording.
-  int file_depth_frames = 0; ///< Depth frames in a recording (0 for a live device).
-  int file_colour_frames = 0; ///< Colour frames in a recording (0 for a live device).
-  StreamMode depth;          ///< The depth stream.
-  bool has_colour = false;   ///< The colour stream is open.
-  StreamMode colour;         ///< The colour stream (when has_colour).
-  bool registered = false;   ///< Depth is registered to colour.
-  std::string notes;         ///< One line on what could not be set (registration, colour), or "".
+  std::string uri;             ///< The opened device's URI.
+  std::string name;            ///< Device name as OpenNI2 reports it (may be empty).
+  std::string vendor;          ///< Device vendor.
+  bool is_file = false;        ///< A .oni recording.
+  int file_depth_frames = 0;   ///< Depth frames in a recording (0 for a live device).
+  int file_colour_frames = 0;  ///< Colour frames in a recording (0 for a live device).
+  StreamMode depth;            ///< The depth stream.
+  bool has_colour = false;     ///< The colour stream is open.
+  StreamMode colour;           ///< The colour stream (when has_colour).
+  bool registered = false;     ///< Depth is registered to colour.
+  std::string notes;           ///< One line on what could not be set (registration, colour), or "".
 };
 
 class Openni2Camera {
@@ -63,7 +63,9 @@ class Openni2Camera {
   /// A recording has delivered its last depth frame (never true for a live device).
   bool depth_finished() const { return depth_finished_; }
   /// ... and its last colour frame, or has no colour stream.
-  bool end_of_recording() const { return depth_finished_ && (colour_finished_ || !info_.has_colour); }
+  bool end_of_recording() const {
+    return depth_finished_ && (colour_finished_ || !info_.has_colour);
+  }
 
   /// Stops the streams, finishes the recording (the file is complete when this returns) and
   /// closes the device. Idempotent; the destructor calls it.

@@ -13,7 +13,8 @@ bool RateThrottle::accept(std::int64_t utime) {
   const std::int64_t slack = period_us_ / 10;
   if (next_due_ && utime < *next_due_ - slack) return false;
   // Catch up after a gap rather than bursting to repay it.
-  next_due_ = (next_due_ && utime - *next_due_ < period_us_) ? *next_due_ + period_us_ : utime + period_us_;
+  next_due_ =
+      (next_due_ && utime - *next_due_ < period_us_) ? *next_due_ + period_us_ : utime + period_us_;
   return true;
 }
 

@@ -22,17 +22,21 @@ using namespace raymcl::service;
 
 int main(int argc, char** argv) {
   po::options_description options("raymcl-replay --log IN.lcm [options]");
-  options.add_options()("help,h", "show this help")
-      ("log", po::value<std::string>(), "input LCM log (KINECT_FRAME/OPENNI_FRAME, KINECT_REL_ODOMETRY)")
-      ("tum-out", po::value<std::string>(), "write one TUM line per processed frame (camera pose)")
-      ("out-log", po::value<std::string>(), "write RAYMCL_* outputs to this LCM log, input timestamps")
-      ("gt", po::value<std::string>(), "ground truth (TUM): print median/RMS error and % within 3 sigma")
-      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
-      ("quiet,q", "no progress bar, no summary");
+  options.add_options()("help,h", "show this help")(
+      "log", po::value<std::string>(),
+      "input LCM log (KINECT_FRAME/OPENNI_FRAME, KINECT_REL_ODOMETRY)")(
+      "tum-out", po::value<std::string>(), "write one TUM line per processed frame (camera pose)")(
+      "out-log", po::value<std::string>(),
+      "write RAYMCL_* outputs to this LCM log, input timestamps")(
+      "gt", po::value<std::string>(),
+      "ground truth (TUM): print median/RMS error and % within 3 sigma")(
+      "threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")(
+      "quiet,q", "no progress bar, no summary");
   add_localizer_options(options);
   po::variables_map vm;
   LocalizerConfig config;
-  if (auto exit_code = parse_localizer_command_line(argc, argv, options, "raymcl-replay", {"log"}, vm, config))
+  if (auto exit_code =
+          parse_localizer_command_line(argc, argv, options, "raymcl-replay", {"log"}, vm, config))
     return *exit_code;
   const std::string log_path = vm["log"].as<std::string>();
   const bool quiet = vm.count("quiet") > 0;
@@ -70,18 +74,18 @@ int main(int argc, char** argv) {
         throw std::runtime_error(vm["out-log"].as<std::string>() + ": cannot write LCM log");
     }
     std::int64_t event_number = 0;
-    OutputPublisher publisher(
-        config.channels, config.publish,
-        [&](const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
-          if (!out_log) return;
-          lcm::LogEvent event;
-          event.eventnum = event_number++;
-          event.timestamp = utime;
-          event.channel = channel;
-          event.datalen = static_cast<int32_t>(bytes.size());
-          event.data = const_cast<std::uint8_t*>(bytes.data());
-          out_log->writeEvent(&event);
-        });
+    OutputPublisher publisher(config.channels, config.publish,
+                              [&](const std::string& channel,
+                                  const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
+                                if (!out_log) return;
+                                lcm::LogEvent event;
+                                event.eventnum = event_number++;
+                                event.timestamp = utime;
+                                event.channel = channel;
+                                event.datalen = static_cast<int32_t>(bytes.size());
+                                event.data = const_cast<std::uint8_t*>(bytes.data());
+                                out_log->writeEvent(&event);
+                              });
 
     FilterStatus final_status = FilterStatus::kInitializing;
     std::int64_t first_log_utime = -1;
@@ -96,7 +100,8 @@ int main(int argc, char** argv) {
                          std::to_string(localizer.stats().frames_processed) + " frames");
     };
     handlers.on_output = [&](const LocalizerOutput& out, std::int64_t event_utime) {
-      estimates.push_back({out.utime, out.T_map_cam, out.camera_covariance, out.timings.total_ms()});
+      estimates.push_back(
+          {out.utime, out.T_map_cam, out.camera_covariance, out.timings.total_ms()});
       if (tum) tum << format_tum_line(out.utime, out.T_map_cam) << '\n';
       publisher.publish_frame(out, localizer.filter(), out.timings.total_ms(), event_utime);
       if (publisher.status_due(event_utime))
@@ -122,20 +127,23 @@ int main(int argc, char** argv) {
     if (!quiet) {
       std::fprintf(
           stderr,
-          "raymcl-replay: %s in %.2f s, %.1f frames/s; odometry %lld received, %lld rejected; final "
+          "raymcl-replay: %s in %.2f s, %.1f frames/s; odometry %lld received, %lld rejected; "
+          "final "
           "status %s, %zu particles\n",
           frames_summary(s).c_str(), seconds, seconds > 0 ? s.frames_processed / seconds : 0.0,
           static_cast<long long>(s.odometry_received), static_cast<long long>(s.odometry_rejected),
           to_string(final_status), localizer.filter().particles().size());
-      if (!s.last_error.empty()) std::fprintf(stderr, "raymcl-replay: last rejection: %s\n", s.last_error.c_str());
+      if (!s.last_error.empty())
+        std::fprintf(stderr, "raymcl-replay: last rejection: %s\n", s.last_error.c_str());
     }
     if (!ground_truth.empty()) {
       const RunMetrics m = evaluate_run(estimates, ground_truth);
       // On stdout: the result a user asked for with --gt.
-      std::printf("error vs ground truth over %d frames: median %.3f m, RMS %.3f m, median rotation "
-                  "%.2f deg, %.1f%% within 3 sigma, %s, %.2f ms/frame\n",
-                  m.matched, m.median_error_m, m.rms_error_m, m.median_rot_deg,
-                  100.0 * m.within_3sigma, m.lost ? "LOST" : "not lost", m.ms_per_frame);
+      std::printf(
+          "error vs ground truth over %d frames: median %.3f m, RMS %.3f m, median rotation "
+          "%.2f deg, %.1f%% within 3 sigma, %s, %.2f ms/frame\n",
+          m.matched, m.median_error_m, m.rms_error_m, m.median_rot_deg, 100.0 * m.within_3sigma,
+          m.lost ? "LOST" : "not lost", m.ms_per_frame);
     }
     if (s.frames_received == 0) {
       std::string channels;

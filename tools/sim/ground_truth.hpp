@@ -1,7 +1,7 @@
 #pragma once
 /// \file ground_truth.hpp
-/// The true body pose on GROUND_TRUTH (bot_core.pose_t, docs/lcm_interface.md): T_map_body, whose camera is
-/// T_map_body · T_body_cam (platform.hpp).
+/// The true body pose on GROUND_TRUTH (bot_core.pose_t, docs/lcm_interface.md): T_map_body, whose
+/// camera is T_map_body · T_body_cam (platform.hpp).
 #include <cstdint>
 #include <vector>
 

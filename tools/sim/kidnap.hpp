@@ -1,7 +1,7 @@
 #pragma once
 /// \file kidnap.hpp
-/// Kidnapping (docs/filter.md recovery: "a kidnapped camera must be found again"): at given times the
-/// body is carried off to a random place of the free space, far away, facing any way, and the
+/// Kidnapping (docs/filter.md recovery: "a kidnapped camera must be found again"): at given times
+/// the body is carried off to a random place of the free space, far away, facing any way, and the
 /// walk goes on from there. The VO of that step does not see the jump (simulation.cpp).
 #include <Eigen/Core>
 #include <vector>

@@ -1,8 +1,8 @@
-// raymcl-sim: RGB-D simulator (README.md "Programs", Fallon et al. §1.5). From a mesh and a trajectory (a TUM file or
-// a path generated through free space) renders 640×480 depth and colour with a Kinect noise
-// model, simulates visual odometry, and writes an LCM log, publishes live, or writes a TUM RGB-D
-// folder, ground truth and point clouds. The work is in the raymcl_sim_tool library.
-// Exit codes: 0 success, 1 a bad or unwritable file, 2 bad arguments.
+// raymcl-sim: RGB-D simulator (README.md "Programs", Fallon et al. §1.5). From a mesh and a
+// trajectory (a TUM file or a path generated through free space) renders 640×480 depth and colour
+// with a Kinect noise model, simulates visual odometry, and writes an LCM log, publishes live, or
+// writes a TUM RGB-D folder, ground truth and point clouds. The work is in the raymcl_sim_tool
+// library. Exit codes: 0 success, 1 a bad or unwritable file, 2 bad arguments.
 #include <algorithm>
 #include <exception>
 #include <string>

@@ -1,8 +1,8 @@
 #pragma once
 /// \file path_generator.hpp
-/// Generated walks through a map's free space (README.md "Programs" raymcl-sim): along straight clear
-/// segments between waypoints (random goals or a tour), turning in place at each, kidnapped at
-/// given times. A hand-held camera is carried with HandheldWobble and the body follows it; a
+/// Generated walks through a map's free space (README.md "Programs" raymcl-sim): along straight
+/// clear segments between waypoints (random goals or a tour), turning in place at each, kidnapped
+/// at given times. A hand-held camera is carried with HandheldWobble and the body follows it; a
 /// robot's body is level at a constant height, accelerates and brakes smoothly, and carries the
 /// camera on its mount.
 #include <cmath>

@@ -1,13 +1,13 @@
 #include "sim_options.hpp"
 
-#include "number_list.hpp"
-#include "vo_noise_flags.hpp"
-#include "wheel_odometry_flags.hpp"
-
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <sstream>
+
+#include "number_list.hpp"
+#include "vo_noise_flags.hpp"
+#include "wheel_odometry_flags.hpp"
 
 namespace raymcl::sim {
 
@@ -354,7 +354,14 @@ std::optional<SimOptions> parse_sim_options(int argc, const char* const* argv,
   add_output_flags(outputs, o);
   po::options_description all;
   const po::options_description wheel = wheel_odometry_flags(o.wheel);
-  all.add(scene).add(platform).add(world).add(sensor).add(rig_flags()).add(vo).add(wheel).add(outputs);
+  all.add(scene)
+      .add(platform)
+      .add(world)
+      .add(sensor)
+      .add(rig_flags())
+      .add(vo)
+      .add(wheel)
+      .add(outputs);
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(all).run(), vm);

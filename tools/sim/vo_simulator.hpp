@@ -1,8 +1,9 @@
 #pragma once
 /// \file vo_simulator.hpp
-/// Simulated visual odometry (fovis.update_t, docs/lcm_interface.md): the camera motion between consecutive
-/// frames, T_prev_curr in the optical frame, with random-walk noise, a slow systematic bias
-/// (scale error and heading drift, as VO typically drifts), random dropouts and dropout bursts.
+/// Simulated visual odometry (fovis.update_t, docs/lcm_interface.md): the camera motion between
+/// consecutive frames, T_prev_curr in the optical frame, with random-walk noise, a slow systematic
+/// bias (scale error and heading drift, as VO typically drifts), random dropouts and dropout
+/// bursts.
 ///
 /// The noise is rate-independent: each axis gets N(0, σ²·dt) for a step of dt seconds, so over
 /// one second of motion its error has σ whatever the frame rate (a 30 Hz VO is not three times

@@ -10,16 +10,17 @@ namespace raymcl::view {
 
 /// Text with its anchor at fractions of its size: align_x 0 left, 0.5 centre, 1 right;
 /// align_y 0 baseline at `at`, 0.5 vertically centred, 1 top at `at`.
-void put_text(cv::Mat& image, const std::string& text, cv::Point at, double scale, const cv::Scalar& color,
-              int thickness = 1, double align_x = 0.0, double align_y = 0.0);
+void put_text(cv::Mat& image, const std::string& text, cv::Point at, double scale,
+              const cv::Scalar& color, int thickness = 1, double align_x = 0.0,
+              double align_y = 0.0);
 
 /// Size of text drawn by put_text.
 cv::Size text_size(const std::string& text, double scale, int thickness = 1);
 
 enum class Swatch {
-  kLine,    ///< A horizontal line.
-  kDot,     ///< A few dots.
-  kBox,     ///< A filled box with an outline.
+  kLine,  ///< A horizontal line.
+  kDot,   ///< A few dots.
+  kBox,   ///< A filled box with an outline.
 };
 
 struct LegendEntry {
@@ -30,15 +31,15 @@ struct LegendEntry {
 
 /// Draws a legend box with its top-right (right_aligned) or top-left corner at `corner`.
 /// Returns the box.
-cv::Rect draw_legend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point corner, double scale,
-                     bool right_aligned = true);
+cv::Rect draw_legend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point corner,
+                     double scale, bool right_aligned = true);
 
 /// Maps depth (m) to a colour (turbo: near red … far blue, reversed so near looks hot);
 /// non-finite or out-of-range depths (no return) get `none`.
 struct DepthColors {
-  double d_min = 0.5;                 ///< Metres at the red end.
-  double d_max = 8.0;                 ///< Metres at the blue end.
-  cv::Scalar none{48, 48, 48};        ///< No return / no hit.
+  double d_min = 0.5;           ///< Metres at the red end.
+  double d_max = 8.0;           ///< Metres at the blue end.
+  cv::Scalar none{48, 48, 48};  ///< No return / no hit.
   cv::Vec3b color(float depth_m) const;
   /// Colour-mapped image of a row-major width × height depth buffer.
   cv::Mat image(const float* depth_m, int width, int height) const;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file depth_view.hpp
-/// The picture of Fallon et al. fig. 1.3: a frame's measured depth beside the depth simulated (ray-cast)
-/// from the filter's pose, at the full camera resolution and at the decimated W×H the
+/// The picture of Fallon et al. fig. 1.3: a frame's measured depth beside the depth simulated
+/// (ray-cast) from the filter's pose, at the full camera resolution and at the decimated W×H the
 /// likelihood uses, colour-mapped with a colour bar.
 #include <opencv2/core.hpp>
 
@@ -16,7 +16,7 @@ enum class SimulatedPose {
 };
 
 struct DepthViewOptions {
-  int size = 1000;                              ///< Larger image dimension (pixels).
+  int size = 1000;                                ///< Larger image dimension (pixels).
   SimulatedPose pose = SimulatedPose::kEstimate;  ///< Where the simulated images are cast from.
 };
 

@@ -23,6 +23,7 @@ struct ReplayedFrame {
 /// it; the localizer is left in the state right after that frame's update. Throws
 /// std::runtime_error naming the file when it cannot be read, or when the log has fewer frames
 /// (the message says how many it has).
-ReplayedFrame replay_to_frame(service::Localizer& localizer, const std::string& log_path, std::int64_t frame);
+ReplayedFrame replay_to_frame(service::Localizer& localizer, const std::string& log_path,
+                              std::int64_t frame);
 
 }  // namespace raymcl::view

@@ -1,5 +1,6 @@
-// raymcl-view: pictures of a localization run (README.md "Programs"): measured vs simulated depth of one
-// frame (Fallon et al. fig. 1.3), and the particle cloud and trajectories over a top-down map slice.
+// raymcl-view: pictures of a localization run (README.md "Programs"): measured vs simulated depth
+// of one frame (Fallon et al. fig. 1.3), and the particle cloud and trajectories over a top-down
+// map slice.
 #include "canvas.hpp"
 #include "command_line.hpp"
 #include "depth_view.hpp"
@@ -52,14 +53,15 @@ void run_map(const ViewOptions& o) {
     data.truth = service::read_tum(o.truth_tum);
     data.truth_label = "ground truth: " + base_name(o.truth_tum);
   }
-  if (!o.particles_log.empty()) data.cloud = read_logged_cloud(o.particles_log, o.config.channels, o.frame);
+  if (!o.particles_log.empty())
+    data.cloud = read_logged_cloud(o.particles_log, o.config.channels, o.frame);
   if (o.frame >= 0 && !data.cloud && data.estimate.empty() && data.truth.empty())
     throw std::invalid_argument("--frame needs --tum, --gt or --particles-log");
   if (o.frame >= 0 && !data.cloud) {
     const auto n = static_cast<std::int64_t>(std::max(data.estimate.size(), data.truth.size()));
     if (o.frame >= n)
-      throw std::runtime_error("--frame " + std::to_string(o.frame) + " is past the trajectories' " + std::to_string(n) +
-                               " poses");
+      throw std::runtime_error("--frame " + std::to_string(o.frame) +
+                               " is past the trajectories' " + std::to_string(n) + " poses");
   }
   data.frame = o.frame;
   MapViewOptions options;

@@ -4,8 +4,8 @@
 /// in, the estimated and true trajectories, and the particle cloud of one frame, with a scale
 /// bar and a legend (used by `make demo`).
 #include <cmath>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,20 +17,20 @@
 namespace raymcl::view {
 
 struct MapViewOptions {
-  int size = 1000;            ///< Larger image dimension (pixels).
-  double height = NAN;        ///< Slice z in the map frame (m); NaN = the median camera z of the
-                              ///< trajectories, or 1.4 m above the map's lowest point without any.
-  std::string title;          ///< First line of the header.
+  int size = 1000;      ///< Larger image dimension (pixels).
+  double height = NAN;  ///< Slice z in the map frame (m); NaN = the median camera z of the
+                        ///< trajectories, or 1.4 m above the map's lowest point without any.
+  std::string title;    ///< First line of the header.
 };
 
 struct MapViewData {
-  const TriangleMesh* mesh = nullptr;       ///< Required.
-  const FreeSpace* free_space = nullptr;    ///< Optional: shaded when given.
+  const TriangleMesh* mesh = nullptr;          ///< Required.
+  const FreeSpace* free_space = nullptr;       ///< Optional: shaded when given.
   std::vector<service::StampedPose> estimate;  ///< Estimated trajectory (may be empty).
   std::string estimate_label = "estimate";
-  std::vector<service::StampedPose> truth;     ///< Ground truth (may be empty).
+  std::vector<service::StampedPose> truth;  ///< Ground truth (may be empty).
   std::string truth_label = "ground truth";
-  std::optional<LoggedCloud> cloud;            ///< Particle cloud to draw.
+  std::optional<LoggedCloud> cloud;  ///< Particle cloud to draw.
   std::int64_t frame = -1;  ///< Frame to mark on the trajectories (-1: the cloud's, else the ends).
 };
 

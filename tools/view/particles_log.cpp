@@ -1,9 +1,9 @@
 #include "particles_log.hpp"
 
-#include <lcm/lcm-cpp.hpp>
 #include <sys/stat.h>
 
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -12,9 +12,11 @@
 
 namespace raymcl::view {
 
-LoggedCloud read_logged_cloud(const std::string& path, const service::ChannelConfig& channels, std::int64_t frame) {
+LoggedCloud read_logged_cloud(const std::string& path, const service::ChannelConfig& channels,
+                              std::int64_t frame) {
   struct stat st {};
-  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) throw std::runtime_error(path + ": no such log file");
+  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    throw std::runtime_error(path + ": no such log file");
   lcm::LogFile log(path, "r");
   if (!log.good()) throw std::runtime_error(path + ": cannot open LCM log");
 
@@ -49,10 +51,12 @@ LoggedCloud read_logged_cloud(const std::string& path, const service::ChannelCon
   auto it = std::prev(clouds.end());
   if (frame >= 0) {
     if (!frame_utime)
-      throw std::runtime_error(path + ": no " + channels.estimate + " for frame " + std::to_string(frame));
+      throw std::runtime_error(path + ": no " + channels.estimate + " for frame " +
+                               std::to_string(frame));
     it = clouds.upper_bound(*frame_utime);
     if (it == clouds.begin())
-      throw std::runtime_error(path + ": no " + channels.particles + " at or before frame " + std::to_string(frame));
+      throw std::runtime_error(path + ": no " + channels.particles + " at or before frame " +
+                               std::to_string(frame));
     --it;
   }
   cloud.particles = it->second;

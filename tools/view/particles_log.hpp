@@ -13,13 +13,15 @@
 namespace raymcl::view {
 
 struct LoggedCloud {
-  raymcl::particles_t particles;      ///< The message.
-  std::int64_t frame_index = -1;      ///< Frame of the estimate with the same utime (-1 if none logged).
+  raymcl::particles_t particles;  ///< The message.
+  std::int64_t frame_index =
+      -1;  ///< Frame of the estimate with the same utime (-1 if none logged).
   std::int64_t requested_frame = -1;  ///< The frame asked for (-1 = the last).
 };
 
 /// Reads the cloud at `frame` (-1 = the last cloud in the log). Throws std::runtime_error naming
 /// the file and channel when the log is unreadable, has no particles, or no such frame.
-LoggedCloud read_logged_cloud(const std::string& path, const service::ChannelConfig& channels, std::int64_t frame);
+LoggedCloud read_logged_cloud(const std::string& path, const service::ChannelConfig& channels,
+                              std::int64_t frame);
 
 }  // namespace raymcl::view

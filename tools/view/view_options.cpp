@@ -13,47 +13,57 @@ namespace po = boost::program_options;
 namespace {
 
 const char* const kUsage =
-    "usage: raymcl-view depth --log IN.lcm [--frame K] [localizer flags] --out FILE.png [--size PX]\n"
-    "       raymcl-view map --map MESH [--tum EST.txt] [--gt GT.txt] [--particles-log OUT.lcm] [--frame K]\n"
+    "usage: raymcl-view depth --log IN.lcm [--frame K] [localizer flags] --out FILE.png [--size "
+    "PX]\n"
+    "       raymcl-view map --map MESH [--tum EST.txt] [--gt GT.txt] [--particles-log OUT.lcm] "
+    "[--frame K]\n"
     "                   --out FILE.png [--height H] [--size PX]\n"
-    "Pictures of a localization run (README.md, Programs). Exit codes: 0 success, 1 bad or unwritable file, 2 bad arguments.\n";
+    "Pictures of a localization run (README.md, Programs). Exit codes: 0 success, 1 bad or "
+    "unwritable file, 2 bad arguments.\n";
 
 void add_common(po::options_description& options) {
-  options.add_options()("help,h", "show this help")
-      ("out,o", po::value<std::string>(), "output PNG")
-      ("size", po::value<int>()->default_value(1000), "larger image dimension (pixels, 100..10000)")
-      ("frame", po::value<std::int64_t>(), "0-based processed frame (default: the last)");
+  options.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
+                                                    "output PNG")(
+      "size", po::value<int>()->default_value(1000), "larger image dimension (pixels, 100..10000)")(
+      "frame", po::value<std::int64_t>(), "0-based processed frame (default: the last)");
 }
 
 bool ends_with_png(const std::string& path) {
   if (path.size() < 4) return false;
   std::string ext = path.substr(path.size() - 4);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".png";
 }
 
 }  // namespace
 
-std::optional<ViewOptions> parse_view_options(int argc, const char* const* argv, std::string& help_out) {
+std::optional<ViewOptions> parse_view_options(int argc, const char* const* argv,
+                                              std::string& help_out) {
   if (argc < 2) throw UsageError("give a mode: depth or map");
   const std::string mode = argv[1];
   ViewOptions o;
   po::options_description options;
   if (mode == "-h" || mode == "--help") {
-    po::options_description depth("depth: measured vs simulated depth of a frame"), map("map: top-down map slice");
+    po::options_description depth("depth: measured vs simulated depth of a frame"),
+        map("map: top-down map slice");
     add_common(depth);
-    depth.add_options()("log", po::value<std::string>(), "input LCM log (replayed up to --frame)")
-        ("pose", po::value<std::string>(), "simulate from: estimate (default) or best (best-scoring particle)")
-        ("threads", po::value<int>(), "worker threads (0 = all cores)");
+    depth.add_options()("log", po::value<std::string>(), "input LCM log (replayed up to --frame)")(
+        "pose", po::value<std::string>(),
+        "simulate from: estimate (default) or best (best-scoring particle)")(
+        "threads", po::value<int>(), "worker threads (0 = all cores)");
     service::add_localizer_options(depth);
     add_common(map);
-    map.add_options()("config", po::value<std::string>(), "YAML config (mesh options, free space, channels)")
-        ("map", po::value<std::string>(), "mesh of the building")
-        ("tum", po::value<std::string>(), "estimated trajectory, TUM (raymcl-replay --tum-out)")
-        ("gt", po::value<std::string>(), "ground-truth trajectory, TUM (raymcl-sim --gt-tum)")
-        ("particles-log", po::value<std::string>(), "LCM log with RAYMCL_PARTICLES (raymcl-replay --out-log)")
-        ("height", po::value<double>(), "slice height z in the map (m; default: median camera height)")
-        ("no-free-space", "do not shade the free space");
+    map.add_options()("config", po::value<std::string>(),
+                      "YAML config (mesh options, free space, channels)")(
+        "map", po::value<std::string>(), "mesh of the building")(
+        "tum", po::value<std::string>(), "estimated trajectory, TUM (raymcl-replay --tum-out)")(
+        "gt", po::value<std::string>(), "ground-truth trajectory, TUM (raymcl-sim --gt-tum)")(
+        "particles-log", po::value<std::string>(),
+        "LCM log with RAYMCL_PARTICLES (raymcl-replay --out-log)")(
+        "height", po::value<double>(),
+        "slice height z in the map (m; default: median camera height)")(
+        "no-free-space", "do not shade the free space");
     std::ostringstream out;
     out << kUsage << "\n" << depth << "\n" << map;
     help_out = out.str();
@@ -62,20 +72,20 @@ std::optional<ViewOptions> parse_view_options(int argc, const char* const* argv,
   if (mode == "depth") {
     o.mode = ViewMode::kDepth;
     add_common(options);
-    options.add_options()("log", po::value<std::string>(), "input LCM log")
-        ("pose", po::value<std::string>()->default_value("estimate"), "estimate or best")
-        ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)");
+    options.add_options()("log", po::value<std::string>(), "input LCM log")(
+        "pose", po::value<std::string>()->default_value("estimate"), "estimate or best")(
+        "threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)");
     service::add_localizer_options(options);
   } else if (mode == "map") {
     o.mode = ViewMode::kMap;
     add_common(options);
-    options.add_options()("config", po::value<std::string>(), "YAML config")
-        ("map", po::value<std::string>(), "mesh of the building")
-        ("tum", po::value<std::string>(), "estimated trajectory (TUM)")
-        ("gt", po::value<std::string>(), "ground truth (TUM)")
-        ("particles-log", po::value<std::string>(), "LCM log with RAYMCL_PARTICLES")
-        ("height", po::value<double>(), "slice height z (m)")
-        ("no-free-space", "do not shade the free space");
+    options.add_options()("config", po::value<std::string>(), "YAML config")(
+        "map", po::value<std::string>(), "mesh of the building")("tum", po::value<std::string>(),
+                                                                 "estimated trajectory (TUM)")(
+        "gt", po::value<std::string>(), "ground truth (TUM)")(
+        "particles-log", po::value<std::string>(), "LCM log with RAYMCL_PARTICLES")(
+        "height", po::value<double>(), "slice height z (m)")("no-free-space",
+                                                             "do not shade the free space");
   } else {
     throw UsageError("unknown mode '" + mode + "' (expected depth or map)");
   }
@@ -121,7 +131,8 @@ std::optional<ViewOptions> parse_view_options(int argc, const char* const* argv,
       throw UsageError(e.what());
     }
   } else {
-    if (vm.count("config")) o.config = service::load_localizer_config(vm["config"].as<std::string>());
+    if (vm.count("config"))
+      o.config = service::load_localizer_config(vm["config"].as<std::string>());
     if (vm.count("map")) o.config.map_file = vm["map"].as<std::string>();
     if (vm.count("tum")) o.estimate_tum = vm["tum"].as<std::string>();
     if (vm.count("gt")) o.truth_tum = vm["gt"].as<std::string>();

@@ -34,13 +34,15 @@ void AlignmentTerms::add(const Vector6d& J, double r, double w, double depth_m) 
 
 void AlignmentTerms::finish() { JtJ = JtJ.selfadjointView<Eigen::Lower>(); }
 
-double AlignmentTerms::rms_m() const { return inliers > 0 ? std::sqrt(sum_r2_unweighted / inliers) : 0.0; }
+double AlignmentTerms::rms_m() const {
+  return inliers > 0 ? std::sqrt(sum_r2_unweighted / inliers) : 0.0;
+}
 double AlignmentTerms::variance_m2() const { return inliers > 6 ? sum_r2 / (inliers - 6) : 0.0; }
 double AlignmentTerms::mean_depth_m() const { return inliers > 0 ? sum_depth / inliers : 0.0; }
 
-AlignmentTerms measure_alignment(const cv::Mat& prev_depth_m, const cv::Mat& prev_normals, const cv::Mat& curr_depth_m,
-                                 const Intrinsics& intrinsics, const Pose3d& T_prev_curr,
-                                 const AlignmentParams& params) {
+AlignmentTerms measure_alignment(const cv::Mat& prev_depth_m, const cv::Mat& prev_normals,
+                                 const cv::Mat& curr_depth_m, const Intrinsics& intrinsics,
+                                 const Pose3d& T_prev_curr, const AlignmentParams& params) {
   AlignmentTerms q;
   const DepthView prev{prev_depth_m, intrinsics, params.min_depth_m, params.max_depth_m};
   const DepthView curr{curr_depth_m, intrinsics, params.min_depth_m, params.max_depth_m};
@@ -66,7 +68,8 @@ AlignmentTerms measure_alignment(const cv::Mat& prev_depth_m, const cv::Mat& pre
       const Eigen::Vector3d m = R.transpose() * n;
       Vector6d J;
       J << m, p.cross(m);
-      const double w = params.weight_exponent > 0.0 ? std::pow(p.z(), -params.weight_exponent) : 1.0;
+      const double w =
+          params.weight_exponent > 0.0 ? std::pow(p.z(), -params.weight_exponent) : 1.0;
       q.add(J, r, w, p.z());
     }
   }

@@ -1,13 +1,13 @@
-// raymcl-vo: visual odometry for users without fovis (README.md "Programs"). Subscribes kinect.frame_msg_t on
-// KINECT_FRAME, aligns each frame to the previous one with OpenCV's RGB-D odometry (opencv_contrib
-// rgbd) and publishes fovis.update_t on KINECT_REL_ODOMETRY; or, with --log IN --out-log OUT,
-// copies a log adding the VO events, for raymcl-replay.
-#include <lcm/lcm-cpp.hpp>
+// raymcl-vo: visual odometry for users without fovis (README.md "Programs"). Subscribes
+// kinect.frame_msg_t on KINECT_FRAME, aligns each frame to the previous one with OpenCV's RGB-D
+// odometry (opencv_contrib rgbd) and publishes fovis.update_t on KINECT_REL_ODOMETRY; or, with
+// --log IN --out-log OUT, copies a log adding the VO events, for raymcl-replay.
 #include <sys/stat.h>
 
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 
 #include "command_line.hpp"
@@ -25,13 +25,16 @@ void on_signal(int) { g_stop = 1; }
 
 void print_summary(const VoOptions& o, const VoPipeline& vo) {
   const VoStats& s = vo.stats();
-  std::fprintf(stderr, "raymcl-vo: %lld frames, %lld updates (%lld valid", static_cast<long long>(s.frames),
-               static_cast<long long>(s.updates), static_cast<long long>(s.valid));
+  std::fprintf(stderr, "raymcl-vo: %lld frames, %lld updates (%lld valid",
+               static_cast<long long>(s.frames), static_cast<long long>(s.updates),
+               static_cast<long long>(s.valid));
   for (const auto& [status, n] : s.not_valid)
     std::fprintf(stderr, ", %lld %s", static_cast<long long>(n), status.c_str());
-  std::fprintf(stderr, "), %lld frames skipped; %s, %.1f ms/frame\n", static_cast<long long>(s.rejected.total()),
-               to_string(o.odometry.method), s.frames > 0 ? s.odometry_ms / static_cast<double>(s.frames) : 0.0);
-  if (!s.rejected.empty()) std::fprintf(stderr, "raymcl-vo: last skipped frame: %s\n", s.last_rejection.c_str());
+  std::fprintf(stderr, "), %lld frames skipped; %s, %.1f ms/frame\n",
+               static_cast<long long>(s.rejected.total()), to_string(o.odometry.method),
+               s.frames > 0 ? s.odometry_ms / static_cast<double>(s.frames) : 0.0);
+  if (!s.rejected.empty())
+    std::fprintf(stderr, "raymcl-vo: last skipped frame: %s\n", s.last_rejection.c_str());
 }
 
 /// --log IN --out-log OUT: every input event is copied, and the VO update of each frame follows
@@ -57,7 +60,8 @@ int run_log(const VoOptions& o, VoPipeline& vo) {
     }
   }
   std::int64_t event_number = 0, replaced = 0;
-  const auto write = [&](const std::string& channel, std::int64_t utime, const void* data, std::size_t size) {
+  const auto write = [&](const std::string& channel, std::int64_t utime, const void* data,
+                         std::size_t size) {
     if (!out) return true;
     lcm::LogEvent event;
     event.eventnum = event_number++;
@@ -87,8 +91,8 @@ int run_log(const VoOptions& o, VoPipeline& vo) {
   if (!o.quiet) {
     print_summary(o, vo);
     if (replaced > 0)
-      std::fprintf(stderr, "raymcl-vo: %lld %s events of the input replaced\n", static_cast<long long>(replaced),
-                   o.vo_channel.c_str());
+      std::fprintf(stderr, "raymcl-vo: %lld %s events of the input replaced\n",
+                   static_cast<long long>(replaced), o.vo_channel.c_str());
   }
   if (vo.stats().frames == 0) {
     std::cerr << "raymcl-vo: " << o.log_in << ": no frames on " << o.frame_channel << "\n";
@@ -101,7 +105,8 @@ int run_log(const VoOptions& o, VoPipeline& vo) {
 int run_bus(const VoOptions& o, VoPipeline& vo) {
   lcm::LCM in(o.lcm_url);
   if (!in.good()) {
-    std::cerr << "raymcl-vo: cannot open LCM " << (o.lcm_url.empty() ? "(default URL)" : o.lcm_url) << "\n";
+    std::cerr << "raymcl-vo: cannot open LCM " << (o.lcm_url.empty() ? "(default URL)" : o.lcm_url)
+              << "\n";
     return 1;
   }
   std::unique_ptr<lcm::LCM> separate_out;
@@ -122,13 +127,14 @@ int run_bus(const VoOptions& o, VoPipeline& vo) {
     static void on_message(const lcm_recv_buf_t* rbuf, const char*, void* self) {
       Handler& h = *static_cast<Handler*>(self);
       const auto update = h.vo.on_frame(rbuf->data, rbuf->data_size);
-      if (update) h.out.publish(h.channel, update->data(), static_cast<unsigned int>(update->size()));
+      if (update)
+        h.out.publish(h.channel, update->data(), static_cast<unsigned int>(update->size()));
     }
   } handler{vo, out, o.vo_channel};
   lcm_subscribe(in.getUnderlyingLCM(), o.frame_channel.c_str(), &Handler::on_message, &handler);
   if (!o.quiet)
-    std::cerr << "raymcl-vo: " << to_string(o.odometry.method) << " on " << o.frame_channel << " -> " << o.vo_channel
-              << "\n";
+    std::cerr << "raymcl-vo: " << to_string(o.odometry.method) << " on " << o.frame_channel
+              << " -> " << o.vo_channel << "\n";
   // LCM's file:// provider (a log read as a bus) reports the end of the log as a receive error.
   const bool log_as_bus = o.lcm_url.rfind("file://", 0) == 0;
   while (!g_stop) {
@@ -146,7 +152,8 @@ int run_bus(const VoOptions& o, VoPipeline& vo) {
 
 int main(int argc, char** argv) {
   VoOptions o;
-  if (const auto code = tools::parse_command_line<UsageError>("raymcl-vo", parse_vo_options, argc, argv, o))
+  if (const auto code =
+          tools::parse_command_line<UsageError>("raymcl-vo", parse_vo_options, argc, argv, o))
     return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -12,10 +12,14 @@ std::optional<OdometryMethod> parse_odometry_method(const std::string& name) {
 
 const char* to_string(OdometryMethod method) {
   switch (method) {
-    case OdometryMethod::kRgbd: return "rgbd";
-    case OdometryMethod::kIcp: return "icp";
-    case OdometryMethod::kRgbdIcp: return "rgbd-icp";
-    case OdometryMethod::kFastIcp: return "fast-icp";
+    case OdometryMethod::kRgbd:
+      return "rgbd";
+    case OdometryMethod::kIcp:
+      return "icp";
+    case OdometryMethod::kRgbdIcp:
+      return "rgbd-icp";
+    case OdometryMethod::kFastIcp:
+      return "fast-icp";
   }
   return "?";
 }

@@ -7,10 +7,10 @@
 namespace raymcl::vo {
 
 enum class OdometryMethod {
-  kRgbd,      ///< cv::rgbd::RgbdOdometry: photometric (Steinbruecker et al. 2011), needs texture.
-  kIcp,       ///< cv::rgbd::ICPOdometry: point-to-plane ICP on the depth pyramid.
-  kRgbdIcp,   ///< cv::rgbd::RgbdICPOdometry: both terms.
-  kFastIcp,   ///< cv::rgbd::FastICPOdometry: KinectFusion's projective ICP with a bilateral filter.
+  kRgbd,     ///< cv::rgbd::RgbdOdometry: photometric (Steinbruecker et al. 2011), needs texture.
+  kIcp,      ///< cv::rgbd::ICPOdometry: point-to-plane ICP on the depth pyramid.
+  kRgbdIcp,  ///< cv::rgbd::RgbdICPOdometry: both terms.
+  kFastIcp,  ///< cv::rgbd::FastICPOdometry: KinectFusion's projective ICP with a bilateral filter.
 };
 
 /// "rgbd", "icp", "rgbd-icp", "fast-icp"; nothing for any other name.

@@ -1,7 +1,6 @@
 #include "velocity_filter.hpp"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 
 namespace raymcl::vo {
@@ -51,7 +50,8 @@ void VelocityFilter::clamp() {
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(0.5 * (scaled + scaled.transpose()));
   Vector6d lambda = eig.eigenvalues();
   for (int i = 0; i < 6; ++i) lambda[i] = std::clamp(lambda[i], 0.0, s * s);
-  covariance_ = d.cwiseInverse().asDiagonal() * (eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose()) *
+  covariance_ = d.cwiseInverse().asDiagonal() *
+                (eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose()) *
                 d.cwiseInverse().asDiagonal();
 }
 

@@ -13,15 +13,15 @@
 namespace raymcl::vo {
 
 struct VelocityPriorParams {
-  double accel_mps2 = 2.0;          ///< σ of linear acceleration (m/s²).
-  double angular_accel_rps2 = 10.0; ///< σ of angular acceleration (rad/s²).
-  double max_speed_mps = 1.5;       ///< σ of an unknown linear velocity (m/s), and its cap.
-  double max_turn_rate_rps = 1.5;   ///< σ of an unknown angular velocity (rad/s), and its cap.
+  double accel_mps2 = 2.0;           ///< σ of linear acceleration (m/s²).
+  double angular_accel_rps2 = 10.0;  ///< σ of angular acceleration (rad/s²).
+  double max_speed_mps = 1.5;        ///< σ of an unknown linear velocity (m/s), and its cap.
+  double max_turn_rate_rps = 1.5;    ///< σ of an unknown angular velocity (rad/s), and its cap.
 };
 
 struct MotionPrior {
-  Pose3d T_prev_curr = Pose3d::Identity();    ///< Predicted delta.
-  Matrix6d covariance = Matrix6d::Identity(); ///< Of ξ = log(T_pred⁻¹·T), (x y z roll pitch yaw).
+  Pose3d T_prev_curr = Pose3d::Identity();  ///< Predicted delta.
+  Matrix6d covariance = Matrix6d::Identity();  ///< Of ξ = log(T_pred⁻¹·T), (x y z roll pitch yaw).
 };
 
 class VelocityFilter {

@@ -1,13 +1,11 @@
 #include "visual_odometry.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "fovis/update_t.hpp"
@@ -56,7 +54,8 @@ void VisualOdometry::configure(int width, int height) {
   const cv::Mat K = camera_matrix(K_);
   const auto& a = params_.alignment;
   const float min_d = static_cast<float>(a.min_depth_m), max_d = static_cast<float>(a.max_depth_m);
-  const float diff = static_cast<float>(params_.max_depth_diff_m), part = static_cast<float>(params_.max_points_part);
+  const float diff = static_cast<float>(params_.max_depth_diff_m),
+              part = static_cast<float>(params_.max_points_part);
   // The motion limits of the three methods that have them (FastICP has none).
   const auto limited = [this](auto odometry) {
     odometry->setMaxTranslation(params_.max_translation_m);
@@ -79,7 +78,8 @@ void VisualOdometry::configure(int width, int height) {
   }
 }
 
-std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage& depth, const service::RgbImage* rgb) {
+std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage& depth,
+                                                      const service::RgbImage* rgb) {
   if (!odometry_ || depth.width != K_.width || depth.height != K_.height) {
     configure(depth.width, depth.height);  // first frame, or the camera changed resolution
     reset();
@@ -107,7 +107,8 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
     if (!rgb || rgb->width != depth.width || rgb->height != depth.height)
       throw std::invalid_argument(std::string("--method ") + to_string(params_.method) +
                                   " needs a colour image of the depth's size (registered RGB-D)");
-    const cv::Mat rgb_view(rgb->height, rgb->width, CV_8UC3, const_cast<std::uint8_t*>(rgb->rgb.data()));
+    const cv::Mat rgb_view(rgb->height, rgb->width, CV_8UC3,
+                           const_cast<std::uint8_t*>(rgb->rgb.data()));
     cv::cvtColor(rgb_view, gray, cv::COLOR_RGB2GRAY);
   }
   const bool photometric = !gray.empty() && params_.photometric.weight > 0.0;
@@ -118,11 +119,13 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
   odometry_->prepareFrameCache(frame, cv::rgbd::OdometryFrame::CACHE_ALL);
 
   std::optional<OdometryResult> result;
-  const bool gap = key_ && (depth.utime - prev_utime_ > static_cast<std::int64_t>(params_.max_gap_s * 1e6) ||
-                            depth.utime <= prev_utime_);
+  const bool gap =
+      key_ && (depth.utime - prev_utime_ > static_cast<std::int64_t>(params_.max_gap_s * 1e6) ||
+               depth.utime <= prev_utime_);
   bool new_key = !key_ || gap;
   if (key_ && !gap) {
-    result = align(frame, depth_m, photometric && !key_grey_.intensity.empty() ? &grey : nullptr, depth.utime);
+    result = align(frame, depth_m, photometric && !key_grey_.intensity.empty() ? &grey : nullptr,
+                   depth.utime);
     if (result->status == fovis::update_t::ESTIMATE_VALID) {
       // Keep aligning to the same keyframe while it overlaps: small frame-to-frame steps are where
       // depth quantisation (5 cm steps at 4 m) hides motion, larger baselines show it.
@@ -143,7 +146,8 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
     key_ = frame;
     key_depth_m_ = depth_m;
     NormalParams np;
-    np.radius = std::max(2, static_cast<int>(std::lround(params_.normal_radius_per_320px * depth.width / 320.0)));
+    np.radius = std::max(
+        2, static_cast<int>(std::lround(params_.normal_radius_per_320px * depth.width / 320.0)));
     np.min_depth_m = a.min_depth_m;
     np.max_depth_m = a.max_depth_m;
     key_normals_ = surface_normals(depth_m, K_, np);
@@ -154,8 +158,9 @@ std::optional<OdometryResult> VisualOdometry::process(const service::DepthImage&
   return result;
 }
 
-OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m,
-                                     const GreyImage* grey, std::int64_t utime) {
+OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame,
+                                     const cv::Mat& depth_m, const GreyImage* grey,
+                                     std::int64_t utime) {
   OdometryResult r;
   r.prev_utime = prev_utime_;
   r.utime = utime;
@@ -178,12 +183,14 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   PhotometricParams pp = params_.photometric;
   pp.step = std::max(1, static_cast<int>(std::lround(pp.step * depth_m.cols / 320.0)));
   const auto measure_grey = [&](const Pose3d& pose) {
-    return grey ? measure_photometric(key_grey_, key_depth_m_, *grey, depth_m, K_, pose, a, pp) : AlignmentTerms{};
+    return grey ? measure_photometric(key_grey_, key_depth_m_, *grey, depth_m, K_, pose, a, pp)
+                : AlignmentTerms{};
   };
   const auto opencv = [&](const cv::Mat& init, Pose3d& out) {
     cv::Mat Rt;
     try {
-      if (!odometry_->compute(key_, frame, Rt, init) || Rt.empty() || !cv::checkRange(Rt)) return false;
+      if (!odometry_->compute(key_, frame, Rt, init) || Rt.empty() || !cv::checkRange(Rt))
+        return false;
     } catch (const cv::Exception& e) {
       r.why = std::string("OpenCV: ") + e.what();
       return false;
@@ -195,7 +202,8 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   // depth can fit a sideways step nearly as well as the turn, the texture cannot.
   const auto better = [&](const AlignmentTerms& depth_fit, const AlignmentTerms& grey_fit,
                           const AlignmentTerms& best_depth, const AlignmentTerms& best_grey) {
-    if (grey && grey_fit.inliers > 6 && best_grey.inliers > 6) return grey_fit.rms_m() < best_grey.rms_m();
+    if (grey && grey_fit.inliers > 6 && best_grey.inliers > 6)
+      return grey_fit.rms_m() < best_grey.rms_m();
     return depth_fit.inliers > best_depth.inliers;
   };
   Pose3d T = T_pred;
@@ -225,7 +233,8 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
     // Try turns about the camera's up axis (optical −Y) up to the prior's turn rate.
     const double max_yaw = params_.prior.max_turn_rate_rps * dt;
     for (const double f : {-1.0, -0.5, 0.5, 1.0}) {
-      const Pose3d T_turn = T_key_prev_ * Pose3d(Eigen::AngleAxisd(f * max_yaw, -Eigen::Vector3d::UnitY()));
+      const Pose3d T_turn =
+          T_key_prev_ * Pose3d(Eigen::AngleAxisd(f * max_yaw, -Eigen::Vector3d::UnitY()));
       if (!opencv(to_cv(T_turn.inverse()), candidate)) continue;
       const AlignmentTerms other = measure(candidate), other_grey = measure_grey(candidate);
       if (better(other, other_grey, fit, start_grey)) {
@@ -240,7 +249,8 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
     fit = measure(T);
   }
   const auto enough = [&](const AlignmentTerms& f) {
-    return f.inliers >= std::max(params_.min_inliers, static_cast<int>(params_.min_inlier_fraction * f.samples));
+    return f.inliers >=
+           std::max(params_.min_inliers, static_cast<int>(params_.min_inlier_fraction * f.samples));
   };
   const auto fail = [&](std::int8_t status, std::string why) {
     r.status = status;
@@ -251,17 +261,19 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   if (!enough(fit)) {
     r.fit = fit;
     return fail(fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES,
-                std::to_string(fit.inliers) + " inliers of " + std::to_string(fit.samples) + " samples" +
-                    (r.opencv_failed ? " (and no OpenCV alignment)" : ""));
+                std::to_string(fit.inliers) + " inliers of " + std::to_string(fit.samples) +
+                    " samples" + (r.opencv_failed ? " (and no OpenCV alignment)" : ""));
   }
   // Residual weight from the first fit, kept for the iterations; inflated for correlated pixels.
-  const double sigma2 = std::max(fit.variance_m2(), params_.min_sigma_m * params_.min_sigma_m) * a.inflation;
+  const double sigma2 =
+      std::max(fit.variance_m2(), params_.min_sigma_m * params_.min_sigma_m) * a.inflation;
   AlignmentTerms photo = measure_grey(T);
   const AlignmentTerms* photo_terms = grey && photo.inliers > 6 ? &photo : nullptr;
   // Grey levels: inflated for correlated pixels as depth is. The estimate weighs them `weight`
   // times more (depth quantisation biases point-to-plane ICP towards no motion, the texture is
   // not quantised); the covariance keeps the calibrated inflation alone.
-  const double photo_sigma2_cov = std::max(photo.variance_m2(), pp.min_sigma * pp.min_sigma) * pp.inflation;
+  const double photo_sigma2_cov =
+      std::max(photo.variance_m2(), pp.min_sigma * pp.min_sigma) * pp.inflation;
   const double photo_sigma2 = photo_sigma2_cov / std::max(pp.weight, 1e-9);
   DataInformation info = constrained_information(fit, sigma2, photo_terms, photo_sigma2);
   for (int it = 0; it < params_.refine_iterations; ++it) {
@@ -284,7 +296,8 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   r.unconstrained = info.dropped;
   if (!enough(fit))
     return fail(fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES,
-                std::to_string(fit.inliers) + " inliers of " + std::to_string(fit.samples) + " samples after refinement");
+                std::to_string(fit.inliers) + " inliers of " + std::to_string(fit.samples) +
+                    " samples after refinement");
   if (fit.rms_m() > params_.max_rms_m)
     return fail(fovis::update_t::ESTIMATE_REPROJECTION_ERROR,
                 "point-to-plane residual " + std::to_string(fit.rms_m()) + " m");
@@ -303,14 +316,19 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   velocity_.update(T_prev_curr, covariance, dt);
 
   // Valid only when every direction is pinned, by the data or by a velocity seen before.
-  const double worst_trans = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance.topLeftCorner<3, 3>())
-                                           .eigenvalues().maxCoeff());
-  const double worst_rot = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance.bottomRightCorner<3, 3>())
-                                         .eigenvalues().maxCoeff());
+  const double worst_trans =
+      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance.topLeftCorner<3, 3>())
+                    .eigenvalues()
+                    .maxCoeff());
+  const double worst_rot =
+      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance.bottomRightCorner<3, 3>())
+                    .eigenvalues()
+                    .maxCoeff());
   if (worst_trans > params_.degenerate_fraction * params_.prior.max_speed_mps * dt ||
       worst_rot > params_.degenerate_fraction * params_.prior.max_turn_rate_rps * dt) {
     r.status = fovis::update_t::ESTIMATE_DEGENERATE;
-    r.why = "the geometry leaves " + std::to_string(info.dropped) + " direction(s) of motion unconstrained";
+    r.why = "the geometry leaves " + std::to_string(info.dropped) +
+            " direction(s) of motion unconstrained";
     return r;
   }
   r.status = fovis::update_t::ESTIMATE_VALID;
@@ -319,7 +337,8 @@ OdometryResult VisualOdometry::align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, co
   return r;
 }
 
-VisualOdometry::DataInformation VisualOdometry::constrained_information(const AlignmentTerms& fit, double sigma2,
+VisualOdometry::DataInformation VisualOdometry::constrained_information(const AlignmentTerms& fit,
+                                                                        double sigma2,
                                                                         const AlignmentTerms* photo,
                                                                         double photo_sigma2) const {
   // Rotations in metres of arc at the scene's depth, so that eigenvalues compare across units.

@@ -8,8 +8,8 @@
 /// (velocity_filter.hpp). The colour methods add grey-level terms (photometric_alignment.hpp)
 /// to the refinement, choose between starts by grey-level RMS, try turns in place when no start
 /// aligns the colour, and call a delta whose colour still disagrees REPROJECTION_ERROR. The
-/// result is the frame-to-frame delta T_prev_curr of fovis.update_t (docs/lcm_interface.md): it maps points of
-/// the current camera (optical) frame into the previous one.
+/// result is the frame-to-frame delta T_prev_curr of fovis.update_t (docs/lcm_interface.md): it
+/// maps points of the current camera (optical) frame into the previous one.
 ///
 /// Why keyframes: a Kinect quantises depth in steps of z²/(8·f·b), 5 cm at 4 m; a camera walking
 /// at 0.6 m/s moves 6 cm between 10 Hz frames, so two consecutive frames of a far wall can look
@@ -33,67 +33,68 @@
 /// OpenCV's Odometry::compute(src, dst, Rt) returns Rt with dst_p = Rt·src_p; with src = the
 /// keyframe and dst = the current frame that is T_curr_key, so T_key_curr = Rt⁻¹ (checked against
 /// simulated ground truth in tests/tools/test_vo.cpp).
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <opencv2/rgbd.hpp>
-
-#include <cstdint>
 #include <optional>
 #include <string>
 
 #include "alignment_quality.hpp"
 #include "odometry_method.hpp"
 #include "photometric_alignment.hpp"
-#include "surface_normals.hpp"
-#include "velocity_filter.hpp"
 #include "raymcl/camera_model.hpp"
 #include "raymcl/pose.hpp"
 #include "raymcl/service/depth_image.hpp"
 #include "raymcl/service/rgb_image.hpp"
+#include "surface_normals.hpp"
+#include "velocity_filter.hpp"
 
 namespace raymcl::vo {
 
 struct OdometryParams {
   OdometryMethod method = OdometryMethod::kRgbdIcp;  ///< Measured best on simulated logs (README);
-                                                    ///< needs registered colour (kIcp without).
-  double max_depth_diff_m = 0.07;   ///< OpenCV: correspondences further apart in depth are dropped (m).
-  double max_points_part = 0.07;    ///< OpenCV (rgbd, icp, rgbd-icp): fraction of pixels used.
-  double max_translation_m = 0.6;   ///< OpenCV (rgbd, icp, rgbd-icp): a larger motion from the
-                                    ///< keyframe fails (m).
-  double max_rotation_deg = 30.0;   ///< OpenCV (rgbd, icp, rgbd-icp): the same for rotation (deg).
-  double keyframe_max_trans_m = 0.3;   ///< A new keyframe once the camera is this far from it (m)…
+                                                     ///< needs registered colour (kIcp without).
+  double max_depth_diff_m =
+      0.07;  ///< OpenCV: correspondences further apart in depth are dropped (m).
+  double max_points_part = 0.07;   ///< OpenCV (rgbd, icp, rgbd-icp): fraction of pixels used.
+  double max_translation_m = 0.6;  ///< OpenCV (rgbd, icp, rgbd-icp): a larger motion from the
+                                   ///< keyframe fails (m).
+  double max_rotation_deg = 30.0;  ///< OpenCV (rgbd, icp, rgbd-icp): the same for rotation (deg).
+  double keyframe_max_trans_m = 0.3;  ///< A new keyframe once the camera is this far from it (m)…
   double keyframe_max_rot_deg = 10.0;  ///< … or has turned this much from it (deg)…
   double keyframe_min_overlap = 0.6;   ///< … or fewer than this fraction of the current frame's
                                        ///< pixels match it.
-  bool predict = true;              ///< Also start OpenCV from the predicted delta, keep the start
-                                    ///< that ends with more correspondences.
-  double max_gap_s = 1.0;           ///< Frames further apart than this are not aligned (s): start over.
-  double min_inlier_fraction = 0.2; ///< Fewer inliers (of the sampled pixels) = INSUFFICIENT_FEATURES.
-  int min_inliers = 100;            ///< Absolute floor of the same.
-  double max_rms_m = 0.03;          ///< Point-to-plane RMS above this = REPROJECTION_ERROR (m).
-  int refine_iterations = 3;        ///< Gauss-Newton steps after OpenCV (0 = OpenCV's estimate as is).
-  double min_sigma_m = 0.002;       ///< Floor of the residual σ used for weighting (m): noise-free
-                                    ///< data would otherwise overrule any prior.
-  double degeneracy_ratio = 5e-3;   ///< Eigenvalues of JᵀJ below this fraction of the largest are
-                                    ///< unconstrained directions, left to the velocity prior.
-  double degenerate_fraction = 0.5; ///< DEGENERATE when the estimate's σ in some direction is above
-                                    ///< this fraction of the σ of a wholly unknown motion.
+  bool predict = true;     ///< Also start OpenCV from the predicted delta, keep the start
+                           ///< that ends with more correspondences.
+  double max_gap_s = 1.0;  ///< Frames further apart than this are not aligned (s): start over.
+  double min_inlier_fraction =
+      0.2;                     ///< Fewer inliers (of the sampled pixels) = INSUFFICIENT_FEATURES.
+  int min_inliers = 100;       ///< Absolute floor of the same.
+  double max_rms_m = 0.03;     ///< Point-to-plane RMS above this = REPROJECTION_ERROR (m).
+  int refine_iterations = 3;   ///< Gauss-Newton steps after OpenCV (0 = OpenCV's estimate as is).
+  double min_sigma_m = 0.002;  ///< Floor of the residual σ used for weighting (m): noise-free
+                               ///< data would otherwise overrule any prior.
+  double degeneracy_ratio = 5e-3;  ///< Eigenvalues of JᵀJ below this fraction of the largest are
+                                   ///< unconstrained directions, left to the velocity prior.
+  double degenerate_fraction = 0.5;  ///< DEGENERATE when the estimate's σ in some direction is
+                                     ///< above this fraction of the σ of a wholly unknown motion.
   double normal_radius_per_320px = 4.0;  ///< Normal smoothing radius (pixels at 320 wide; scaled).
-  AlignmentParams alignment;        ///< Sampling, depth range and covariance inflation.
-  PhotometricParams photometric;    ///< Colour methods: the grey-level terms added to the refinement.
-  VelocityPriorParams prior;        ///< Constant-velocity prior.
+  AlignmentParams alignment;             ///< Sampling, depth range and covariance inflation.
+  PhotometricParams photometric;  ///< Colour methods: the grey-level terms added to the refinement.
+  VelocityPriorParams prior;      ///< Constant-velocity prior.
 };
 
 struct OdometryResult {
-  std::int64_t prev_utime = 0;      ///< Time of the frame the delta starts from.
-  std::int64_t utime = 0;           ///< Time of the frame it ends at.
-  std::int8_t status = 0;           ///< fovis.update_t estimate_status.
+  std::int64_t prev_utime = 0;              ///< Time of the frame the delta starts from.
+  std::int64_t utime = 0;                   ///< Time of the frame it ends at.
+  std::int8_t status = 0;                   ///< fovis.update_t estimate_status.
   Pose3d T_prev_curr = Pose3d::Identity();  ///< Identity unless status is ESTIMATE_VALID.
   Matrix6d covariance = Matrix6d::Zero();   ///< (x, y, z, roll, pitch, yaw); zero unless valid.
-  AlignmentTerms fit;               ///< The depth fit at the final estimate.
-  AlignmentTerms photometric_fit;   ///< The grey-level fit there (colour methods; empty otherwise).
-  bool opencv_failed = false;       ///< OpenCV found no alignment (refined from the prior instead).
-  int unconstrained = 0;            ///< Directions the geometry left to the prior.
-  std::string why;                  ///< Why the estimate is not valid ("" when it is).
+  AlignmentTerms fit;                       ///< The depth fit at the final estimate.
+  AlignmentTerms photometric_fit;  ///< The grey-level fit there (colour methods; empty otherwise).
+  bool opencv_failed = false;      ///< OpenCV found no alignment (refined from the prior instead).
+  int unconstrained = 0;           ///< Directions the geometry left to the prior.
+  std::string why;                 ///< Why the estimate is not valid ("" when it is).
 };
 
 class VisualOdometry {
@@ -105,7 +106,8 @@ class VisualOdometry {
   /// frame, and a frame after a gap longer than max_gap_s, give nothing; later ones the motion
   /// from the previous frame. Throws std::invalid_argument when a colour method gets no colour
   /// image of the depth's size.
-  std::optional<OdometryResult> process(const service::DepthImage& depth, const service::RgbImage* rgb);
+  std::optional<OdometryResult> process(const service::DepthImage& depth,
+                                        const service::RgbImage* rgb);
 
   /// Forgets the keyframe and the velocity.
   void reset();
@@ -120,11 +122,11 @@ class VisualOdometry {
   };
   /// Information of the depth terms (σ² sigma2) plus, when `photo` is given, the grey-level terms
   /// (σ² photo_sigma2), over the directions they constrain together.
-  DataInformation constrained_information(const AlignmentTerms& fit, double sigma2, const AlignmentTerms* photo,
-                                          double photo_sigma2) const;
+  DataInformation constrained_information(const AlignmentTerms& fit, double sigma2,
+                                          const AlignmentTerms* photo, double photo_sigma2) const;
   void configure(int width, int height);
-  OdometryResult align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m, const GreyImage* grey,
-                       std::int64_t utime);
+  OdometryResult align(cv::Ptr<cv::rgbd::OdometryFrame>& frame, const cv::Mat& depth_m,
+                       const GreyImage* grey, std::int64_t utime);
 
   Intrinsics full_;
   Intrinsics K_;

@@ -13,17 +13,24 @@ namespace raymcl::vo {
 
 const char* status_name(std::int8_t status) {
   switch (status) {
-    case fovis::update_t::NO_DATA: return "NO_DATA";
-    case fovis::update_t::ESTIMATE_VALID: return "VALID";
-    case fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES: return "INSUFFICIENT_FEATURES";
-    case fovis::update_t::ESTIMATE_DEGENERATE: return "DEGENERATE";
-    case fovis::update_t::ESTIMATE_REPROJECTION_ERROR: return "REPROJECTION_ERROR";
+    case fovis::update_t::NO_DATA:
+      return "NO_DATA";
+    case fovis::update_t::ESTIMATE_VALID:
+      return "VALID";
+    case fovis::update_t::ESTIMATE_INSUFFICIENT_FEATURES:
+      return "INSUFFICIENT_FEATURES";
+    case fovis::update_t::ESTIMATE_DEGENERATE:
+      return "DEGENERATE";
+    case fovis::update_t::ESTIMATE_REPROJECTION_ERROR:
+      return "REPROJECTION_ERROR";
   }
   return "UNKNOWN";
 }
 
 VoPipeline::VoPipeline(const VoOptions& options)
-    : options_(options), odometry_(options.intrinsics, options.odometry), jpeg_(recording::opencv_jpeg_decoder()) {}
+    : options_(options),
+      odometry_(options.intrinsics, options.odometry),
+      jpeg_(recording::opencv_jpeg_decoder()) {}
 
 std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, std::size_t size) {
   ++stats_.frames;
@@ -68,10 +75,12 @@ std::optional<std::vector<std::uint8_t>> VoPipeline::on_frame(const void* data, 
     reject({service::Reason::kOdometryFailed, options_.frame_channel + ": " + e.what()});
     return std::nullopt;
   }
-  stats_.odometry_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats_.odometry_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   if (!result) {  // the first frame, or one after a gap: the trajectory (re)starts here
-    trajectory_.push_back({depth.utime, trajectory_.empty() ? Pose3d::Identity() : trajectory_.back().T_map_cam});
+    trajectory_.push_back(
+        {depth.utime, trajectory_.empty() ? Pose3d::Identity() : trajectory_.back().T_map_cam});
     return std::nullopt;
   }
   ++stats_.updates;

@@ -19,13 +19,14 @@
 namespace raymcl::vo {
 
 struct VoStats {
-  std::int64_t frames = 0;            ///< Messages received on the frame channel.
-  service::ReasonCounter rejected;    ///< Frames skipped, by reason ("truncated", "zlib", "no_image"…).
-  std::string last_rejection;         ///< Message of the last skipped frame.
-  std::int64_t updates = 0;           ///< fovis.update_t produced.
-  std::int64_t valid = 0;             ///< Of those, ESTIMATE_VALID.
+  std::int64_t frames = 0;  ///< Messages received on the frame channel.
+  service::ReasonCounter
+      rejected;                ///< Frames skipped, by reason ("truncated", "zlib", "no_image"…).
+  std::string last_rejection;  ///< Message of the last skipped frame.
+  std::int64_t updates = 0;    ///< fovis.update_t produced.
+  std::int64_t valid = 0;      ///< Of those, ESTIMATE_VALID.
   std::map<std::string, std::int64_t> not_valid;  ///< The others by status name.
-  double odometry_ms = 0.0;           ///< Time in decoding and odometry, all frames.
+  double odometry_ms = 0.0;                       ///< Time in decoding and odometry, all frames.
 };
 
 class VoPipeline {

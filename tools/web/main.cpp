@@ -1,6 +1,7 @@
-// raymcl-web: a live view of the localizer in a browser (README.md "Programs"): HTTP and a WebSocket
-// (Boost.Beast) serving one page that shows the map slice, particles, estimate, trajectory,
-// status, time plots and depth, and sets RAYMCL_INIT by click-and-drag; or a recorded run.
+// raymcl-web: a live view of the localizer in a browser (README.md "Programs"): HTTP and a
+// WebSocket (Boost.Beast) serving one page that shows the map slice, particles, estimate,
+// trajectory, status, time plots and depth, and sets RAYMCL_INIT by click-and-drag; or a recorded
+// run.
 #include <atomic>
 #include <iostream>
 #include <memory>

@@ -10,12 +10,12 @@ namespace raymcl {
 
 /// Full-resolution pinhole intrinsics of the depth camera, pixel centres at integer coordinates.
 struct Intrinsics {
-  int width = 640;        ///< Pixels.
-  int height = 480;       ///< Pixels.
-  double fx = 525.0;      ///< Focal length in pixels (Kinect-class default).
-  double fy = 525.0;      ///< Focal length in pixels.
-  double cx = 319.5;      ///< Principal point, pixels.
-  double cy = 239.5;      ///< Principal point, pixels.
+  int width = 640;    ///< Pixels.
+  int height = 480;   ///< Pixels.
+  double fx = 525.0;  ///< Focal length in pixels (Kinect-class default).
+  double fy = 525.0;  ///< Focal length in pixels.
+  double cx = 319.5;  ///< Principal point, pixels.
+  double cy = 239.5;  ///< Principal point, pixels.
 
   /// Parses "W,H,FX,FY,CX,CY"; throws std::invalid_argument naming the bad field.
   static Intrinsics parse(const std::string& text);
@@ -25,14 +25,16 @@ struct Intrinsics {
   Intrinsics scaled(int w, int h) const;
   /// Ray direction (x/z, y/z, 1) of pixel (u, v): its parameter along the ray is optical depth.
   Eigen::Vector3f ray(double u, double v) const {
-    return Eigen::Vector3f(static_cast<float>((u - cx) / fx), static_cast<float>((v - cy) / fy), 1.f);
+    return Eigen::Vector3f(static_cast<float>((u - cx) / fx), static_cast<float>((v - cy) / fy),
+                           1.f);
   }
 };
 
 struct DecimationOptions {
-  int width = 20;          ///< Likelihood image width W.
-  int height = 15;         ///< Likelihood image height H.
-  int window = 5;          ///< Odd window (pixels) around each centre; median of valid depths. 1 = centre only.
+  int width = 20;   ///< Likelihood image width W.
+  int height = 15;  ///< Likelihood image height H.
+  int window =
+      5;  ///< Odd window (pixels) around each centre; median of valid depths. 1 = centre only.
 };
 
 /// The W×H rays shared by measured and simulated images.
@@ -52,8 +54,9 @@ class DecimatedCamera {
 
   /// Decimates a full-resolution depth image (uint16 mm, row-major, full().width × full().height)
   /// to W×H optical depths in metres: per pixel the median of the valid (non-zero, within
-  /// [d_min, d_max]) depths in the window around its full-resolution centre, NaN when none is valid.
-  /// An even count takes the lower median: always a measured depth, never a blend across an edge.
+  /// [d_min, d_max]) depths in the window around its full-resolution centre, NaN when none is
+  /// valid. An even count takes the lower median: always a measured depth, never a blend across an
+  /// edge.
   void decimate(const std::uint16_t* depth_mm, double d_min, double d_max,
                 std::vector<float>& depth_m) const;
 

@@ -12,8 +12,8 @@ namespace raymcl {
 
 /// How a camera is attached and sampled.
 struct CameraSensorParams {
-  Intrinsics intrinsics;                  ///< Full-resolution pinhole intrinsics.
-  DecimationOptions decimation;           ///< Likelihood image W×H and median window.
+  Intrinsics intrinsics;                   ///< Full-resolution pinhole intrinsics.
+  DecimationOptions decimation;            ///< Likelihood image W×H and median window.
   Pose3d T_body_cam = Pose3d::Identity();  ///< Camera optical frame in the body frame.
 };
 

@@ -18,7 +18,7 @@ struct PoseEstimate {
   Matrix6d covariance = Matrix6d::Zero();  ///< Over (x, y, z, roll, pitch, yaw) of the tangent
                                            ///< space at the mean: position in the map frame,
                                            ///< rotation as map-frame rotation vector (rad²).
-  double weight = 0.0;                      ///< Total weight of the particles it summarises.
+  double weight = 0.0;                     ///< Total weight of the particles it summarises.
 };
 
 /// The estimate of a frame rigidly attached to the estimated one: mean T_map_body · T_body_x and
@@ -46,9 +46,9 @@ struct ClusterParams {
 int cluster_particles(const std::vector<Pose3d>& poses, const ClusterParams& params,
                       std::vector<int>& cluster_of);
 
-/// The estimate of docs/filter.md: mean and covariance of the heaviest cluster (the whole cloud when
-/// it is one cluster). Also returns that cluster's share of the total weight via `mass`.
-/// Ties go to the lower cluster number. Preconditions as weighted_mean.
+/// The estimate of docs/filter.md: mean and covariance of the heaviest cluster (the whole cloud
+/// when it is one cluster). Also returns that cluster's share of the total weight via `mass`. Ties
+/// go to the lower cluster number. Preconditions as weighted_mean.
 PoseEstimate heaviest_cluster_estimate(const std::vector<Pose3d>& poses,
                                        const std::vector<double>& weights,
                                        const ClusterParams& params, double* mass = nullptr,

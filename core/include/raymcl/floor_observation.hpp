@@ -12,13 +12,13 @@
 namespace raymcl {
 
 struct FloorObservationParams {
-  double max_tilt_deg = 20.0;     ///< The floor's normal lies within this of the level body's up.
-  double min_below_m = 0.2;       ///< Floor points lie at least this far below the camera (m).
-  double inlier_m = 0.02;         ///< A point within inlier_m + inlier_per_m2 · depth² of the
-  double inlier_per_m2 = 0.005;   ///< plane supports it (m, 1/m): depth noise grows with depth².
-  double min_support = 0.08;      ///< Share of the frame's valid pixels the floor must hold.
-  int min_points = 12;            ///< ... and at least this many pixels.
-  int trials = 200;               ///< Deterministic RANSAC trials (point triples).
+  double max_tilt_deg = 20.0;    ///< The floor's normal lies within this of the level body's up.
+  double min_below_m = 0.2;      ///< Floor points lie at least this far below the camera (m).
+  double inlier_m = 0.02;        ///< A point within inlier_m + inlier_per_m2 · depth² of the
+  double inlier_per_m2 = 0.005;  ///< plane supports it (m, 1/m): depth noise grows with depth².
+  double min_support = 0.08;     ///< Share of the frame's valid pixels the floor must hold.
+  int min_points = 12;           ///< ... and at least this many pixels.
+  int trials = 200;              ///< Deterministic RANSAC trials (point triples).
 };
 
 /// A plane found below the camera.
@@ -27,7 +27,7 @@ struct FloorObservation {
   /// Rotation of the body that levels the observed floor: for a body at T_map_body with this
   /// rotation (before its heading), the floor's normal is the map's +Z.
   Eigen::Matrix3d R_level_body = Eigen::Matrix3d::Identity();
-  int support = 0;             ///< Pixels on the plane.
+  int support = 0;  ///< Pixels on the plane.
 };
 
 /// Looks for the floor in a decimated image (camera.pixel_count() optical depths in metres, NaN

@@ -11,13 +11,13 @@
 namespace raymcl {
 
 struct FreeSpaceOptions {
-  double cell_size = 0.25;     ///< Grid resolution over map x, y (m).
-  double min_height = 1.0;     ///< Lowest camera height above the floor that must be clear (m).
-  double max_height = 1.8;     ///< Highest camera height above the floor that must be clear (m).
-  double wall_margin = 0.3;    ///< Minimum horizontal clearance from any surface (m).
-  int clearance_rays = 16;     ///< Horizontal rays per height tested for the margin.
-  double max_floor_drop = 3.0;  ///< Reach of the downward floor probes from the lowest camera position (m);
-                                ///< must be at least min_height.
+  double cell_size = 0.25;      ///< Grid resolution over map x, y (m).
+  double min_height = 1.0;      ///< Lowest camera height above the floor that must be clear (m).
+  double max_height = 1.8;      ///< Highest camera height above the floor that must be clear (m).
+  double wall_margin = 0.3;     ///< Minimum horizontal clearance from any surface (m).
+  int clearance_rays = 16;      ///< Horizontal rays per height tested for the margin.
+  double max_floor_drop = 3.0;  ///< Reach of the downward floor probes from the lowest camera
+                                ///< position (m); must be at least min_height.
 };
 
 /// One free cell: its centre and the floor height under it.

@@ -11,10 +11,10 @@
 namespace raymcl {
 
 struct GlobalPriorParams {
-  double camera_height_min = 1.0;  ///< Lowest camera (optical centre) height above the floor (m).
-  double camera_height_max = 1.8;  ///< Highest camera height above the floor (m).
-  double floor_share = 0.75;       ///< When the frame shows the floor, this share of the samples
-                                   ///< takes the camera height and tilt from it...
+  double camera_height_min = 1.0;    ///< Lowest camera (optical centre) height above the floor (m).
+  double camera_height_max = 1.8;    ///< Highest camera height above the floor (m).
+  double floor_share = 0.75;         ///< When the frame shows the floor, this share of the samples
+                                     ///< takes the camera height and tilt from it...
   double floor_height_sigma = 0.05;  ///< ... with this σ on the height (m)...
   double floor_tilt_sigma_deg = 1.0;  ///< ... and this σ on roll and pitch (deg).
 };

@@ -13,8 +13,8 @@ struct KldParams {
   double z_quantile = 2.33;  ///< z_{1−δ}, the upper standard-normal quantile (2.33 ↔ δ = 0.01).
   double bin_xyz = 0.25;     ///< Bin size in x, y, z (m).
   double bin_yaw_deg = 10.0;  ///< Bin size in yaw (degrees), wrapped.
-  int n_min = 100;           ///< Lower bound on the particle count.
-  int n_max = 10000;         ///< Upper bound on the particle count.
+  int n_min = 100;            ///< Lower bound on the particle count.
+  int n_max = 10000;          ///< Upper bound on the particle count.
 };
 
 /// n = (k−1)/(2ε) · (1 − 2/(9(k−1)) + sqrt(2/(9(k−1))) · z)³, clamped to [n_min, n_max];

@@ -12,9 +12,9 @@
 namespace raymcl {
 
 struct ResamplingParams {
-  bool adaptive = true;     ///< KLD-adaptive count; false keeps the count fixed.
-  double ess_ratio = 0.5;   ///< Resample when ESS < ratio × N.
-  KldParams kld;            ///< Bins, ε, z and the count bounds [n_min, n_max].
+  bool adaptive = true;    ///< KLD-adaptive count; false keeps the count fixed.
+  double ess_ratio = 0.5;  ///< Resample when ESS < ratio × N.
+  KldParams kld;           ///< Bins, ε, z and the count bounds [n_min, n_max].
 };
 
 /// The KLD count for the cloud as it would be resampled: the bins occupied by the distinct
@@ -23,8 +23,8 @@ struct ResamplingParams {
 std::size_t kld_count(const ParticleCloud& cloud, const KldParams& kld, int ceiling, double u0);
 
 struct ResampleResult {
-  bool resampled = false;     ///< The cloud was replaced by a resampled one (weights reset).
-  std::size_t count = 0;      ///< Particles after the step.
+  bool resampled = false;  ///< The cloud was replaced by a resampled one (weights reset).
+  std::size_t count = 0;   ///< Particles after the step.
 };
 
 /// Resamples `cloud` (low variance) when its ESS is below ess_ratio × N, or, adaptive, when the

@@ -1,6 +1,7 @@
 #pragma once
 /// \file likelihood.hpp
-/// The per-pixel inverse-depth measurement model of docs/measurement_model.md (Fallon et al. eq. 1.1, 1.2):
+/// The per-pixel inverse-depth measurement model of docs/measurement_model.md (Fallon et al.
+/// eq. 1.1, 1.2):
 ///   p(z | ẑ) = β · c_r(ẑ) · N(z; ẑ, σ²) + (1 − β) · U(z; 0, z_max),   z_max = 1 / d_min.
 #include <cstddef>
 #include <vector>
@@ -10,13 +11,13 @@ namespace raymcl {
 /// Preconditions, checked by InverseDepthLikelihood (std::invalid_argument): sigma2 > 0,
 /// 0 ≤ beta ≤ 1, 0 < d_min < d_max, tempering ≥ 0; all finite.
 struct LikelihoodParams {
-  double sigma2 = 0.01;     ///< Variance σ² of the inverse-depth normal, (1/m)². Seed: 0.1; 0.01 chosen
-                            ///< by measured accuracy on simulated data (README "Tuning").
-  double beta = 0.2;        ///< Weight β of the normal against the uniform floor. Seed: 0.01; 0.2
-                            ///< chosen with sigma2 (README "Tuning").
-  double d_min = 0.5;       ///< Nearest valid depth (m); sets z_max = 1/d_min.
-  double d_max = 8.0;       ///< Farthest valid depth (m); a simulated miss reads ẑ = 1/d_max.
-  double tempering = 1.0;   ///< Exponent applied to the per-particle log-likelihood sum.
+  double sigma2 = 0.01;  ///< Variance σ² of the inverse-depth normal, (1/m)². Fallon et al.: 0.1;
+                         ///< 0.01 chosen by measured accuracy on simulated data (README "Tuning").
+  double beta = 0.2;   ///< Weight β of the normal against the uniform floor. Fallon et al.: 0.01;
+                       ///< 0.2 chosen with sigma2 (README "Tuning").
+  double d_min = 0.5;  ///< Nearest valid depth (m); sets z_max = 1/d_min.
+  double d_max = 8.0;  ///< Farthest valid depth (m); a simulated miss reads ẑ = 1/d_max.
+  double tempering = 1.0;  ///< Exponent applied to the per-particle log-likelihood sum.
 };
 
 /// c_r(ẑ) = 1 / (Φ((z_max − ẑ)/σ) − Φ(−ẑ/σ)): normalises N(·; ẑ, σ²) truncated to [0, z_max].
@@ -35,8 +36,9 @@ class InverseDepthLikelihood {
   double z_max() const { return z_max_; }
 
   /// Simulated inverse depth from a ray-cast optical depth: 1/d, or 1/d_max when d is +inf,
-  /// NaN, ≤ 0 or beyond d_max (docs/measurement_model.md: a miss within range reads 1/d_max). A hit nearer than
-  /// d_min is kept (ẑ > z_max): the truncated normal then piles up at z_max, as the formula says.
+  /// NaN, ≤ 0 or beyond d_max (docs/measurement_model.md: a miss within range reads 1/d_max). A hit
+  /// nearer than d_min is kept (ẑ > z_max): the truncated normal then piles up at z_max, as the
+  /// formula says.
   double simulated_inverse_depth(double depth_m) const;
 
   /// log p(z | ẑ) for one pixel with measured inverse depth z and simulated inverse depth ẑ:
@@ -104,10 +106,10 @@ class InverseDepthLikelihood {
   LikelihoodParams params_;
   double sigma_ = 0.0;
   double z_max_ = 0.0;
-  double log_uniform_term_ = 0.0;  ///< log((1 − β) / z_max)
-  double log_normal_peak_ = 0.0;   ///< log(β / (σ√(2π)))
-  double inv_two_sigma2_ = 0.0;    ///< 1 / (2σ²)
-  double z_hat_miss_ = 0.0;        ///< 1 / d_max
+  double log_uniform_term_ = 0.0;             ///< log((1 − β) / z_max)
+  double log_normal_peak_ = 0.0;              ///< log(β / (σ√(2π)))
+  double inv_two_sigma2_ = 0.0;               ///< 1 / (2σ²)
+  double z_hat_miss_ = 0.0;                   ///< 1 / d_max
   std::vector<CubicSegment> log_gain_table_;  ///< Empty when β ∈ {0, 1} or σ too small.
   double table_lo_ = 0.0, table_hi_ = 0.0, table_inv_step_ = 0.0;
   // Upper bound on δ for a hit nearer than d_min (ẑ > z_max, beyond the table), see score_block:

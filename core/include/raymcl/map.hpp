@@ -15,7 +15,8 @@ namespace raymcl {
 /// Immutable after construction and safe to trace from many threads.
 class Map {
  public:
-  /// Builds the scene. Precondition: the mesh has at least one triangle (else std::invalid_argument).
+  /// Builds the scene. Precondition: the mesh has at least one triangle (else
+  /// std::invalid_argument).
   explicit Map(TriangleMesh mesh);
   ~Map();
   Map(const Map&) = delete;
@@ -35,7 +36,8 @@ class Map {
 
   /// True when anything lies along the ray within (0, max_distance] (rtcOccluded1: any hit, so
   /// cheaper than cast_ray). Same units as cast_ray.
-  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
+  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                float max_distance) const;
 
   /// The last error Embree reported on this map's device (empty when none); construction throws
   /// std::runtime_error with it instead of returning a broken map.

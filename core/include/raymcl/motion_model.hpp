@@ -18,22 +18,22 @@ namespace raymcl {
 ///   σ_r² = rot_per_radian²·|Δθ| + rot_per_metre²·|Δp| + rot_per_second²·Δt
 /// Variances add along a path, so splitting a motion into more steps changes nothing.
 struct MotionNoiseParams {
-  double trans_per_metre = 0.03;    ///< σ (m) a position accumulates over 1 m travelled.
-  double trans_per_radian = 0.01;   ///< σ (m) a position accumulates over 1 rad turned.
-  double rot_per_radian = 0.03;     ///< σ (rad) a rotation accumulates over 1 rad turned.
-  double rot_per_metre = 0.01;      ///< σ (rad) a rotation accumulates over 1 m travelled.
-  double trans_per_second = 0.01;   ///< σ (m) of the random walk over 1 s, moving or not.
-  double rot_per_second = 0.005;    ///< σ (rad) of the random walk over 1 s.
-  double accel_trans = 0.2;         ///< Without odometry: σ ((m/s)/√s) of a particle's velocity
-                                    ///< change over 1 s (a hand-held camera's acceleration).
-  double accel_rot = 0.5;           ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change.
+  double trans_per_metre = 0.03;   ///< σ (m) a position accumulates over 1 m travelled.
+  double trans_per_radian = 0.01;  ///< σ (m) a position accumulates over 1 rad turned.
+  double rot_per_radian = 0.03;    ///< σ (rad) a rotation accumulates over 1 rad turned.
+  double rot_per_metre = 0.01;     ///< σ (rad) a rotation accumulates over 1 m travelled.
+  double trans_per_second = 0.01;  ///< σ (m) of the random walk over 1 s, moving or not.
+  double rot_per_second = 0.005;   ///< σ (rad) of the random walk over 1 s.
+  double accel_trans = 0.2;        ///< Without odometry: σ ((m/s)/√s) of a particle's velocity
+                                   ///< change over 1 s (a hand-held camera's acceleration).
+  double accel_rot = 0.5;          ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change.
   double no_odometry_inflation = 2.0;  ///< Multiplies the pose noise when predicting without
                                        ///< odometry.
-  double initial_speed_sigma = 0.5;  ///< σ (m/s, per axis) of the velocity a new particle starts
-                                     ///< with: unknown until odometry or the frames tell.
-  double initial_turn_sigma = 0.5;   ///< σ (rad/s, per axis) of its initial turn rate.
-  double max_speed = 3.0;           ///< Odometry implying more than this (m/s) is rejected.
-  double max_turn_rate = 3.0;       ///< Odometry implying more than this (rad/s) is rejected.
+  double initial_speed_sigma = 0.5;    ///< σ (m/s, per axis) of the velocity a new particle starts
+                                       ///< with: unknown until odometry or the frames tell.
+  double initial_turn_sigma = 0.5;     ///< σ (rad/s, per axis) of its initial turn rate.
+  double max_speed = 3.0;              ///< Odometry implying more than this (m/s) is rejected.
+  double max_turn_rate = 3.0;          ///< Odometry implying more than this (rad/s) is rejected.
   bool use_message_covariance = true;  ///< Add the odometry message's covariance when valid.
 };
 

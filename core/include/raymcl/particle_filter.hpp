@@ -29,29 +29,29 @@
 namespace raymcl {
 
 struct FilterConfig {
-  int initial_particles = 1000;        ///< Particles after a Gaussian (re)initialisation.
-  int global_particles = 20000;        ///< Most particles of a global cloud (initialisation,
-                                       ///< relocalization), which is sized by the free area...
+  int initial_particles = 1000;           ///< Particles after a Gaussian (re)initialisation.
+  int global_particles = 20000;           ///< Most particles of a global cloud (initialisation,
+                                          ///< relocalization), which is sized by the free area...
   double global_particles_per_m2 = 20.0;  ///< ... this many per m² of free space...
-  int global_particles_min = 5000;     ///< ... and at least this many.
-  std::uint64_t seed = 1;              ///< Fixes every random draw together with the inputs.
-  LikelihoodParams likelihood;         ///< Measurement model (docs/measurement_model.md).
-  MotionNoiseParams motion;            ///< Prediction noise (docs/filter.md §3).
-  ResamplingParams resampling;         ///< ESS trigger and KLD-adaptive count (§5).
-  ClusterParams cluster;               ///< Clustering for the heaviest-cluster estimate.
-  GlobalPriorParams global_prior;      ///< Camera height range of global samples (§2).
-  FloorObservationParams floor;        ///< Finding the floor in a frame for global samples (§2).
-  GlobalSearchParams global_search;    ///< Annealed search of a global cloud's first frame (§6).
-  RecoveryMonitorParams monitor;       ///< Kidnap detection (§7).
-  RelocalizerParams relocalization;    ///< Search and verified switch after a detection (§7).
-  StatusParams status;                 ///< TRACKING / UNCERTAIN / LOST rules (§8).
+  int global_particles_min = 5000;        ///< ... and at least this many.
+  std::uint64_t seed = 1;                 ///< Fixes every random draw together with the inputs.
+  LikelihoodParams likelihood;            ///< Measurement model (docs/measurement_model.md).
+  MotionNoiseParams motion;               ///< Prediction noise (docs/filter.md §3).
+  ResamplingParams resampling;            ///< ESS trigger and KLD-adaptive count (§5).
+  ClusterParams cluster;                  ///< Clustering for the heaviest-cluster estimate.
+  GlobalPriorParams global_prior;         ///< Camera height range of global samples (§2).
+  FloorObservationParams floor;      ///< Finding the floor in a frame for global samples (§2).
+  GlobalSearchParams global_search;  ///< Annealed search of a global cloud's first frame (§6).
+  RecoveryMonitorParams monitor;     ///< Kidnap detection (§7).
+  RelocalizerParams relocalization;  ///< Search and verified switch after a detection (§7).
+  StatusParams status;               ///< TRACKING / UNCERTAIN / LOST rules (§8).
 };
 
 /// Milliseconds per stage of the last step.
 struct StepTimings {
   double predict_ms = 0.0;
-  double raycast_ms = 0.0;   ///< Ray casting with scoring fused in (and a global search).
-  double score_ms = 0.0;     ///< Normalisation of the weights and the fit of the best particle.
+  double raycast_ms = 0.0;     ///< Ray casting with scoring fused in (and a global search).
+  double score_ms = 0.0;       ///< Normalisation of the weights and the fit of the best particle.
   double relocalize_ms = 0.0;  ///< The relocalization candidate: search, weighing, decision.
   double resample_ms = 0.0;
   double estimate_ms = 0.0;
@@ -71,10 +71,10 @@ struct FilterEstimate {
   int valid_pixels = 0;                    ///< Measured pixels that were scored.
   int camera = 0;                          ///< Index of the camera the frame came from.
   RecoveryState recovery;                  ///< Fit of the best particle and its averages.
-  bool relocalizing = false;      ///< A relocalization candidate competes with the cloud.
-  bool verifying = false;         ///< A new place (global init, switch) awaits confirmation.
-  bool relocalized = false;       ///< This step replaced the cloud by a relocalization.
-  int searches = 0;               ///< Relocalization searches since the last initialisation.
+  bool relocalizing = false;               ///< A relocalization candidate competes with the cloud.
+  bool verifying = false;    ///< A new place (global init, switch) awaits confirmation.
+  bool relocalized = false;  ///< This step replaced the cloud by a relocalization.
+  int searches = 0;          ///< Relocalization searches since the last initialisation.
   bool resampled = false;
   bool odometry_used = false;      ///< The last prediction used an odometry delta.
   bool odometry_rejected = false;  ///< The last odometry delta was implausible and ignored.
@@ -161,10 +161,10 @@ class ParticleFilter {
   ParticleCloud cloud_;
   std::uint64_t frame_ = 0;
   int ceiling_ = 0;
-  bool search_pending_ = false;  ///< init_global ran and no frame has been weighed since.
+  bool search_pending_ = false;    ///< init_global ran and no frame has been weighed since.
   int verifications_pending_ = 0;  ///< Searches still to check a new place (verify_searches).
-  bool measured_once_ = false;   ///< A frame has been weighed since the last initialisation.
-  double dt_since_update_ = 0.0;  ///< Seconds predicted since the last update.
+  bool measured_once_ = false;     ///< A frame has been weighed since the last initialisation.
+  double dt_since_update_ = 0.0;   ///< Seconds predicted since the last update.
   bool last_odometry_used_ = false, last_odometry_rejected_ = false;
   FilterEstimate estimate_;
   StepTimings timings_;

@@ -9,7 +9,8 @@ namespace raymcl {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using Pose3d = Eigen::Isometry3d;  ///< A rigid transform T_a_b (maps points of frame b into frame a).
+using Pose3d =
+    Eigen::Isometry3d;  ///< A rigid transform T_a_b (maps points of frame b into frame a).
 
 /// Pose from a translation and a (w, x, y, z) quaternion (normalised here).
 Pose3d make_pose(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation);
@@ -45,7 +46,8 @@ double body_heading(const Pose3d& T_map_body);
 Matrix6d adjoint(const Pose3d& T);
 
 /// Exponential map of se(3) with the twist ordered (vx, vy, vz, wx, wy, wz); first-order coupling
-/// is ignored (translation and rotation applied independently), which is what the noise model needs.
+/// is ignored (translation and rotation applied independently), which is what the noise model
+/// needs.
 Pose3d exp_twist(const Vector6d& twist);
 
 /// Inverse of exp_twist: (translation, rotation vector) of a rigid transform.

@@ -2,8 +2,8 @@
 /// \file random.hpp
 /// Counter-based random streams: the numbers a particle draws in a frame depend only on
 /// (seed, frame, particle, purpose), never on which thread runs it (docs/filter.md determinism).
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 
 namespace raymcl {
 

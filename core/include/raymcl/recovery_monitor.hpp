@@ -10,21 +10,21 @@
 namespace raymcl {
 
 struct RecoveryMonitorParams {
-  double fast_time_s = 0.3;    ///< Time constant of the short-term average of the fit (s).
-  double slow_time_s = 10.0;   ///< Time constant of the long-term average of the fit (s).
-  double drop_ratio = 0.75;    ///< Suspect when the short-term fit falls below this times the
-                               ///< long-term one (a sudden collapse)...
-  double min_fit = 0.35;       ///< ... or below this explained fraction (a fit that never was).
-  double hold_s = 0.3;         ///< ... for at least this long (s), so one odd frame is no alarm.
-  int min_valid_pixels = 20;   ///< Frames with fewer scored pixels are not judged.
+  double fast_time_s = 0.3;   ///< Time constant of the short-term average of the fit (s).
+  double slow_time_s = 10.0;  ///< Time constant of the long-term average of the fit (s).
+  double drop_ratio = 0.75;   ///< Suspect when the short-term fit falls below this times the
+                              ///< long-term one (a sudden collapse)...
+  double min_fit = 0.35;      ///< ... or below this explained fraction (a fit that never was).
+  double hold_s = 0.3;        ///< ... for at least this long (s), so one odd frame is no alarm.
+  int min_valid_pixels = 20;  ///< Frames with fewer scored pixels are not judged.
 };
 
 /// What the monitor concluded from the frames so far.
 struct RecoveryState {
-  double fit = 0.0;        ///< This frame's explained fraction (0 before the first).
-  double fit_fast = 0.0;   ///< Short-term average.
-  double fit_slow = 0.0;   ///< Long-term average.
-  bool suspect = false;    ///< The fit has been low for hold_s: search for a better place.
+  double fit = 0.0;       ///< This frame's explained fraction (0 before the first).
+  double fit_fast = 0.0;  ///< Short-term average.
+  double fit_slow = 0.0;  ///< Long-term average.
+  bool suspect = false;   ///< The fit has been low for hold_s: search for a better place.
 };
 
 class RecoveryMonitor {

@@ -32,10 +32,10 @@ struct RelocalizerParams {
   double cooldown_s = 0.3;          ///< Pause between a dropped candidate and the next search (s).
   double confirm_distance_m = 0.5;  ///< A candidate whose estimate lies within this distance...
   double confirm_heading_deg = 20.0;  ///< ... and heading of the cloud's confirms it: dropped.
-  int verify_searches = 2;          ///< After a global initialisation or a switch, up to this many
-                                    ///< searches check the new place (a confirmation ends them):
-                                    ///< one frame can fit a look-alike place as well as the true.
-  double verify_delay_s = 0.5;      ///< The first of them starts this long after (s).
+  int verify_searches = 2;      ///< After a global initialisation or a switch, up to this many
+                                ///< searches check the new place (a confirmation ends them):
+                                ///< one frame can fit a look-alike place as well as the true.
+  double verify_delay_s = 0.5;  ///< The first of them starts this long after (s).
 };
 
 /// What a relocalization step did.
@@ -98,7 +98,7 @@ class Relocalizer {
   std::uint64_t seed_;
   ParticleCloud candidate_;
   bool active_ = false;
-  bool fresh_ = false;     ///< The candidate's weights still carry its search frame.
+  bool fresh_ = false;  ///< The candidate's weights still carry its search frame.
   double log_ratio_ = 0.0;
   double age_s_ = 0.0;
   double lead_s_ = 0.0;  ///< How long the candidate has led without a break.

@@ -16,7 +16,7 @@ double effective_sample_size(const std::vector<double>& weights);
 /// std::invalid_argument. The comb runs over the actual sum, so rounding in the cumulative sum
 /// never walks past the last particle of positive weight. Index i is drawn floor(n_out·w_i) or
 /// ceil(n_out·w_i) times (up to rounding), in ascending order.
-std::vector<std::size_t> low_variance_resample(const std::vector<double>& weights, std::size_t n_out,
-                                               double u0);
+std::vector<std::size_t> low_variance_resample(const std::vector<double>& weights,
+                                               std::size_t n_out, double u0);
 
 }  // namespace raymcl

@@ -13,7 +13,8 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;                  ///< Map frame, metres.
   std::vector<Eigen::Vector3i> triangles;                 ///< Indices into `vertices`, CCW.
   std::vector<Eigen::Matrix<std::uint8_t, 3, 1>> colors;  ///< Per-vertex RGB, empty when absent.
-  std::size_t degenerate_dropped = 0;  ///< Triangles removed by load/cleanup (zero area, bad index).
+  std::size_t degenerate_dropped =
+      0;  ///< Triangles removed by load/cleanup (zero area, bad index).
 
   /// Axis-aligned bounds; both zero for an empty mesh.
   Eigen::AlignedBox3f bounds() const;

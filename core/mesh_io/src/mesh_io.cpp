@@ -1,12 +1,12 @@
 #include "raymcl/mesh_io.hpp"
 
 #include <assimp/BaseImporter.h>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -36,7 +36,9 @@ namespace {
 bool has_extension(const std::string& path, const std::string& extension) {
   if (path.size() < extension.size()) return false;
   for (std::size_t i = 0; i < extension.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(path[path.size() - extension.size() + i])) != extension[i]) return false;
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - extension.size() + i])) !=
+        extension[i])
+      return false;
   return true;
 }
 
@@ -117,7 +119,8 @@ struct SceneMerger {
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices != 3) continue;  // Points and lines left over after triangulation.
-      Eigen::Vector3i t(static_cast<int>(face.mIndices[0]) + offset, static_cast<int>(face.mIndices[1]) + offset,
+      Eigen::Vector3i t(static_cast<int>(face.mIndices[0]) + offset,
+                        static_cast<int>(face.mIndices[1]) + offset,
                         static_cast<int>(face.mIndices[2]) + offset);
       if (mirrored) std::swap(t[1], t[2]);
       out.triangles.push_back(t);
@@ -133,12 +136,14 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
                                 std::to_string(options.scale));
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not a mesh file");
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path + ": is a directory, not a mesh file");
   bool is_ply = false;
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-    if (probe.peek() == std::ifstream::traits_type::eof()) throw std::runtime_error(path + ": empty file");
+    if (probe.peek() == std::ifstream::traits_type::eof())
+      throw std::runtime_error(path + ": empty file");
     std::string head(64, '\0');
     probe.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(probe.gcount()));
@@ -147,7 +152,8 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
       // assimp's PLY reader trusts the file (ply_format.hpp): it sees only files that pass.
       probe.clear();
       probe.seekg(0);
-      const std::string bytes((std::istreambuf_iterator<char>(probe)), std::istreambuf_iterator<char>());
+      const std::string bytes((std::istreambuf_iterator<char>(probe)),
+                              std::istreambuf_iterator<char>());
       if (probe.bad()) throw std::runtime_error(path + ": read failed: " + std::strerror(errno));
       const std::string problem = detail::ply_problem(bytes);
       if (!problem.empty()) throw std::runtime_error(path + ": " + problem);
@@ -166,10 +172,11 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   }
   // Normals, UVs etc. are not needed and would stop JoinIdenticalVertices from welding
   // (STL stores a normal per face corner).
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
-                                                          aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
-                                                          aiComponent_ANIMATIONS | aiComponent_TEXTURES |
-                                                          aiComponent_LIGHTS | aiComponent_CAMERAS);
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
+                              aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+                                  aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
+                                  aiComponent_ANIMATIONS | aiComponent_TEXTURES |
+                                  aiComponent_LIGHTS | aiComponent_CAMERAS);
   // Take coordinates as stored: the caller's up_axis says which axis is up (assimp would
   // otherwise rotate Z-up Collada files to Y-up behind our back).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -186,7 +193,8 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       bool ok = face.mNumIndices > 0 && face.mIndices != nullptr;
-      for (unsigned k = 0; ok && k < face.mNumIndices; ++k) ok = face.mIndices[k] < mesh.mNumVertices;
+      for (unsigned k = 0; ok && k < face.mNumIndices; ++k)
+        ok = face.mIndices[k] < mesh.mNumVertices;
       if (!ok)
         throw std::runtime_error(path + ": malformed face " + std::to_string(f) + " in mesh " +
                                  std::to_string(m) + " (no indices, or an index beyond its " +
@@ -200,13 +208,15 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     throw std::runtime_error(path + ": no triangle meshes in file");
 
   bool any_colors = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) any_colors |= scene->mMeshes[m]->HasVertexColors(0);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    any_colors |= scene->mMeshes[m]->HasVertexColors(0);
   // Without colours, sharing vertices saves memory (STL stores three per face).
   if (!any_colors) scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
   if (scene == nullptr) throw std::runtime_error(path + ": " + importer.GetErrorString());
 
   Eigen::Matrix4f file_to_map = Eigen::Matrix4f::Identity();
-  file_to_map.topLeftCorner<3, 3>() = up_axis_rotation(options.up_axis) * static_cast<float>(options.scale);
+  file_to_map.topLeftCorner<3, 3>() =
+      up_axis_rotation(options.up_axis) * static_cast<float>(options.scale);
   SceneMerger merger{*scene, any_colors, file_to_map, {}};
   merger.visit(*scene->mRootNode, aiMatrix4x4());
   TriangleMesh mesh = std::move(merger.out);

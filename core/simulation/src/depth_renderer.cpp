@@ -20,13 +20,17 @@ inline std::uint8_t to_byte(float value) {
 
 }  // namespace
 
-DepthRenderer::DepthRenderer(const Map& map, const Intrinsics& intrinsics, const DepthRendererOptions& options)
+DepthRenderer::DepthRenderer(const Map& map, const Intrinsics& intrinsics,
+                             const DepthRendererOptions& options)
     : map_(map), intrinsics_(intrinsics), options_(options), texture_(options.texture) {
   if (intrinsics.width <= 0 || intrinsics.height <= 0)
     throw std::invalid_argument("DepthRenderer: image size must be positive");
-  if (!(intrinsics.fx > 0.0) || !(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.cx) || !std::isfinite(intrinsics.cy))
-    throw std::invalid_argument("DepthRenderer: focal lengths must be positive and the principal point finite");
-  if (!(options.min_range >= 0.f) || !(options.max_range > options.min_range) || !std::isfinite(options.max_range))
+  if (!(intrinsics.fx > 0.0) || !(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.cx) ||
+      !std::isfinite(intrinsics.cy))
+    throw std::invalid_argument(
+        "DepthRenderer: focal lengths must be positive and the principal point finite");
+  if (!(options.min_range >= 0.f) || !(options.max_range > options.min_range) ||
+      !std::isfinite(options.max_range))
     throw std::invalid_argument("DepthRenderer: need 0 <= min_range < max_range < infinity");
   if (options.packet_width != 0 && options.packet_width != 4 && options.packet_width != 8 &&
       options.packet_width != 16)
@@ -55,18 +59,31 @@ void DepthRenderer::render(const Pose3d& T_map_cam, RenderedImage& out) const {
   out.height = h;
   out.depth_m.resize(n);
   out.incidence_cos.resize(n);
-  if (options_.normals) out.normal_cam.resize(n); else out.normal_cam.clear();
-  if (options_.colors) out.rgb.resize(3 * n); else out.rgb.clear();
+  if (options_.normals)
+    out.normal_cam.resize(n);
+  else
+    out.normal_cam.clear();
+  if (options_.colors)
+    out.rgb.resize(3 * n);
+  else
+    out.rgb.clear();
 
   const std::size_t tile_rows = static_cast<std::size_t>((h + tile_h_ - 1) / tile_h_);
-  // Each band (one row of tiles) writes only its own pixels: the result does not depend on the split.
+  // Each band (one row of tiles) writes only its own pixels: the result does not depend on the
+  // split.
   parallel_for(tile_rows, 2, [&](std::size_t begin, std::size_t end) {
     const FlushDenormalsScope flush_denormals;
     for (std::size_t r = begin; r < end; ++r) {
       switch (packet_width_) {
-        case 16: render_band<16>(T_map_cam, static_cast<int>(r), out); break;
-        case 8: render_band<8>(T_map_cam, static_cast<int>(r), out); break;
-        default: render_band<4>(T_map_cam, static_cast<int>(r), out); break;
+        case 16:
+          render_band<16>(T_map_cam, static_cast<int>(r), out);
+          break;
+        case 8:
+          render_band<8>(T_map_cam, static_cast<int>(r), out);
+          break;
+        default:
+          render_band<4>(T_map_cam, static_cast<int>(r), out);
+          break;
       }
     }
   });
@@ -135,7 +152,8 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
       const float dot = ng_x * rh.ray.dir_x[k] + ng_y * rh.ray.dir_y[k] + ng_z * rh.ray.dir_z[k];
       const float ng_norm2 = ng_x * ng_x + ng_y * ng_y + ng_z * ng_z;
       const float cos_incidence =
-          ng_norm2 > 0.f ? std::min(1.f, std::abs(dot) * inv_ray_length_[i] / std::sqrt(ng_norm2)) : 1.f;
+          ng_norm2 > 0.f ? std::min(1.f, std::abs(dot) * inv_ray_length_[i] / std::sqrt(ng_norm2))
+                         : 1.f;
       out.incidence_cos[i] = cos_incidence;
       if (options_.normals) {
         // Turned to the side the camera sees (meshes may be two-sided or wound either way).
@@ -149,9 +167,11 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
       float brightness = 1.f;
       if (textured) {
         // Hit point in the map frame (the ray's z = 1, so tfar is the optical depth), and the
-        // pixel's footprint there: stretched by 1/cos along the slope, sqrt as the mean of both axes.
+        // pixel's footprint there: stretched by 1/cos along the slope, sqrt as the mean of both
+        // axes.
         const float t_hit = rh.ray.tfar[k];
-        const Eigen::Vector3f p_map(o.x() + t_hit * rh.ray.dir_x[k], o.y() + t_hit * rh.ray.dir_y[k],
+        const Eigen::Vector3f p_map(o.x() + t_hit * rh.ray.dir_x[k],
+                                    o.y() + t_hit * rh.ray.dir_y[k],
                                     o.z() + t_hit * rh.ray.dir_z[k]);
         const float footprint_m = t_hit * pixel_angle / std::sqrt(std::max(cos_incidence, 0.05f));
         brightness = texture_.brightness(p_map, Eigen::Vector3f(ng_x, ng_y, ng_z), footprint_m);
@@ -163,7 +183,8 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
         const auto& c0 = mesh.colors[t[0]];
         const auto& c1 = mesh.colors[t[1]];
         const auto& c2 = mesh.colors[t[2]];
-        for (int c = 0; c < 3; ++c) rgb[c] = to_byte(brightness * (bw * c0[c] + bu * c1[c] + bv * c2[c]));
+        for (int c = 0; c < 3; ++c)
+          rgb[c] = to_byte(brightness * (bw * c0[c] + bu * c1[c] + bv * c2[c]));
       } else {
         // Lambert with a headlight at the camera: brightness follows the incidence cosine.
         const float shade = brightness * (ambient + diffuse * cos_incidence);

@@ -31,8 +31,7 @@ namespace {
 // (robust against mistakes in hand-written corner orders).
 void add_quad(TriangleMesh& mesh, const int (&corner)[4], const Eigen::Vector3f& normal) {
   const auto& v = mesh.vertices;
-  const Eigen::Vector3f n =
-      (v[corner[1]] - v[corner[0]]).cross(v[corner[2]] - v[corner[0]]);
+  const Eigen::Vector3f n = (v[corner[1]] - v[corner[0]]).cross(v[corner[2]] - v[corner[0]]);
   if (n.dot(normal) >= 0.0f) {
     mesh.triangles.emplace_back(corner[0], corner[1], corner[2]);
     mesh.triangles.emplace_back(corner[0], corner[2], corner[3]);
@@ -131,10 +130,14 @@ class Extruder {
 
   const Rgb& color(Kind kind) const {
     switch (kind) {
-      case kFloorKind: return options_.floor_color;
-      case kWallKind: return options_.wall_color;
-      case kCeilingKind: return options_.ceiling_color;
-      default: return options_.top_color;
+      case kFloorKind:
+        return options_.floor_color;
+      case kWallKind:
+        return options_.wall_color;
+      case kCeilingKind:
+        return options_.ceiling_color;
+      default:
+        return options_.top_color;
     }
   }
 
@@ -180,8 +183,7 @@ class Extruder {
       return on_x_line ? vertex(line, s, level, kWallKind) : vertex(s, line, level, kWallKind);
     };
     const int corner[4] = {v(s0, 0), v(s1, 0), v(s1, 1), v(s0, 1)};
-    add_quad(mesh_, corner,
-             on_x_line ? map_dir(normal_sign, 0, 0) : map_dir(0, normal_sign, 0));
+    add_quad(mesh_, corner, on_x_line ? map_dir(normal_sign, 0, 0) : map_dir(0, normal_sign, 0));
   }
 
   // Faces on the grid lines X = const between cells (X-1, y) and (X, y), merged along y.

@@ -27,9 +27,11 @@ class ZigguratNormal {
       const std::uint64_t bits = rng.next_u64();
       const int layer = static_cast<int>(bits & (kLayers - 1));
       const double sign = (bits & kLayers) ? -1.0 : 1.0;
-      const double u = static_cast<double>(bits >> 11) * 0x1.0p-53;  // bits 11..63, disjoint from 0..8
+      const double u =
+          static_cast<double>(bits >> 11) * 0x1.0p-53;  // bits 11..63, disjoint from 0..8
       const double x = u * x_[layer];
-      if (x < x_[layer + 1]) return sign * x;  // Inside the layer's core rectangle: under the curve.
+      if (x < x_[layer + 1])
+        return sign * x;  // Inside the layer's core rectangle: under the curve.
       if (layer == 0) return sign * tail(rng);
       // The wedge between the rectangle and the curve.
       const double y = f_[layer] + rng.uniform() * (f_[layer + 1] - f_[layer]);

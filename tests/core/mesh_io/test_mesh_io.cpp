@@ -28,7 +28,8 @@ AreaNormal area_normal(const TriangleMesh& mesh) {
   AreaNormal r;
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
-    const Eigen::Vector3d c = (mesh.vertices[t[1]].cast<double>() - a).cross(mesh.vertices[t[2]].cast<double>() - a);
+    const Eigen::Vector3d c =
+        (mesh.vertices[t[1]].cast<double>() - a).cross(mesh.vertices[t[2]].cast<double>() - a);
     r.area += 0.5 * c.norm();
     r.normal_sum += 0.5 * c;
   }
@@ -38,7 +39,9 @@ AreaNormal area_normal(const TriangleMesh& mesh) {
 Eigen::Vector3d tri_normal(const TriangleMesh& mesh, std::size_t i) {
   const auto& t = mesh.triangles[i];
   const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
-  return (mesh.vertices[t[1]].cast<double>() - a).cross(mesh.vertices[t[2]].cast<double>() - a).normalized();
+  return (mesh.vertices[t[1]].cast<double>() - a)
+      .cross(mesh.vertices[t[2]].cast<double>() - a)
+      .normalized();
 }
 
 std::string base64(const std::string& bytes) {
@@ -46,7 +49,8 @@ std::string base64(const std::string& bytes) {
   std::string out;
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], k[v & 63]};
   }
@@ -54,7 +58,8 @@ std::string base64(const std::string& bytes) {
     const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
     out += {k[v >> 18], k[(v >> 12) & 63], '=', '='};
   } else if (i + 2 == bytes.size()) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8);
     out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], '='};
   }
   return out;
@@ -127,7 +132,8 @@ TEST(Mesh, LoadsAsciiPlyWithColoursAndDropsDegenerate) {
   const std::string dir = test::temp_dir("mesh_ascii_ply");
   const std::string path = dir + "/quad.ply";
   write_text(path,
-             "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+             "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float "
+             "y\nproperty float z\n"
              "property uchar red\nproperty uchar green\nproperty uchar blue\n"
              "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
              "0 0 0 255 0 0\n2 0 0 0 255 0\n2 1 0 0 0 255\n0 1 0 10 20 30\n1 0 0 0 0 0\n"
@@ -211,7 +217,8 @@ TEST(Mesh, YUpBecomesZUpByProperRotation) {
   const std::string dir = test::temp_dir("mesh_yup");
   const std::string path = dir + "/yup.obj";
   // A floor in the file's XZ plane (Y up), CCW seen from +Y, plus a point 2 up at x = 1, z = -3.
-  write_text(path, "v 0 0 0\nv 0 0 -1\nv 1 0 0\nv 1 2 -3\nv 1 2.5 -3\nv 1.5 2 -3\nf 1 3 2\nf 4 5 6\n");
+  write_text(path,
+             "v 0 0 0\nv 0 0 -1\nv 1 0 0\nv 1 2 -3\nv 1 2.5 -3\nv 1.5 2 -3\nf 1 3 2\nf 4 5 6\n");
   const TriangleMesh m = load_mesh(path, {1.0, UpAxis::kY});
   ASSERT_EQ(m.triangles.size(), 2u);
   // Floor normal: file +Y → map +Z (a proper rotation keeps CCW winding meaningful).
@@ -234,8 +241,10 @@ TEST(Mesh, YUpBecomesZUpByProperRotation) {
 TEST(Mesh, LoadsAsciiAndBinaryStl) {
   const std::string dir = test::temp_dir("mesh_stl");
   write_text(dir + "/a.stl",
-             "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
-             "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n"
+             "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 "
+             "0\nendloop\nendfacet\n"
+             "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 "
+             "0\nendloop\nendfacet\n"
              "endsolid t\n");
   const TriangleMesh a = load_mesh(dir + "/a.stl");
   EXPECT_EQ(a.triangles.size(), 2u);
@@ -244,7 +253,8 @@ TEST(Mesh, LoadsAsciiAndBinaryStl) {
 
   std::string bin(80, ' ');
   append_raw<std::uint32_t>(bin, 2);
-  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 2, 0, 0, 2, 2, 0}, {0, 0, 1, 0, 0, 0, 2, 2, 0, 0, 2, 0}};
+  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 2, 0, 0, 2, 2, 0},
+                             {0, 0, 1, 0, 0, 0, 2, 2, 0, 0, 2, 0}};
   for (const auto& t : tris) {
     for (float f : t) append_raw(bin, f);
     append_raw<std::uint16_t>(bin, 0);
@@ -281,7 +291,8 @@ TEST(Mesh, MergesGltfNodesWithTheirTransforms) {
   EXPECT_NEAR(b.max().y(), 1.f, 1e-6f);
   EXPECT_NEAR(b.min().z(), 0.f, 1e-6f);
   EXPECT_NEAR(b.max().z(), 2.f, 1e-6f);
-  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(tri_normal(m, i).z(), 1.0, 1e-6);  // Facing file +Y = up.
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(tri_normal(m, i).z(), 1.0, 1e-6);  // Facing file +Y = up.
 }
 
 TEST(Mesh, ErrorsNameThePath) {
@@ -364,9 +375,12 @@ namespace {
 
 /// A tetrahedron as PLY: `vertex_props` / `face_props` are extra header lines of those elements,
 /// `vertices` / `faces` the ascii data lines.
-const char* const kPlyHead = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+const char* const kPlyHead =
+    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+    "z\n";
 const char* const kTetraVertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
-const char* const kFaceHead = "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+const char* const kFaceHead =
+    "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
 const char* const kTetraFaces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 
 std::string load_error(const std::string& path, const std::string& text) {
@@ -393,52 +407,79 @@ TEST(Mesh, PlyCheckRefusesWhatAssimpWouldTrust) {
   };
   // A vertex index far beyond the vertices: assimp allocated by it (24 GB for 600 bytes; found
   // by tests/fuzz/fuzz_mesh, tests/fuzz/regression/mesh/ply_huge_vertex_index_out_of_memory).
-  expect_error(head + kFaceHead + verts + "3 0 2 3333333333\n" + faces.substr(8),
-               "element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range for its type");
+  expect_error(
+      head + kFaceHead + verts + "3 0 2 3333333333\n" + faces.substr(8),
+      "element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range for its type");
   expect_error(head + kFaceHead + verts + "3 0 2 1\n3 0 1 4\n" + faces.substr(16),
                "element 'face' 1: vertex index 4 is outside the 4 vertices");
-  expect_error(head + kFaceHead + verts + "3 0 -1 1\n" + faces.substr(8), "vertex index -1 is outside");
-  expect_error(head + kFaceHead + verts + "3 0 1\n" + faces.substr(8), "element 'face' 0: 'vertex_indices' item 2: missing (the line ends)");
-  expect_error(head + "element face 1\nproperty list char int vertex_indices\nend_header\n" + verts + "-3 0 1 2\n",
+  expect_error(head + kFaceHead + verts + "3 0 -1 1\n" + faces.substr(8),
+               "vertex index -1 is outside");
+  expect_error(head + kFaceHead + verts + "3 0 1\n" + faces.substr(8),
+               "element 'face' 0: 'vertex_indices' item 2: missing (the line ends)");
+  expect_error(head + "element face 1\nproperty list char int vertex_indices\nend_header\n" +
+                   verts + "-3 0 1 2\n",
                "element 'face' 0: list 'vertex_indices' has a negative count");
-  expect_error(head + kFaceHead + verts + "0\n" + faces.substr(8), "element 'face' 0: 'vertex_indices' is empty");
+  expect_error(head + kFaceHead + verts + "0\n" + faces.substr(8),
+               "element 'face' 0: 'vertex_indices' is empty");
   // Counts the data does not hold.
-  expect_error("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
-               "property float z\n" + std::string(kFaceHead) + verts + faces,
-               "element 'vertex' claims 4000000000 instances but only 56 bytes follow");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 99999999999\n", "line 3: expected 'element <name> <count>'");
-  expect_error(head + kFaceHead + verts + faces.substr(0, 16), "element 'face' 2: missing (file truncated)");
-  expect_error(head + kFaceHead + verts + faces + "3 0 1 2\n", "data continues after the last element");
+  expect_error(
+      "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+      "property float z\n" +
+          std::string(kFaceHead) + verts + faces,
+      "element 'vertex' claims 4000000000 instances but only 56 bytes follow");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 99999999999\n",
+               "line 3: expected 'element <name> <count>'");
+  expect_error(head + kFaceHead + verts + faces.substr(0, 16),
+               "element 'face' 2: missing (file truncated)");
+  expect_error(head + kFaceHead + verts + faces + "3 0 1 2\n",
+               "data continues after the last element");
   // Values that are not of their type.
   expect_error(head + kFaceHead + "0 0 0\n1 zero 0\n" + verts.substr(12) + faces,
                "element 'vertex' 1: property 'y': 'zero' is not a number");
-  expect_error(head + kFaceHead + "0 0 0 7\n" + verts.substr(6) + faces, "element 'vertex' 0: more values");
-  expect_error(head + kFaceHead + verts + "300 0 1 2\n" + faces.substr(8), "element 'face' 0: count of list 'vertex_indices': 300 is out of range for its type");
-  expect_error(head + kFaceHead + verts + "3 0 1.5 2\n" + faces.substr(8), "'vertex_indices' item 1: '1.5' is not an integer");
+  expect_error(head + kFaceHead + "0 0 0 7\n" + verts.substr(6) + faces,
+               "element 'vertex' 0: more values");
+  expect_error(
+      head + kFaceHead + verts + "300 0 1 2\n" + faces.substr(8),
+      "element 'face' 0: count of list 'vertex_indices': 300 is out of range for its type");
+  expect_error(head + kFaceHead + verts + "3 0 1.5 2\n" + faces.substr(8),
+               "'vertex_indices' item 1: '1.5' is not an integer");
   // Header grammar.
   expect_error("ply\nformat ascii 2.0\n", "line 2: expected 'format");
   expect_error("ply\nformat xml 1.0\n", "line 2: unknown format 'xml'");
-  expect_error("ply\nelement vertex 4\nproperty float x\nend_header\n0\n", "line 4: end_header before a format line");
-  expect_error(head + "property float x\n" + kFaceHead + verts + faces, "line 7: property 'x' declared twice");
+  expect_error("ply\nelement vertex 4\nproperty float x\nend_header\n0\n",
+               "line 4: end_header before a format line");
+  expect_error(head + "property float x\n" + kFaceHead + verts + faces,
+               "line 7: property 'x' declared twice");
   expect_error(head + "property half w\n" + kFaceHead, "line 7: unknown property type 'half'");
-  expect_error(head + "property list float int w\n" + kFaceHead, "line 7: expected 'property list <integer type>");
+  expect_error(head + "property list float int w\n" + kFaceHead,
+               "line 7: expected 'property list <integer type>");
   expect_error(head + "element face 4\nproperty list uchar float vertex_indices\nend_header\n",
                "line 8: 'vertex_indices' must be a list of integers");
   expect_error(head + "\n" + kFaceHead, "line 7: blank line");
   expect_error(head + "texture foo.png\n" + kFaceHead, "line 7: unknown keyword 'texture'");
-  expect_error(head + "element empty 3\n" + kFaceHead + verts + faces, "line 7: element 'empty' has instances but no properties");
+  expect_error(head + "element empty 3\n" + kFaceHead + verts + faces,
+               "line 7: element 'empty' has instances but no properties");
   // Not a mesh.
-  expect_error("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n",
-               "no 'element vertex'");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
-               "line 3: element 'vertex' has no scalar property 'z'");
+  expect_error(
+      "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int "
+      "vertex_indices\nend_header\n3 0 1 2\n",
+      "no 'element vertex'");
+  expect_error(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 "
+      "0\n",
+      "line 3: element 'vertex' has no scalar property 'z'");
   expect_error(head + "end_header\n" + verts, "no faces");
-  expect_error("ply\nformat ascii 1.0\nelement face 4\nproperty list uchar int vertex_indices\nelement vertex 4\n"
-               "property float x\nproperty float y\nproperty float z\nend_header\n" + faces + verts,
-               "line 3: element 'face' comes before element 'vertex'");
+  expect_error(
+      "ply\nformat ascii 1.0\nelement face 4\nproperty list uchar int vertex_indices\nelement "
+      "vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n" +
+          faces + verts,
+      "line 3: element 'face' comes before element 'vertex'");
   // Binary: too few bytes for the claimed vertices.
-  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                       "property float z\n" + std::string(kFaceHead);
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\n" +
+      std::string(kFaceHead);
   for (int i = 0; i < 11; ++i) append_raw(binary, 0.f);
   expect_error(binary, "element 'vertex' 3: property 'z': missing (the file ends)");
 }
@@ -453,27 +494,32 @@ TEST(Mesh, PlyCheckAcceptsTheFormatsVariety) {
     return load_mesh(dir + "/" + name);
   };
   const std::string faces = kTetraFaces;
-  TriangleMesh m = load_text("ascii.ply", std::string(kPlyHead) + kFaceHead + kTetraVertices + faces);
+  TriangleMesh m =
+      load_text("ascii.ply", std::string(kPlyHead) + kFaceHead + kTetraVertices + faces);
   EXPECT_EQ(m.triangles.size(), 4u);
   EXPECT_NEAR(area_normal(m).normal_sum.norm(), 0.0, 1e-6);  // Closed and consistently wound.
 
-  m = load_text("crlf.ply",
-                "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nobj_info test\r\nelement vertex 4\r\n"
-                "property double x\r\nproperty double y\r\nproperty double z\r\nproperty float nx\r\n"
-                "element face 4\r\nproperty list uchar uint vertex_index\r\nproperty uchar flags\r\n"
-                "element edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\nend_header\r\n"
-                "0 0 0 1\r\n1 0 0 1\r\n0 1 0 1\r\n0 0 1.5e0 1\r\n"
-                "3 0 2 1 0\r\n3 0 1 3 0\r\n3 0 3 2 0\r\n3 1 2 3 0\r\n0 1\r\n");
+  m = load_text(
+      "crlf.ply",
+      "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nobj_info test\r\nelement vertex 4\r\n"
+      "property double x\r\nproperty double y\r\nproperty double z\r\nproperty float nx\r\n"
+      "element face 4\r\nproperty list uchar uint vertex_index\r\nproperty uchar flags\r\n"
+      "element edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\nend_header\r\n"
+      "0 0 0 1\r\n1 0 0 1\r\n0 1 0 1\r\n0 0 1.5e0 1\r\n"
+      "3 0 2 1 0\r\n3 0 1 3 0\r\n3 0 3 2 0\r\n3 1 2 3 0\r\n0 1\r\n");
   EXPECT_EQ(m.triangles.size(), 4u);
   EXPECT_NEAR(m.bounds().max().z(), 1.5f, 1e-6f);
 
-  m = load_text("quad.ply", std::string(kPlyHead) + "element face 1\nproperty list uchar short vertex_indices\nend_header\n" +
-                                "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  m = load_text("quad.ply",
+                std::string(kPlyHead) +
+                    "element face 1\nproperty list uchar short vertex_indices\nend_header\n" +
+                    "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   EXPECT_EQ(m.triangles.size(), 2u);
   EXPECT_NEAR(area_normal(m).area, 1.0, 1e-6);
 
-  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                    "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
   const auto put_be = [&](auto value) {
     char b[sizeof(value)];
     std::memcpy(b, &value, sizeof(value));
@@ -499,15 +545,16 @@ TEST(Mesh, PlyOnlyThroughTheCheck) {
   // A file assimp would guess is PLY from "ply" in its first bytes never reaches assimp's PLY
   // reader unchecked: by its magic or its extension it is checked, otherwise PLY is not guessed.
   const std::string dir = test::temp_dir("mesh_ply_route");
-  const std::string bad_index = std::string(kPlyHead) + kFaceHead + kTetraVertices + "3 0 2 3333333333\n" +
-                                std::string(kTetraFaces).substr(8);
+  const std::string bad_index = std::string(kPlyHead) + kFaceHead + kTetraVertices +
+                                "3 0 2 3333333333\n" + std::string(kTetraFaces).substr(8);
   for (const std::string name : {"a.dat", "b.PLY", "c"}) {
     const std::string what = load_error(dir + "/" + name, bad_index);
-    EXPECT_NE(what.find("element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range"), std::string::npos) << name << ": " << what;
+    EXPECT_NE(what.find("element 'face' 0: 'vertex_indices' item 2: 3333333333 is out of range"),
+              std::string::npos)
+        << name << ": " << what;
   }
   // "ply" not at the start: not a PLY file, and assimp does not take it for one.
   const std::string what = load_error(dir + "/d.dat", "# a ply\n" + bad_index);
   EXPECT_EQ(what.rfind(dir + "/d.dat: ", 0), 0u) << what;
   EXPECT_EQ(what.find("PLY"), std::string::npos) << what;
 }
-

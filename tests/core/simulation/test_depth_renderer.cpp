@@ -35,8 +35,10 @@ TriangleMesh coloured_wall() {
 }
 
 /// Barycentric colour of point p on triangle t of the mesh (reference for the renderer).
-Eigen::Vector3d expected_colour(const TriangleMesh& mesh, const Eigen::Vector3i& t, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
+Eigen::Vector3d expected_colour(const TriangleMesh& mesh, const Eigen::Vector3i& t,
+                                const Eigen::Vector3d& p) {
+  const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>(),
+                        b = mesh.vertices[t[1]].cast<double>(),
                         c = mesh.vertices[t[2]].cast<double>();
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double area = n.squaredNorm();
@@ -48,10 +50,12 @@ Eigen::Vector3d expected_colour(const TriangleMesh& mesh, const Eigen::Vector3i&
 }
 
 bool inside_triangle(const TriangleMesh& mesh, const Eigen::Vector3i& t, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
+  const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>(),
+                        b = mesh.vertices[t[1]].cast<double>(),
                         c = mesh.vertices[t[2]].cast<double>();
   const Eigen::Vector3d n = (b - a).cross(c - a);
-  return (b - a).cross(p - a).dot(n) >= 0 && (c - b).cross(p - b).dot(n) >= 0 && (a - c).cross(p - c).dot(n) >= 0;
+  return (b - a).cross(p - a).dot(n) >= 0 && (c - b).cross(p - b).dot(n) >= 0 &&
+         (a - c).cross(p - c).dot(n) >= 0;
 }
 
 }  // namespace
@@ -59,7 +63,8 @@ bool inside_triangle(const TriangleMesh& mesh, const Eigen::Vector3i& t, const E
 TEST(DepthRenderer, FullResolutionDepthEqualsRayCaster) {
   const Map map(test::corridor_and_rooms());
   const Intrinsics intrinsics;  // 640 × 480
-  const Pose3d poses[] = {camera_pose(5.0, 6.0, 1.4, 0.05, 0.1, 0.3), camera_pose(14.0, 6.1, 1.2, -0.1, 0.3, 3.0),
+  const Pose3d poses[] = {camera_pose(5.0, 6.0, 1.4, 0.05, 0.1, 0.3),
+                          camera_pose(14.0, 6.1, 1.2, -0.1, 0.3, 3.0),
                           camera_pose(3.0, 3.0, 1.6, 0.0, -0.2, -2.0)};
   for (const int width : {4, 8, 16}) {
     DepthRendererOptions options;
@@ -128,9 +133,11 @@ TEST(DepthRenderer, InterpolatesVertexColours) {
     ASSERT_TRUE(std::isfinite(image.depth_m[i]));  // the wall fills the view
     ++hits;
     const Eigen::Vector3d p = T_map_cam * (renderer.rays()[i].cast<double>() * image.depth_m[i]);
-    const Eigen::Vector3i& t = inside_triangle(mesh, mesh.triangles[0], p) ? mesh.triangles[0] : mesh.triangles[1];
+    const Eigen::Vector3i& t =
+        inside_triangle(mesh, mesh.triangles[0], p) ? mesh.triangles[0] : mesh.triangles[1];
     const Eigen::Vector3d expected = expected_colour(mesh, t, p);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.rgb[3 * i + c], expected[c], 1.01) << "pixel " << i;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(image.rgb[3 * i + c], expected[c], 1.01) << "pixel " << i;
   }
   EXPECT_EQ(hits, intrinsics.width * intrinsics.height);
 }
@@ -156,7 +163,8 @@ TEST(DepthRenderer, LambertShadingWithoutColoursAndBackgroundForMisses) {
       continue;
     }
     ++shaded;
-    const double expected = 200.0 * (options.ambient + (1.0 - options.ambient) * image.incidence_cos[i]);
+    const double expected =
+        200.0 * (options.ambient + (1.0 - options.ambient) * image.incidence_cos[i]);
     EXPECT_NEAR(image.rgb[3 * i], expected, 0.51);
   }
   EXPECT_GT(shaded, 0);
@@ -175,7 +183,8 @@ TEST(DepthRenderer, TextureIsFixedOnTheSurfaceAndDarkensOnly) {
   options.texture.kind = SurfaceTextureKind::kNoise;
   const DepthRenderer textured(map, intrinsics, options);
   const DepthRenderer flat(map, intrinsics);
-  const Pose3d from_a = camera_pose(1.5, 0.0, 0.0, 0, 0, 0), from_b = camera_pose(1.5, 0.2, 0.1, 0, 0, 0);
+  const Pose3d from_a = camera_pose(1.5, 0.0, 0.0, 0, 0, 0),
+               from_b = camera_pose(1.5, 0.2, 0.1, 0, 0, 0);
   RenderedImage a, b, plain;
   textured.render(from_a, a);
   textured.render(from_b, b);
@@ -184,7 +193,9 @@ TEST(DepthRenderer, TextureIsFixedOnTheSurfaceAndDarkensOnly) {
   // sees what (u − 17.5, v − 8.75) sees in view a (bilinear between a's pixels).
   double sum_abs = 0.0;
   int n = 0, differs_from_flat = 0, brighter = 0;
-  const auto red = [](const RenderedImage& im, int u, int v) { return double(im.rgb[3 * (std::size_t(v) * 160 + u)]); };
+  const auto red = [](const RenderedImage& im, int u, int v) {
+    return double(im.rgb[3 * (std::size_t(v) * 160 + u)]);
+  };
   for (int v = 20; v < 100; ++v) {
     for (int u = 30; u < 130; ++u) {
       const int u0 = u - 18, v0 = v - 9;

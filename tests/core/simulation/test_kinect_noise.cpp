@@ -20,13 +20,15 @@ double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 /// then reads z_k = f·b/(k·s). Values outside the range (no return) are excluded.
 std::pair<double, double> model_moments(const KinectNoise& noise, double z) {
   const KinectNoiseParams& p = noise.params();
-  const double fb = p.focal_px * p.baseline_m, s = p.disparity_step_px, sigma = p.disparity_sigma_px;
+  const double fb = p.focal_px * p.baseline_m, s = p.disparity_step_px,
+               sigma = p.disparity_sigma_px;
   const double d = fb / z;
   double mass = 0.0, m1 = 0.0, m2 = 0.0;
   const long k0 = std::lround(d / s);
   for (long k = k0 - 200; k <= k0 + 200; ++k) {
     if (k <= 0) continue;
-    const double pk = normal_cdf(((k + 0.5) * s - d) / sigma) - normal_cdf(((k - 0.5) * s - d) / sigma);
+    const double pk =
+        normal_cdf(((k + 0.5) * s - d) / sigma) - normal_cdf(((k - 0.5) * s - d) / sigma);
     const double zk = fb / (k * s);
     if (zk < p.min_range_m || zk > p.max_range_m) continue;
     mass += pk;
@@ -137,9 +139,11 @@ TEST(KinectNoise, NoneIsExact) {
   p.mode = DepthNoiseMode::kNone;
   const KinectNoise noise(p);
   RandomStream rng(1, 0, 0, StreamPurpose::kTest);
-  for (const double z : {0.2, 1.234567, 4.0, 12.0}) EXPECT_EQ(noise.sample_depth_m(z, 0.01, rng), z);
+  for (const double z : {0.2, 1.234567, 4.0, 12.0})
+    EXPECT_EQ(noise.sample_depth_m(z, 0.01, rng), z);
   EXPECT_EQ(noise.sample_depth_m(std::numeric_limits<double>::infinity(), 1.0, rng), 0.0);
-  const std::vector<float> depth = {1.2344f, 1.2346f, std::numeric_limits<float>::infinity(), 70.0f};
+  const std::vector<float> depth = {1.2344f, 1.2346f, std::numeric_limits<float>::infinity(),
+                                    70.0f};
   const std::vector<float> cosines = {1.f, 0.f, 0.f, 1.f};
   std::vector<std::uint16_t> mm(4);
   noise.apply(depth.data(), cosines.data(), 2, 2, 0, mm.data());
@@ -152,7 +156,8 @@ TEST(KinectNoise, NoneIsExact) {
 TEST(KinectNoise, ApplyIsDeterministicPerSeedFrameAndPixel) {
   const int w = 320, h = 240;
   std::vector<float> depth(static_cast<std::size_t>(w) * h), cosines(depth.size(), 1.f);
-  for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = 1.0f + 5.0f * static_cast<float>(i) / depth.size();
+  for (std::size_t i = 0; i < depth.size(); ++i)
+    depth[i] = 1.0f + 5.0f * static_cast<float>(i) / depth.size();
   const KinectNoise noise{KinectNoiseParams{}};
   std::vector<std::uint16_t> one(depth.size()), two(depth.size()), other_frame(depth.size());
   {

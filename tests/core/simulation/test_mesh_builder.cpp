@@ -1,6 +1,4 @@
 // Tests for the occupancy-grid extruder and the box helpers (raymcl/mesh_builder.hpp).
-#include "raymcl/mesh_builder.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <stdexcept>
 
 #include "raymcl/map.hpp"
+#include "raymcl/mesh_builder.hpp"
 
 namespace raymcl {
 namespace {
@@ -121,9 +120,14 @@ TEST(ExtrudeOccupancyGrid, EmbreeSeesWallsAtAnalyticDistanceFacingTheCamera) {
     Eigen::Vector3f dir;
     float distance;
   };
-  const Case cases[] = {{{1, 0, 0}, 2.75f},  {{0, 1, 0}, 2.75f},  {{-1, 0, 0}, 0.25f},
-                        {{0, -1, 0}, 0.25f}, {{0, 0, -1}, 1.4f},  {{0, 0, 1}, 1.1f},
-                        {Eigen::Vector3f(1, 0, -1).normalized(), 1.4f * std::numbers::sqrt2_v<float>}};
+  const Case cases[] = {
+      {{1, 0, 0}, 2.75f},
+      {{0, 1, 0}, 2.75f},
+      {{-1, 0, 0}, 0.25f},
+      {{0, -1, 0}, 0.25f},
+      {{0, 0, -1}, 1.4f},
+      {{0, 0, 1}, 1.1f},
+      {Eigen::Vector3f(1, 0, -1).normalized(), 1.4f * std::numbers::sqrt2_v<float>}};
   for (const auto& c : cases) {
     Eigen::Vector3f n;
     EXPECT_NEAR(map.cast_ray(o, c.dir, 100.0f, &n), c.distance, 1e-4) << c.dir.transpose();
@@ -183,11 +187,13 @@ TEST(ExtrudeOccupancyGrid, RaysFromInsideHitWallsAtAnalyticDistanceFacingThem) {
                         {{0, -1, 0}, 0.5f},  // south inner wall at y = 1
                         {{0, 0, -1}, 1.2f},  // floor
                         {{0, 0, 1}, 1.3f},   // ceiling at 2.5
-                        {Eigen::Vector3f(1, 1, 0).normalized(), 0.5f * std::numbers::sqrt2_v<float>}};  // pillar corner
+                        {Eigen::Vector3f(1, 1, 0).normalized(),
+                         0.5f * std::numbers::sqrt2_v<float>}};  // pillar corner
   for (const auto& c : cases) {
     const Hit h = cast(m, o, c.dir);
     EXPECT_NEAR(h.t, c.distance, 1e-5) << c.dir.transpose();
-    EXPECT_LT(h.normal.dot(c.dir), -0.7f) << "face must point back at the camera: " << c.dir.transpose();
+    EXPECT_LT(h.normal.dot(c.dir), -0.7f)
+        << "face must point back at the camera: " << c.dir.transpose();
   }
 }
 
@@ -225,9 +231,11 @@ TEST(ExtrudeOccupancyGrid, LCorridorGeometry) {
   double inner = 0.0;
   for (std::size_t t = 0; t < walls.triangles.size(); ++t) {
     const auto& tri = walls.triangles[t];
-    const Eigen::Vector3f c = (walls.vertices[tri[0]] + walls.vertices[tri[1]] + walls.vertices[tri[2]]) / 3;
+    const Eigen::Vector3f c =
+        (walls.vertices[tri[0]] + walls.vertices[tri[1]] + walls.vertices[tri[2]]) / 3;
     const Eigen::Vector3f front = c + 0.01f * tri_normal(walls, t);
-    if (front.x() > 0 && front.y() > 0 && front.x() < 4 && front.y() < 4) inner += tri_area(walls, t);
+    if (front.x() > 0 && front.y() > 0 && front.x() < 4 && front.y() < 4)
+      inner += tri_area(walls, t);
   }
   EXPECT_NEAR(inner, 12.0 * 2.5, 1e-4);
   // 6 inner runs + 4 outer runs.
@@ -381,13 +389,14 @@ TEST(AddBox, OutwardNormalsAndColours) {
 }
 
 TEST(MakeBoxRoom, InwardNormals) {
-  const auto m = make_box_room(Eigen::AlignedBox3f(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(6, 5, 2.5f)));
+  const auto m =
+      make_box_room(Eigen::AlignedBox3f(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(6, 5, 2.5f)));
   ASSERT_EQ(m.triangles.size(), 12u);
   const Eigen::Vector3f o(1, 1, 1.4f);
   EXPECT_NEAR(cast(m, o, {1, 0, 0}).t, 5.0f, 1e-5);
   EXPECT_NEAR(cast(m, o, {0, 0, -1}).t, 1.4f, 1e-5);
   for (const Eigen::Vector3f& d : {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, -1, 0),
-                                  Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(0, 0, -1)})
+                                   Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(0, 0, -1)})
     EXPECT_LT(cast(m, o, d).normal.dot(d), -0.99f);
 }
 

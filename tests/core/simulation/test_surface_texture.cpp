@@ -18,13 +18,15 @@ SurfaceTextureOptions noise() {
   return o;
 }
 
-/// Standard deviation of the brightness over a 2 m × 2 m patch of the plane x = 1.3 at `footprint_m`.
+/// Standard deviation of the brightness over a 2 m × 2 m patch of the plane x = 1.3 at
+/// `footprint_m`.
 double spread(const SurfaceTexture& t, float footprint_m) {
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (int i = 0; i < 200; ++i)
     for (int j = 0; j < 200; ++j) {
-      const double b = t.brightness(Eigen::Vector3f(1.3f, 0.01f * i, 0.01f * j), Eigen::Vector3f::UnitX(), footprint_m);
+      const double b = t.brightness(Eigen::Vector3f(1.3f, 0.01f * i, 0.01f * j),
+                                    Eigen::Vector3f::UnitX(), footprint_m);
       sum += b;
       sum2 += b * b;
       ++n;
@@ -62,7 +64,8 @@ TEST(SurfaceTexture, ContinuousInSpace) {
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3f p(0.013f * i, 2.f - 0.007f * i, 1.1f);
     const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
-    EXPECT_NEAR(t.brightness(p, up, 0.002f), t.brightness(p + Eigen::Vector3f(0.0005f, 0, 0), up, 0.002f), 0.02f);
+    EXPECT_NEAR(t.brightness(p, up, 0.002f),
+                t.brightness(p + Eigen::Vector3f(0.0005f, 0, 0), up, 0.002f), 0.02f);
   }
 }
 

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "json_reader.hpp"
-#include "test_support.hpp"
 #include "raymcl/estimate_t.hpp"
 #include "raymcl/init_t.hpp"
 #include "raymcl/status_t.hpp"
+#include "test_support.hpp"
 
 namespace raymcl::test {
 
@@ -33,7 +33,6 @@ bool enter_private_network();
       GTEST_SKIP() << "cannot make a network namespace here (needs root or user namespaces)";    \
     }                                                                                            \
   } while (0)
-
 
 /// A fresh directory named after the running test, removed at the end unless the test failed
 /// (then its logs and screenshots stay for a look).

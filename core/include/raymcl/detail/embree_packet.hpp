@@ -1,8 +1,9 @@
 #pragma once
 /// \file embree_packet.hpp
-/// Internal to the raymcl libraries (not part of the API): Embree ray-packet plumbing shared by the packet tracers (ray_caster,
-/// depth_renderer): one trait per packet width, the packet width a device and CPU support best,
-/// and the per-lane fields that stay constant while a packet is re-used.
+/// Internal to the raymcl libraries (not part of the API): Embree ray-packet plumbing shared by the
+/// packet tracers (ray_caster, depth_renderer): one trait per packet width, the packet width a
+/// device and CPU support best, and the per-lane fields that stay constant while a packet is
+/// re-used.
 #include <embree3/rtcore.h>
 
 #include <cstddef>
@@ -17,21 +18,24 @@ struct EmbreePacket;
 template <>
 struct EmbreePacket<4> {
   using RayHit = RTCRayHit4;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context,
+                        RayHit* rayhit) {
     rtcIntersect4(valid, scene, context, rayhit);
   }
 };
 template <>
 struct EmbreePacket<8> {
   using RayHit = RTCRayHit8;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context,
+                        RayHit* rayhit) {
     rtcIntersect8(valid, scene, context, rayhit);
   }
 };
 template <>
 struct EmbreePacket<16> {
   using RayHit = RTCRayHit16;
-  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayhit) {
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context,
+                        RayHit* rayhit) {
     rtcIntersect16(valid, scene, context, rayhit);
   }
 };
@@ -42,14 +46,16 @@ struct EmbreePacket<16> {
 inline int choose_packet_width(RTCDevice device, int requested) {
   if (requested != 0) return requested;
   int width = RayCaster::native_packet_width();
-  if (width == 16 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) width = 8;
-  if (width == 8 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) width = 4;
+  if (width == 16 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED))
+    width = 8;
+  if (width == 8 && !rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
+    width = 4;
   return width;
 }
 
 /// Sets the lane fields Embree never writes (origin, tnear, time, mask, id, flags) for every lane
-/// of a packet, so a packet can be re-used with only directions, tfar and hit IDs reset (docs/references.md "Embree":
-/// mask −1, flags 0).
+/// of a packet, so a packet can be re-used with only directions, tfar and hit IDs reset
+/// (docs/references.md "Embree": mask −1, flags 0).
 template <int K>
 void init_packet_lanes(typename EmbreePacket<K>::RayHit& rh, float org_x, float org_y, float org_z,
                        float tnear) {

@@ -1,8 +1,8 @@
 #pragma once
 /// \file embree_ray.hpp
-/// Internal to the raymcl libraries (not part of the API): one Embree ray for the single-ray queries (Map::cast_ray and occluded,
-/// the free-space scan): the fields Embree never writes set (docs/references.md "Embree": mask −1, flags 0) and the
-/// hit marked empty.
+/// Internal to the raymcl libraries (not part of the API): one Embree ray for the single-ray
+/// queries (Map::cast_ray and occluded, the free-space scan): the fields Embree never writes set
+/// (docs/references.md "Embree": mask −1, flags 0) and the hit marked empty.
 #include <embree3/rtcore.h>
 
 #include <Eigen/Core>

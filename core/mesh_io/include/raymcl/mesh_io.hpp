@@ -15,7 +15,7 @@ enum class UpAxis { kX, kY, kZ };
 UpAxis parse_up_axis(const std::string& text);
 
 struct MeshLoadOptions {
-  double scale = 1.0;         ///< Multiplies every coordinate (e.g. 0.0254 for inches to metres).
+  double scale = 1.0;           ///< Multiplies every coordinate (e.g. 0.0254 for inches to metres).
   UpAxis up_axis = UpAxis::kZ;  ///< The file's up axis; Y-up files (glTF, many OBJ) become Z-up.
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file depth_renderer.hpp
-/// Full-resolution RGB-D rendering of the map for the simulator (Fallon et al. §1.5): optical depth,
-/// surface normal, incidence angle and colour of every pixel of a pinhole camera, traced with
-/// Embree ray packets over image tiles in parallel. I/O-free; noise is kinect_noise.hpp's job.
+/// Full-resolution RGB-D rendering of the map for the simulator (Fallon et al. §1.5): optical
+/// depth, surface normal, incidence angle and colour of every pixel of a pinhole camera, traced
+/// with Embree ray packets over image tiles in parallel. I/O-free; noise is kinect_noise.hpp's job.
 #include <cstdint>
 #include <vector>
 
@@ -19,11 +19,13 @@ struct DepthRendererOptions {
   float max_range = 20.0f;  ///< Rays are traced to this optical depth (m); beyond is a miss. Longer
                             ///< than any sensor range so the noise model decides what is seen.
   float min_range = 0.0f;   ///< tnear (m): hits closer than this are ignored.
-  int packet_width = 0;     ///< 4, 8 or 16; 0 = choose from the CPU (16 on AVX-512, 8 on AVX2, else 4).
-  bool normals = true;      ///< Fill RenderedImage::normal_cam.
-  bool colors = true;       ///< Fill RenderedImage::rgb.
-  Rgb8 shading_albedo{200, 200, 200};  ///< Surface colour shaded when the mesh has no vertex colours.
-  float ambient = 0.25f;    ///< Lambert shading: fraction of the albedo lit regardless of angle.
+  int packet_width =
+      0;                ///< 4, 8 or 16; 0 = choose from the CPU (16 on AVX-512, 8 on AVX2, else 4).
+  bool normals = true;  ///< Fill RenderedImage::normal_cam.
+  bool colors = true;   ///< Fill RenderedImage::rgb.
+  Rgb8 shading_albedo{200, 200,
+                      200};  ///< Surface colour shaded when the mesh has no vertex colours.
+  float ambient = 0.25f;     ///< Lambert shading: fraction of the albedo lit regardless of angle.
   Rgb8 background{0, 0, 0};  ///< Colour of pixels that hit nothing.
   SurfaceTextureOptions texture;  ///< Brightness pattern in map coordinates on top of the surface
                                   ///< colour; none by default (the mesh colour as it is).
@@ -31,9 +33,9 @@ struct DepthRendererOptions {
 
 /// One rendered view, row-major, width × height pixels. Buffers are re-used between frames.
 struct RenderedImage {
-  int width = 0;   ///< Pixels.
-  int height = 0;  ///< Pixels.
-  std::vector<float> depth_m;        ///< Optical depth (m, along the camera Z axis); +infinity = miss.
+  int width = 0;               ///< Pixels.
+  int height = 0;              ///< Pixels.
+  std::vector<float> depth_m;  ///< Optical depth (m, along the camera Z axis); +infinity = miss.
   std::vector<float> incidence_cos;  ///< |cos| of the angle between the pixel's ray and the surface
                                      ///< normal (1 = head-on, 0 = grazing); 0 for a miss.
   std::vector<Eigen::Vector3f> normal_cam;  ///< Unit geometric normal in the optical frame, turned
@@ -51,7 +53,8 @@ struct RenderedImage {
 class DepthRenderer {
  public:
   /// Throws std::invalid_argument for a bad image size, range, packet width or texture.
-  DepthRenderer(const Map& map, const Intrinsics& intrinsics, const DepthRendererOptions& options = {});
+  DepthRenderer(const Map& map, const Intrinsics& intrinsics,
+                const DepthRendererOptions& options = {});
 
   /// Renders the view from camera pose T_map_cam (optical frame in the map) into `out`
   /// (resized as needed), in parallel over tile rows with raymcl::parallel_for.

@@ -7,8 +7,8 @@
 ///  - Gaussian noise in disparity: σ_z = z²/(f·b) · σ_d grows with the square of the depth (their
 ///    eq. 7); they measure a random error from a few mm up to about 4 cm at the 5 m maximum range.
 ///  - Disparity quantised to 1/8 pixel (the raw 11-bit disparity counts eighths of a pixel, as in
-///    docs/lcm_interface.md's z = 8·f·b / (offset − d)); the depth step z²/(8·f·b) is ~7 cm at 5 m, matching
-///    their "point spacing in depth reaches 7 cm at 5 m".
+///    docs/lcm_interface.md's z = 8·f·b / (offset − d)); the depth step z²/(8·f·b) is ~7 cm at 5 m,
+///    matching their "point spacing in depth reaches 7 cm at 5 m".
 ///  - No return outside [min_range, max_range] (the projected pattern is lost beyond a few metres
 ///    and the IR camera cannot resolve it closer than ~0.5 m), none at grazing incidence (the
 ///    speckle smears along the surface), and a fraction of random holes (specular or dark spots).
@@ -34,18 +34,22 @@ inline constexpr std::uint64_t kKinectNoiseRowStreams = std::uint64_t{1} << 32;
 
 struct KinectNoiseParams {
   DepthNoiseMode mode = DepthNoiseMode::kKinect;  ///< kNone turns every other parameter off.
-  double focal_px = 576.0976;    ///< IR camera focal length f (pixels) in d = f·b/z (docs/lcm_interface.md default).
-  double baseline_m = 0.07214;   ///< Projector–camera baseline b (m) (docs/lcm_interface.md default).
+  double focal_px = 576.0976;  ///< IR camera focal length f (pixels) in d = f·b/z
+                               ///< (docs/lcm_interface.md default).
+  double baseline_m =
+      0.07214;  ///< Projector–camera baseline b (m) (docs/lcm_interface.md default).
   double disparity_sigma_px = 0.055;  ///< σ_d of the Gaussian disparity noise (pixels): with the
                                       ///< quantisation below, σ_z = 4.0 cm at 5 m (K&E 2012).
-  double disparity_step_px = 0.125;  ///< Disparity quantum (pixels), 1/8 as in the raw 11-bit
-                                     ///< disparity; 0 = no quantisation.
-  double min_range_m = 0.5;      ///< Nearer surfaces give no return (Kinect v1 near limit).
-  double max_range_m = 8.0;      ///< Farther surfaces give no return; docs/measurement_model.md's d_max.
+  double disparity_step_px = 0.125;   ///< Disparity quantum (pixels), 1/8 as in the raw 11-bit
+                                      ///< disparity; 0 = no quantisation.
+  double min_range_m = 0.5;           ///< Nearer surfaces give no return (Kinect v1 near limit).
+  double max_range_m =
+      8.0;  ///< Farther surfaces give no return; docs/measurement_model.md's d_max.
   double max_incidence_deg = 80.0;  ///< No return where the angle between the ray and the surface
                                     ///< normal exceeds this (degrees; 90 = never drop).
-  double hole_fraction = 0.01;   ///< Probability that a pixel gives no return regardless of geometry.
-  std::uint64_t seed = 0;        ///< Keys the random streams (with the frame and the row).
+  double hole_fraction =
+      0.01;                ///< Probability that a pixel gives no return regardless of geometry.
+  std::uint64_t seed = 0;  ///< Keys the random streams (with the frame and the row).
 };
 
 /// The model, validated once. Thread-safe; deterministic: the noise of pixel (u, v) in frame f
@@ -80,7 +84,7 @@ class KinectNoise {
 
  private:
   KinectNoiseParams params_;
-  double fb_ = 0.0;               ///< f·b (pixel·m).
+  double fb_ = 0.0;                 ///< f·b (pixel·m).
   double min_incidence_cos_ = 0.0;  ///< cos(max_incidence).
 };
 

@@ -18,9 +18,9 @@ struct OccupancyGrid {
   static constexpr std::int8_t kOccupied = 100;
   static constexpr std::int8_t kUnknown = -1;
 
-  int width = 0;             ///< Cells along map x (default 0: set it).
-  int height = 0;            ///< Cells along map y (default 0: set it).
-  double resolution = 0.05;  ///< Cell edge length, m (default 0.05).
+  int width = 0;                                     ///< Cells along map x (default 0: set it).
+  int height = 0;                                    ///< Cells along map y (default 0: set it).
+  double resolution = 0.05;                          ///< Cell edge length, m (default 0.05).
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< Map x, y of cell (0, 0)'s outer corner
                                                      ///< (default 0, 0).
   double origin_yaw = 0.0;  ///< Grid rotation about `origin`, rad, as map_server's origin yaw
@@ -51,8 +51,8 @@ struct ExtrudeOptions {
   bool wall_tops = true;     ///< Caps on occupied columns (normal +z) (default on).
   bool unknown_is_occupied = false;  ///< Unknown cells and the outside are solid (default off).
   bool colors = true;  ///< Per-vertex RGB by surface kind, for simulated RGB (default on).
-  Eigen::Matrix<std::uint8_t, 3, 1> floor_color{150, 140, 125};  ///< Floor (default warm grey).
-  Eigen::Matrix<std::uint8_t, 3, 1> wall_color{225, 220, 205};   ///< Walls (default off-white).
+  Eigen::Matrix<std::uint8_t, 3, 1> floor_color{150, 140, 125};    ///< Floor (default warm grey).
+  Eigen::Matrix<std::uint8_t, 3, 1> wall_color{225, 220, 205};     ///< Walls (default off-white).
   Eigen::Matrix<std::uint8_t, 3, 1> ceiling_color{245, 245, 245};  ///< Ceiling (default white).
   Eigen::Matrix<std::uint8_t, 3, 1> top_color{90, 90, 90};  ///< Wall tops (default dark grey).
 };

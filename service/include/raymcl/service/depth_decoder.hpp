@@ -24,9 +24,9 @@ namespace raymcl::service {
 
 /// Raw Kinect disparity → depth, z = 8·fx·b / (offset − d) metres (docs/lcm_interface.md).
 struct KinectDisparityParams {
-  double fx = 576.0976;        ///< IR focal length (pixels) of the conversion.
-  double baseline_m = 0.07214;  ///< IR projector–camera baseline (m).
-  double offset = 1093.4753;   ///< Disparity offset (raw units).
+  double fx = 576.0976;          ///< IR focal length (pixels) of the conversion.
+  double baseline_m = 0.07214;   ///< IR projector–camera baseline (m).
+  double offset = 1093.4753;     ///< Disparity offset (raw units).
   std::uint16_t invalid = 2047;  ///< Raw value meaning "no return"; this and above map to 0.
 };
 

@@ -9,9 +9,9 @@
 namespace raymcl::service {
 
 struct DepthImage {
-  std::int64_t utime = 0;            ///< Frame time (microseconds), from the message.
-  int width = 0;                     ///< Columns.
-  int height = 0;                    ///< Rows.
+  std::int64_t utime = 0;               ///< Frame time (microseconds), from the message.
+  int width = 0;                        ///< Columns.
+  int height = 0;                       ///< Rows.
   std::vector<std::uint16_t> depth_mm;  ///< Row-major, width × height, millimetres, 0 = no return.
   int camera = 0;  ///< Index of the camera it came from (by its channel, camera_rig.hpp).
 

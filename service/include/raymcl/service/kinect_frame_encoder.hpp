@@ -1,9 +1,9 @@
 #pragma once
 /// \file kinect_frame_encoder.hpp
-/// An RGB-D frame as kinect.frame_msg_t (docs/lcm_interface.md): depth DEPTH_MM (uint16 mm, little-endian),
-/// zlib-compressed (COMPRESSION_ZLIB, uncompressed_size = w·h·2) or raw (COMPRESSION_NONE);
-/// colour VIDEO_RGB raw, VIDEO_RGB_JPEG, or VIDEO_NONE when there is none. Used by the
-/// simulator and the OpenNI2 driver.
+/// An RGB-D frame as kinect.frame_msg_t (docs/lcm_interface.md): depth DEPTH_MM (uint16 mm,
+/// little-endian), zlib-compressed (COMPRESSION_ZLIB, uncompressed_size = w·h·2) or raw
+/// (COMPRESSION_NONE); colour VIDEO_RGB raw, VIDEO_RGB_JPEG, or VIDEO_NONE when there is none. Used
+/// by the simulator and the OpenNI2 driver.
 #include <cstdint>
 #include <span>
 
@@ -20,12 +20,12 @@ struct DepthEncoding {
 /// The colour half, already in its wire format (the encoder copies the bytes, it does not
 /// convert them).
 struct ColourPayload {
-  int width = 0;   ///< Pixels (0 with VIDEO_NONE).
-  int height = 0;  ///< Pixels (0 with VIDEO_NONE).
+  int width = 0;                                         ///< Pixels (0 with VIDEO_NONE).
+  int height = 0;                                        ///< Pixels (0 with VIDEO_NONE).
   std::int8_t format = kinect::image_msg_t::VIDEO_NONE;  ///< VIDEO_RGB (3·w·h bytes, R G B
                                                          ///< row-major), VIDEO_RGB_JPEG or
                                                          ///< VIDEO_NONE.
-  std::span<const std::uint8_t> bytes;  ///< The payload (empty with VIDEO_NONE).
+  std::span<const std::uint8_t> bytes;                   ///< The payload (empty with VIDEO_NONE).
 };
 
 /// Builds the message; every timestamp (frame, image, depth) is `utime`. `depth_mm` holds

@@ -36,14 +36,14 @@ namespace raymcl::service {
 
 /// What one processed frame produced.
 struct LocalizerOutput {
-  std::int64_t utime = 0;        ///< The depth frame's time.
-  std::int64_t frame_index = 0;  ///< Frames processed before this one.
-  FilterEstimate estimate;       ///< Filter estimate (body pose and its covariance).
-  StepTimings timings;           ///< Per-stage milliseconds.
+  std::int64_t utime = 0;                  ///< The depth frame's time.
+  std::int64_t frame_index = 0;            ///< Frames processed before this one.
+  FilterEstimate estimate;                 ///< Filter estimate (body pose and its covariance).
+  StepTimings timings;                     ///< Per-stage milliseconds.
   Pose3d T_map_body = Pose3d::Identity();  ///< The estimated body pose.
-  Pose3d T_map_cam = Pose3d::Identity();   ///< The camera's optical frame: T_map_body · T_body_cam.
+  Pose3d T_map_cam = Pose3d::Identity();  ///< The camera's optical frame: T_map_body · T_body_cam.
   Matrix6d camera_covariance = Matrix6d::Zero();  ///< Of T_map_cam (attached_estimate).
-  int particle_ceiling = 0;                ///< Most particles KLD may use now.
+  int particle_ceiling = 0;                       ///< Most particles KLD may use now.
 };
 
 class Localizer {

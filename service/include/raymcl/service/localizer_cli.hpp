@@ -1,6 +1,7 @@
 #pragma once
 /// \file localizer_cli.hpp
-/// The flags every localizing program accepts (README.md "Programs"), each overriding the config file.
+/// The flags every localizing program accepts (README.md "Programs"), each overriding the config
+/// file.
 #include <boost/program_options.hpp>
 #include <optional>
 #include <string>
@@ -23,12 +24,10 @@ LocalizerConfig localizer_config_from(const boost::program_options::variables_ma
 /// config. Returns nothing to go on, or the exit code to return, its one-line message
 /// "<program>: ..." already printed: 0 after --help, 2 for bad arguments, 1 for a bad file.
 /// `required` names flags that must be given.
-std::optional<int> parse_localizer_command_line(int argc, char** argv,
-                                                const boost::program_options::options_description& options,
-                                                const std::string& program,
-                                                const std::vector<std::string>& required,
-                                                boost::program_options::variables_map& vm,
-                                                LocalizerConfig& config);
+std::optional<int> parse_localizer_command_line(
+    int argc, char** argv, const boost::program_options::options_description& options,
+    const std::string& program, const std::vector<std::string>& required,
+    boost::program_options::variables_map& vm, LocalizerConfig& config);
 
 /// Parses "A,B,..." into exactly n numbers (n_alt also accepted when > 0); throws
 /// std::invalid_argument naming `flag`.

@@ -27,24 +27,24 @@ enum class InitMode {
 };
 
 struct InitConfig {
-  InitMode mode = InitMode::kNone;           ///< How to start.
-  Pose3d T_map_cam = Pose3d::Identity();     ///< Initial camera optical-frame pose (kPose).
-  std::string tum_file;                      ///< If set, T_map_cam = first pose of this TUM file.
+  InitMode mode = InitMode::kNone;        ///< How to start.
+  Pose3d T_map_cam = Pose3d::Identity();  ///< Initial camera optical-frame pose (kPose).
+  std::string tum_file;                   ///< If set, T_map_cam = first pose of this TUM file.
   Vector6d sigma = (Vector6d() << 0.3, 0.3, 0.05, 0.035, 0.035, 0.087).finished();
-                                             ///< Spread: x, y, z (m), roll, pitch, yaw (rad).
-  double height_min = 1.0;                   ///< Global: lowest camera height above floor (m).
-  double height_max = 1.8;                   ///< Global: highest camera height above floor (m).
+  ///< Spread: x, y, z (m), roll, pitch, yaw (rad).
+  double height_min = 1.0;  ///< Global: lowest camera height above floor (m).
+  double height_max = 1.8;  ///< Global: highest camera height above floor (m).
 };
 
 struct ChannelConfig {
-  std::string kinect_frame = "KINECT_FRAME";       ///< In: kinect.frame_msg_t.
-  std::string openni_frame = "OPENNI_FRAME";       ///< In: bot_core.images_t.
-  std::string odometry = "KINECT_REL_ODOMETRY";    ///< In: fovis.update_t.
-  std::string init = "RAYMCL_INIT";                ///< In: raymcl.init_t.
-  std::string pose = "RAYMCL_POSE";                ///< Out: bot_core.pose_t (body in map).
-  std::string estimate = "RAYMCL_ESTIMATE";        ///< Out: raymcl.estimate_t.
-  std::string particles = "RAYMCL_PARTICLES";      ///< Out: raymcl.particles_t.
-  std::string status = "RAYMCL_STATUS";            ///< Out: raymcl.status_t.
+  std::string kinect_frame = "KINECT_FRAME";     ///< In: kinect.frame_msg_t.
+  std::string openni_frame = "OPENNI_FRAME";     ///< In: bot_core.images_t.
+  std::string odometry = "KINECT_REL_ODOMETRY";  ///< In: fovis.update_t.
+  std::string init = "RAYMCL_INIT";              ///< In: raymcl.init_t.
+  std::string pose = "RAYMCL_POSE";              ///< Out: bot_core.pose_t (body in map).
+  std::string estimate = "RAYMCL_ESTIMATE";      ///< Out: raymcl.estimate_t.
+  std::string particles = "RAYMCL_PARTICLES";    ///< Out: raymcl.particles_t.
+  std::string status = "RAYMCL_STATUS";          ///< Out: raymcl.status_t.
 };
 
 struct PublishConfig {
@@ -76,30 +76,30 @@ struct StateConfig {
 inline constexpr int kMaxParticleCount = 1000000;
 
 struct LocalizerConfig {
-  std::string map_file;            ///< Mesh of the building (relative paths: to the config file).
-  MeshLoadOptions mesh;            ///< Scale and up axis of the mesh file.
-  Intrinsics intrinsics;           ///< Full-resolution depth camera (Kinect-class default);
-                                   ///< frames of another size with the same aspect ratio scale it.
-  DecimationOptions decimation;    ///< Likelihood image W×H and median window.
+  std::string map_file;          ///< Mesh of the building (relative paths: to the config file).
+  MeshLoadOptions mesh;          ///< Scale and up axis of the mesh file.
+  Intrinsics intrinsics;         ///< Full-resolution depth camera (Kinect-class default);
+                                 ///< frames of another size with the same aspect ratio scale it.
+  DecimationOptions decimation;  ///< Likelihood image W×H and median window.
   Pose3d T_body_cam = Pose3d::Identity();  ///< Camera optical frame in the body frame; default:
                                            ///< at the body origin looking along body +X.
   std::vector<CameraConfig> cameras;       ///< `cameras:` the depth cameras, camera 0 (the VO's)
                                            ///< first; empty (default): one camera made of
                                            ///< intrinsics, decimation, T_body_cam (camera_rig.hpp).
   FilterConfig filter;                     ///< The particle filter (docs/filter.md).
-  FreeSpaceOptions free_space;     ///< Free-space scan for global init and recovery.
-  InitConfig init;                 ///< Start-up initialisation.
-  DecodeLimits decode;             ///< Caps on incoming depth images.
-  OdometryAccumulatorConfig odometry;  ///< VO bookkeeping.
+  FreeSpaceOptions free_space;             ///< Free-space scan for global init and recovery.
+  InitConfig init;                         ///< Start-up initialisation.
+  DecodeLimits decode;                     ///< Caps on incoming depth images.
+  OdometryAccumulatorConfig odometry;      ///< VO bookkeeping.
   std::vector<OdometryInputConfig> odometry_inputs;  ///< `odometry:` list / --odometry-channel,
                                                      ///< primary first; empty (default): VO
                                                      ///< on channels.odometry.
-  ChannelConfig channels;          ///< LCM channel names.
-  PublishConfig publish;           ///< Output throttling and the daemon's input timing.
-  ParticleBudgetParams budget;     ///< Daemon: particle ceiling from the step time.
-  StateConfig state;               ///< Daemon: state file for restarts.
-  std::string lcm_url;             ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
-  std::string lcm_out_url;         ///< Output LCM URL ("" = same as input).
+  ChannelConfig channels;                            ///< LCM channel names.
+  PublishConfig publish;        ///< Output throttling and the daemon's input timing.
+  ParticleBudgetParams budget;  ///< Daemon: particle ceiling from the step time.
+  StateConfig state;            ///< Daemon: state file for restarts.
+  std::string lcm_url;          ///< Input LCM URL ("" = LCM default, or $LCM_DEFAULT_URL).
+  std::string lcm_out_url;      ///< Output LCM URL ("" = same as input).
 
   LocalizerConfig();
 };

@@ -1,14 +1,15 @@
 #pragma once
 /// \file odometry_accumulator.hpp
-/// Collects visual-odometry increments (fovis.update_t on KINECT_REL_ODOMETRY, docs/lcm_interface.md) and
-/// hands the filter the delta between two depth frames it processes (docs/filter.md "Prediction").
+/// Collects visual-odometry increments (fovis.update_t on KINECT_REL_ODOMETRY,
+/// docs/lcm_interface.md) and hands the filter the delta between two depth frames it processes
+/// (docs/filter.md "Prediction").
 ///
 /// A fovis update is the motion T_prev_curr (optical frame: it maps points of the camera at
 /// `timestamp` into the camera at `prev_timestamp`) between two of the VO's own frames. The
-/// localizer may skip frames (it processes only the newest, README.md "Programs"), so the delta from depth
-/// frame t_prev to t_curr is the product of the chain of updates
-/// (t_prev, t1] (t1, t2] … (tk, t_curr]. If any link is missing or not ESTIMATE_VALID there is
-/// no delta and the filter falls back to constant velocity.
+/// localizer may skip frames (it processes only the newest, README.md "Programs"), so the delta
+/// from depth frame t_prev to t_curr is the product of the chain of updates (t_prev, t1] (t1, t2] …
+/// (tk, t_curr]. If any link is missing or not ESTIMATE_VALID there is no delta and the filter
+/// falls back to constant velocity.
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -26,16 +27,16 @@ class update_t;
 namespace raymcl::service {
 
 struct OdometryAccumulatorConfig {
-  std::size_t max_updates = 512;           ///< Stored updates; the oldest is dropped beyond
-                                           ///< this (≈17 s of 30 Hz VO).
-  double quaternion_tolerance = 1e-2;      ///< | ‖q‖ − 1 | up to this is renormalised; beyond
-                                           ///< it the update is rejected ("bad_quaternion").
-  std::int64_t link_tolerance_us = 0;      ///< Slack when matching a link's prev_timestamp to
-                                           ///< the previous timestamp (VO and depth share frame
-                                           ///< stamps, so 0 = exact).
+  std::size_t max_updates = 512;       ///< Stored updates; the oldest is dropped beyond
+                                       ///< this (≈17 s of 30 Hz VO).
+  double quaternion_tolerance = 1e-2;  ///< | ‖q‖ − 1 | up to this is renormalised; beyond
+                                       ///< it the update is rejected ("bad_quaternion").
+  std::int64_t link_tolerance_us = 0;  ///< Slack when matching a link's prev_timestamp to
+                                       ///< the previous timestamp (VO and depth share frame
+                                       ///< stamps, so 0 = exact).
   double covariance_symmetry_tolerance = 1e-6;  ///< |Σij − Σji| allowed, relative to max |Σ|.
-  double covariance_psd_tolerance = 1e-9;  ///< Smallest eigenvalue allowed down to
-                                           ///< −tolerance × max |Σ| (rounding).
+  double covariance_psd_tolerance = 1e-9;       ///< Smallest eigenvalue allowed down to
+                                                ///< −tolerance × max |Σ| (rounding).
   double max_covariance = 1e4;  ///< Largest |Σij| accepted (m², rad²; σ = 100 m or rad per VO
                                 ///< step): a larger, still finite one would throw the particles
                                 ///< beyond float range (found by tests/fuzz/fuzz_bus_pipeline).
@@ -104,7 +105,7 @@ class OdometryAccumulator {
   std::optional<Odometry> compose_interpolated(std::int64_t t_prev, std::int64_t t_curr) const;
 
   OdometryAccumulatorConfig config_;
-  std::deque<Update> updates_;  ///< Sorted by timestamp, non-overlapping.
+  std::deque<Update> updates_;            ///< Sorted by timestamp, non-overlapping.
   std::optional<std::int64_t> consumed_;  ///< Last frame time passed to consume().
   ReasonCounter rejections_;
   std::int64_t accepted_ = 0;

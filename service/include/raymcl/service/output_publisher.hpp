@@ -17,7 +17,8 @@ namespace raymcl::service {
 class OutputPublisher {
  public:
   /// channel, encoded message, timestamp for the sink (µs).
-  using Sink = std::function<void(const std::string&, const std::vector<std::uint8_t>&, std::int64_t)>;
+  using Sink =
+      std::function<void(const std::string&, const std::vector<std::uint8_t>&, std::int64_t)>;
 
   OutputPublisher(const ChannelConfig& channels, const PublishConfig& publish, Sink sink);
 

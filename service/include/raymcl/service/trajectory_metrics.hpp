@@ -49,16 +49,16 @@ struct FrameError {
 };
 
 struct RunMetrics {
-  int estimates = 0;             ///< Estimates given.
-  int matched = 0;               ///< Estimates with ground truth at their time (the rest are ignored).
-  double median_error_m = 0.0;   ///< Median position error (NaN when nothing matched).
-  double rms_error_m = 0.0;      ///< Root mean square position error (NaN when nothing matched).
-  double median_rot_deg = 0.0;   ///< Median rotation error (NaN when nothing matched).
-  double within_3sigma = 0.0;    ///< Share (0–1) of matched estimates within sigma_bound·σ.
-  bool lost = false;             ///< Off by more than lost_error_m for over lost_duration_s, or
-                                 ///< nothing matched.
-  double longest_off_s = 0.0;    ///< Longest such stretch (s): first to last off estimate.
-  double ms_per_frame = 0.0;     ///< Mean step_ms over all estimates (0 when none).
+  int estimates = 0;  ///< Estimates given.
+  int matched = 0;    ///< Estimates with ground truth at their time (the rest are ignored).
+  double median_error_m = 0.0;  ///< Median position error (NaN when nothing matched).
+  double rms_error_m = 0.0;     ///< Root mean square position error (NaN when nothing matched).
+  double median_rot_deg = 0.0;  ///< Median rotation error (NaN when nothing matched).
+  double within_3sigma = 0.0;   ///< Share (0–1) of matched estimates within sigma_bound·σ.
+  bool lost = false;            ///< Off by more than lost_error_m for over lost_duration_s, or
+                                ///< nothing matched.
+  double longest_off_s = 0.0;   ///< Longest such stretch (s): first to last off estimate.
+  double ms_per_frame = 0.0;    ///< Mean step_ms over all estimates (0 when none).
 };
 
 /// χ² quantile with `dof` degrees of freedom (1, 2 or 3) at the probability mass of ±k σ in one

@@ -1,7 +1,7 @@
 #pragma once
 /// \file tum_trajectory.hpp
-/// TUM trajectory files (docs/frames.md): one line per pose, `t tx ty tz qx qy qz qw`, t in seconds,
-/// the camera optical frame in the map frame; '#' starts a comment.
+/// TUM trajectory files (docs/frames.md): one line per pose, `t tx ty tz qx qy qz qw`, t in
+/// seconds, the camera optical frame in the map frame; '#' starts a comment.
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -12,7 +12,7 @@
 namespace raymcl::service {
 
 struct StampedPose {
-  std::int64_t utime = 0;              ///< Microseconds.
+  std::int64_t utime = 0;  ///< Microseconds.
   Pose3d T_map_cam = Pose3d::Identity();
 };
 
