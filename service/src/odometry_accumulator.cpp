@@ -60,11 +60,7 @@ OdometryAccumulator::OdometryAccumulator(OdometryAccumulatorConfig config) : con
 }
 
 OdometryAddResult OdometryAccumulator::reject(Reason reason, std::string message, Rejection* why) {
-  rejections_.add(reason);
-  if (why) {
-    why->reason = reason;
-    why->message = std::move(message);
-  }
+  rejections_.refuse(reason, std::move(message), why);
   return OdometryAddResult::kRejected;
 }
 

@@ -39,11 +39,7 @@ PoseOdometry::PoseOdometry(PoseOdometryConfig config) : config_(config) {
 }
 
 PoseAddResult PoseOdometry::reject(Reason reason, std::string message, Rejection* why) {
-  rejections_.add(reason);
-  if (why) {
-    why->reason = reason;
-    why->message = std::move(message);
-  }
+  rejections_.refuse(reason, std::move(message), why);
   return PoseAddResult::kRejected;
 }
 

@@ -1,11 +1,21 @@
 #include "raymcl/service/reason_counter.hpp"
 
+#include <utility>
+
 namespace raymcl::service {
 
 void ReasonCounter::add(Reason reason, std::int64_t n) {
   if (n <= 0 || reason == Reason::kNone) return;
   counts_[static_cast<std::size_t>(reason)] += n;
   total_ += n;
+}
+
+void ReasonCounter::refuse(Reason reason, std::string message, Rejection* why) {
+  add(reason);
+  if (why) {
+    why->reason = reason;
+    why->message = std::move(message);
+  }
 }
 
 void ReasonCounter::merge(const ReasonCounter& other) {

@@ -374,7 +374,9 @@ TEST(Daemon, ReportsAndIgnoresABadStateFileAndAConfigInitComesFirst) {
                                   "RAYMCL_INIT"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("not_initialized"), std::string::npos) << r.output;
+  // Every frame dropped: not_initialized, or superseded while the filter thread was busy (the
+  // log is read at full speed), as the load of the machine decides.
+  EXPECT_NE(r.output.find("second.lcm: 0 frames processed"), std::string::npos) << r.output;
   auto status = decode_channel<raymcl::status_t>(read_log(dir + "/truncated.lcm"), "RAYMCL_STATUS");
   ASSERT_FALSE(status.empty());
   EXPECT_EQ(reason_count(status.back(), "state_file"), 1);

@@ -5,10 +5,12 @@
 /// counter is a fixed array: the status message stays bounded by construction.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "raymcl/service/reason.hpp"
+#include "raymcl/service/rejection.hpp"
 
 namespace raymcl::service {
 
@@ -17,6 +19,9 @@ class ReasonCounter {
  public:
   /// Adds `n` (≥ 0) occurrences of `reason`; kNone is not counted.
   void add(Reason reason, std::int64_t n = 1);
+  /// Counts one refusal of `reason` and, when `why` is given, tells it there (the odometry
+  /// stores' reject paths).
+  void refuse(Reason reason, std::string message, Rejection* why);
   /// Adds every count of `other`.
   void merge(const ReasonCounter& other);
   /// Occurrences of `reason` so far.
