@@ -82,14 +82,14 @@ BusInput decode_as(const std::string& channel, const void* data, std::size_t siz
 BusInput decode_rig_frame(const std::string& channel, const void* data, std::size_t size,
                           int camera, std::int64_t time_offset_us, const WireLimits& wire_limits,
                           const DecodeLimits& decode_limits, const FrameSizeRule& frame_size) {
-  std::uint64_t fingerprint = 0;
-  const auto* bytes = static_cast<const std::uint8_t*>(data);
-  for (std::size_t i = 0; i < 8 && i < size; ++i) fingerprint = (fingerprint << 8) | bytes[i];
-  BusInput input = fingerprint == static_cast<std::uint64_t>(bot_core::images_t::getHash())
-                       ? decode_as<bot_core::images_t>(channel, data, size, wire_limits,
-                                                       decode_limits, frame_size)
-                       : decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits,
-                                                        decode_limits, frame_size);
+  // Anything but images_t's fingerprint (or too short for one) is decoded, and reported, as a
+  // kinect.frame_msg_t.
+  BusInput input =
+      message_fingerprint(data, size) == static_cast<std::uint64_t>(bot_core::images_t::getHash())
+          ? decode_as<bot_core::images_t>(channel, data, size, wire_limits, decode_limits,
+                                          frame_size)
+          : decode_as<kinect::frame_msg_t>(channel, data, size, wire_limits, decode_limits,
+                                           frame_size);
   if (auto* image = std::get_if<DepthImage>(&input)) {
     image->camera = camera;
     image->utime += time_offset_us;

@@ -5,6 +5,7 @@
 
 #include "bot_core/pose_t.hpp"
 #include "fovis/update_t.hpp"
+#include "raymcl/service/wire_guard.hpp"
 
 namespace raymcl::service {
 
@@ -36,10 +37,7 @@ std::vector<OdometryInputConfig> effective_odometry_inputs(
 }
 
 std::optional<OdometryType> odometry_message_type(const void* data, std::size_t size) {
-  if (size < 8) return std::nullopt;
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  std::uint64_t hash = 0;
-  for (int i = 0; i < 8; ++i) hash = (hash << 8) | p[i];  // big-endian, as LCM encodes it
+  const std::optional<std::uint64_t> hash = message_fingerprint(data, size);
   if (hash == static_cast<std::uint64_t>(fovis::update_t::getHash())) return OdometryType::kFovis;
   if (hash == static_cast<std::uint64_t>(bot_core::pose_t::getHash())) return OdometryType::kPose;
   return std::nullopt;

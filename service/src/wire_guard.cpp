@@ -5,6 +5,14 @@
 #include <utility>
 
 namespace raymcl::service {
+
+std::optional<std::uint64_t> message_fingerprint(const void* buf, std::size_t len) {
+  if (len < 8) return std::nullopt;
+  const auto* bytes = static_cast<const std::uint8_t*>(buf);
+  std::uint64_t fingerprint = 0;
+  for (int i = 0; i < 8; ++i) fingerprint = (fingerprint << 8) | bytes[i];
+  return fingerprint;
+}
 namespace {
 
 /// Walks an LCM encoding: everything big-endian, arrays are their elements back to back with the

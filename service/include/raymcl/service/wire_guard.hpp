@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "bot_core/images_t.hpp"
@@ -37,6 +38,11 @@ struct WireLimits {
   std::int32_t max_string_bytes = 1 << 16;    ///< One string, including its NUL.
   std::int32_t max_elements = 1 << 22;        ///< Any other variable array (particles, reasons).
 };
+
+/// The fingerprint of the encoded message in buf[0, len): its first 8 bytes, big-endian, as
+/// T::getHash() gives it for a message of type T; nothing when len < 8. For channels that carry
+/// more than one type (odometry inputs, rig cameras), to pick the type before check_wire.
+std::optional<std::uint64_t> message_fingerprint(const void* buf, std::size_t len);
 
 /// Validates the encoded message in buf[0, len) as type T. On failure returns false and sets
 /// `why.reason` to one of kTruncated (ends inside a fixed field), kBadHash (fingerprint is not
