@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "fovis/update_t.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
 
 namespace raymcl::service {
 namespace {
@@ -215,12 +216,8 @@ std::optional<Odometry> OdometryAccumulator::compose_interpolated(std::int64_t t
     const double b = last && !links(u.timestamp, t_curr) ? fraction(t_curr) : 1.0;
     const auto at = [&](double f) {
       if (f >= 1.0) return u.delta.T_prev_curr;
-      Pose3d T = Pose3d::Identity();
-      if (f <= 0.0) return T;
-      const Eigen::Quaterniond q(u.delta.T_prev_curr.rotation());
-      T.linear() = Eigen::Quaterniond::Identity().slerp(f, q).toRotationMatrix();
-      T.translation() = f * u.delta.T_prev_curr.translation();
-      return T;
+      if (f <= 0.0) return Pose3d::Identity();
+      return interpolate_pose(Pose3d::Identity(), u.delta.T_prev_curr, f);
     };
     const Pose3d part = at(a).inverse() * at(b);
     total.T_prev_curr = total.T_prev_curr * part;

@@ -94,15 +94,6 @@ std::int64_t rig_frame_utime(const RigOptions& rig, std::size_t j, std::int64_t 
   return utime + (static_cast<std::int64_t>(j) + 1) * period_us / n;
 }
 
-Pose3d interpolate_pose(const Pose3d& a, const Pose3d& b, double s) {
-  Pose3d T = Pose3d::Identity();
-  T.linear() = Eigen::Quaterniond(a.rotation())
-                   .slerp(s, Eigen::Quaterniond(b.rotation()))
-                   .toRotationMatrix();
-  T.translation() = (1.0 - s) * a.translation() + s * b.translation();
-  return T;
-}
-
 std::string rig_config_yaml(const RigOptions& rig, const std::string& primary_channel,
                             const Pose3d& primary_mount, const Intrinsics& k) {
   std::ostringstream out;

@@ -46,9 +46,6 @@ RigOptions parse_rig_flags(const boost::program_options::variables_map& vm,
 std::int64_t rig_frame_utime(const RigOptions& rig, std::size_t j, std::int64_t utime,
                              std::int64_t period_us);
 
-/// The pose between a and b at fraction s ∈ [0, 1] (slerp, linear translation).
-Pose3d interpolate_pose(const Pose3d& a, const Pose3d& b, double s);
-
 /// The localizer's `cameras:` list for the primary camera and the rig (YAML, with a comment).
 std::string rig_config_yaml(const RigOptions& rig, const std::string& primary_channel,
                             const Pose3d& primary_mount, const Intrinsics& intrinsics);

@@ -107,10 +107,10 @@ void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
   for (std::size_t j = 0; j < o.rig.extra.size(); ++j) {
     const std::int64_t t = rig_frame_utime(o.rig, j, utime, period_us);
     const Pose3d& body = trajectory.T_map_body[static_cast<std::size_t>(k)];
-    const Pose3d T_map_body = t == utime
-                                  ? body
-                                  : interpolate_pose(body, trajectory.T_map_body[next],
-                                                     static_cast<double>(t - utime) / period_us);
+    const Pose3d T_map_body =
+        t == utime ? body
+                   : service::interpolate_pose(body, trajectory.T_map_body[next],
+                                               static_cast<double>(t - utime) / period_us);
     renderer.render(T_map_body * o.rig.extra[j].T_body_cam, image);
     // Its own noise stream: frame k of camera j + 1.
     noise.apply(image.depth_m.data(), image.incidence_cos.data(), image.width, image.height,

@@ -6,6 +6,7 @@
 
 #include "platform.hpp"
 #include "raymcl/service/localizer_config.hpp"
+#include "raymcl/service/tum_trajectory.hpp"
 #include "sensor_rig.hpp"
 #include "usage_error.hpp"
 
@@ -75,7 +76,7 @@ TEST(SensorRig, FrameTimesSpreadOverThePeriodUnlessSynchronised) {
   rig.synchronised = true;
   EXPECT_EQ(rig_frame_utime(rig, 1, 1'000'000, 99'000), 1'000'000);
   const Pose3d a = make_pose_rpy(0, 0, 0, 0, 0, 0), b = make_pose_rpy(1, 2, 0, 0, 0, 0.5);
-  const Pose3d half = interpolate_pose(a, b, 0.5);
+  const Pose3d half = service::interpolate_pose(a, b, 0.5);  // rig frames between bodies
   EXPECT_TRUE(half.translation().isApprox(Eigen::Vector3d(0.5, 1.0, 0.0)));
   EXPECT_NEAR(Eigen::AngleAxisd(half.rotation()).angle(), 0.25, 1e-12);
 }
