@@ -48,18 +48,27 @@ TEST_F(Scenarios, RecordsReplaysAndReportsThenReusesTheRecordings) {
   ASSERT_EQ(first.code, 0) << first.out << first.err;
   for (const std::string name : {"vo-bursts", "robot-tilted"}) {
     const auto cells = row(first.out, name);
-    ASSERT_EQ(cells.size(), 12u) << name << "\n" << first.out;
+    ASSERT_EQ(cells.size(), 13u) << name << "\n" << first.out;
     EXPECT_GT(std::stoi(cells[1]), 50) << name;    // frames
     EXPECT_LT(std::stod(cells[2]), 0.3) << name;   // median error of a tracked camera
     EXPECT_GT(std::stod(cells[5]), 50.0) << name;  // % TRACKING
-    EXPECT_EQ(cells[7], "n/a") << name;            // injections: not published
-    EXPECT_EQ(cells[11].find("(cached)"), std::string::npos) << name;
+    // Searches "N (M)": M of them while tracked, never more than N; no switch on a tracked run.
+    std::smatch searches;
+    ASSERT_TRUE(std::regex_match(cells[7], searches, std::regex("([0-9]+) \\(([0-9]+)\\)")))
+        << name << ": " << cells[7];
+    EXPECT_LE(std::stoi(searches[2]), std::stoi(searches[1])) << name;
+    EXPECT_EQ(cells[8], "0") << name;  // switches
+    EXPECT_EQ(cells[12].find("(cached)"), std::string::npos) << name;
   }
   const std::string config = test::read_file(path("runs") + "/robot-tilted/config.yaml");
   EXPECT_NE(config.find("rpy_deg: [-110, 5, -90]"), std::string::npos) << config;
   const std::string json = test::read_file(path("results.json"));
   EXPECT_NE(json.find("\"scenario\": \"robot-tilted\""), std::string::npos);
-  EXPECT_NE(json.find("\"injections\": null"), std::string::npos);
+  EXPECT_NE(json.find("\"searches_while_tracked\": "), std::string::npos);
+  // Both runs start from their pose and are never kidnapped: the false-alarm line sums them.
+  EXPECT_NE(first.out.find("false alarms: "), std::string::npos) << first.out;
+  EXPECT_NE(first.out.find(" searches in 2 runs started from their pose"), std::string::npos)
+      << first.out;
   EXPECT_NE(json.find("\"cached\": false"), std::string::npos);
 
   const test::ProgramResult second = run(suite("--only vo-bursts --quiet"));

@@ -109,10 +109,19 @@ ScenarioMetrics evaluate_replay(const std::string& estimate_tum, const std::stri
   // body-pose particles) the body's: whichever the TUM line of the same frame says.
   std::map<std::int64_t, Pose3d> camera_at;
   for (const service::StampedPose& e : tum) camera_at[e.utime] = e.T_map_cam;
+  std::map<std::int64_t, double> error_at(errors.begin(), errors.end());
   std::vector<service::StampedEstimate> stamped;
   std::vector<double> particles;
-  int tracking = 0, camera_like = 0;
+  int tracking = 0, camera_like = 0, last_searches = 0;
   for (const raymcl::estimate_t& e : estimates) {
+    // The counter restarts at each initialisation: a drop is a restart, not a negative count.
+    const int started = e.searches >= last_searches ? e.searches - last_searches : e.searches;
+    last_searches = e.searches;
+    const auto error = error_at.find(e.utime);
+    const bool tracked = error != error_at.end() && error->second < settings.converged_error_m;
+    m.searches += started;
+    if (tracked) m.searches_while_tracked += started;
+    m.switches += e.relocalized != 0;
     service::StampedEstimate s;
     s.utime = e.utime;
     s.T_map_cam = make_pose(
@@ -138,6 +147,10 @@ ScenarioMetrics evaluate_replay(const std::string& estimate_tum, const std::stri
     m.tracking_share = static_cast<double>(tracking) / static_cast<double>(estimates.size());
     m.particles_median = percentile(particles, 0.5);
   }
+
+  for (std::size_t k = 1; k < errors.size(); ++k)
+    if (errors[k].second < settings.converged_error_m)
+      m.tracked_minutes += 1e-6 * static_cast<double>(errors[k].first - errors[k - 1].first) / 60.0;
 
   const std::int64_t first = errors.empty() ? 0 : errors.front().first;
   const std::int64_t never = std::numeric_limits<std::int64_t>::max();

@@ -18,17 +18,26 @@ struct MetricsSettings {
 };
 
 struct ScenarioMetrics {
-  int frames = 0;                 ///< Estimates (processed frames).
-  double median_error_m = NAN;    ///< Median camera position error over all frames (m).
-  double p95_error_m = NAN;       ///< 95th percentile of it (m).
-  double within_3sigma = NAN;     ///< Share of estimates whose published position covariance holds
-                                  ///< the true position at 3σ (trajectory_metrics.hpp).
-  double tracking_share = NAN;    ///< Share of estimates with status TRACKING.
-  double particles_median = NAN;  ///< Median particle count after each step.
-  double converge_s = NAN;        ///< From the first frame to when the error stays below the
-                                  ///< threshold until the first kidnap or the end (inf = never).
-  std::vector<double> recover_s;  ///< The same from each kidnap to the next or the end.
-  bool body_estimates = false;    ///< RAYMCL_ESTIMATE carried body poses (else camera poses).
+  int frames = 0;                  ///< Estimates (processed frames).
+  double median_error_m = NAN;     ///< Median camera position error over all frames (m).
+  double p95_error_m = NAN;        ///< 95th percentile of it (m).
+  double within_3sigma = NAN;      ///< Share of estimates whose published position covariance holds
+                                   ///< the true position at 3σ (trajectory_metrics.hpp).
+  double tracking_share = NAN;     ///< Share of estimates with status TRACKING.
+  double particles_median = NAN;   ///< Median particle count after each step.
+  double converge_s = NAN;         ///< From the first frame to when the error stays below the
+                                   ///< threshold until the first kidnap or the end (inf = never).
+  std::vector<double> recover_s;   ///< The same from each kidnap to the next or the end.
+  bool body_estimates = false;     ///< RAYMCL_ESTIMATE carried body poses (else camera poses).
+  int searches = 0;                ///< Relocalization searches started (RAYMCL_ESTIMATE.searches
+                                   ///< rising; the verification searches after a global start or
+                                   ///< a switch included, docs/filter.md §7).
+  int searches_while_tracked = 0;  ///< Of them, those started on a frame whose error was below
+                                   ///< the threshold: on a run that is never kidnapped and was
+                                   ///< started from its pose, every one is a false alarm.
+  int switches = 0;                ///< Frames whose step replaced the cloud (relocalized = 1).
+  double tracked_minutes = 0.0;    ///< Log time (min) of the frames whose error was below the
+                                   ///< threshold: the false-alarm rate is per this.
 };
 
 /// Kidnap times (utime of the first frame after each jump) from raymcl-sim's --info-json.

@@ -41,26 +41,45 @@ std::string json_seconds(double s) { return std::isinf(s) ? "null" : json_number
 void write_table(std::ostream& out, const std::vector<ScenarioRun>& runs) {
   out << "| scenario | frames | median (m) | p95 (m) | within 3σ (%) | TRACKING (%) | particles "
          "(median) "
-         "| injections | converge (s) | recover after kidnap (s) | replay (frames/s) | generate "
-         "(s) |\n"
-      << "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+         "| searches (while tracked) | switches | converge (s) | recover after kidnap (s) | replay "
+         "(frames/s) | generate (s) |\n"
+      << "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
   for (const ScenarioRun& r : runs) {
     const ScenarioMetrics& m = r.metrics;
     const std::string generate =
         format("%.0f%s", r.recording.generate_seconds, r.recording.reused ? " (cached)" : "");
     if (!r.error.empty()) {
-      out << "| " << r.spec.name << " | failed: " << r.error << " | | | | | | | | | | " << generate
-          << " |\n";
+      out << "| " << r.spec.name << " | failed: " << r.error << " | | | | | | | | | | | "
+          << generate << " |\n";
       continue;
     }
     out << "| " << r.spec.name << " | " << m.frames << " | " << metres(m.median_error_m) << " | "
         << metres(m.p95_error_m) << " | " << percent(m.within_3sigma) << " | "
         << percent(m.tracking_share) << " | "
-        << (std::isnan(m.particles_median) ? "—" : format("%.0f", m.particles_median))
-        << " | n/a | " << seconds(m.converge_s) << " | " << recoveries(m) << " | "
+        << (std::isnan(m.particles_median) ? "—" : format("%.0f", m.particles_median)) << " | "
+        << m.searches << " (" << m.searches_while_tracked << ") | " << m.switches << " | "
+        << seconds(m.converge_s) << " | " << recoveries(m) << " | "
         << (std::isnan(r.replay_fps) ? "—" : format("%.1f", r.replay_fps)) << " | " << generate
         << " |\n";
   }
+  const FalseAlarms alarms = false_alarms(runs);
+  if (alarms.runs > 0)
+    out << "\nfalse alarms: " << alarms.searches << " searches in " << alarms.runs
+        << " runs started from their pose and never kidnapped, over "
+        << format("%.1f", alarms.tracked_minutes) << " min of tracked log time ("
+        << format("%.1f", alarms.per_hour()) << " per hour)\n";
+}
+
+FalseAlarms false_alarms(const std::vector<ScenarioRun>& runs) {
+  FalseAlarms alarms;
+  for (const ScenarioRun& r : runs) {
+    if (!r.error.empty() || r.spec.init != InitKind::kPose || !r.metrics.recover_s.empty())
+      continue;
+    ++alarms.runs;
+    alarms.searches += r.metrics.searches_while_tracked;
+    alarms.tracked_minutes += r.metrics.tracked_minutes;
+  }
+  return alarms;
 }
 
 void write_json(std::ostream& out, const std::string& map, const std::string& config,
@@ -82,7 +101,11 @@ void write_json(std::ostream& out, const std::string& map, const std::string& co
         << ", \"p95_error_m\": " << json_number(m.p95_error_m)
         << ", \"within_3sigma\": " << json_number(m.within_3sigma)
         << ", \"tracking_share\": " << json_number(m.tracking_share)
-        << ", \"particles_median\": " << json_number(m.particles_median) << ", \"injections\": null"
+        << ", \"particles_median\": " << json_number(m.particles_median)
+        << ", \"searches\": " << m.searches
+        << ", \"searches_while_tracked\": " << m.searches_while_tracked
+        << ", \"switches\": " << m.switches
+        << ", \"tracked_minutes\": " << json_number(m.tracked_minutes, "%.3f")
         << ", \"converge_s\": " << json_seconds(m.converge_s)
         << ", \"converged\": " << (std::isfinite(m.converge_s) ? "true" : "false")
         << ", \"recover_s\": [";

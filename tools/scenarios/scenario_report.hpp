@@ -23,7 +23,19 @@ struct ScenarioRun {
   std::string error;            ///< Generation or replay failure ("" = none).
 };
 
-/// The markdown table (columns in tools/scenarios/README.md).
+/// Searches started while the camera was tracked, summed over the runs that are never kidnapped
+/// and start from their pose: each is a false alarm of the kidnap detector (docs/filter.md §7).
+struct FalseAlarms {
+  int runs = 0;                  ///< Runs counted.
+  int searches = 0;              ///< Searches started on a frame tracked within the threshold.
+  double tracked_minutes = 0.0;  ///< Their tracked log time (min).
+  double per_hour() const {
+    return tracked_minutes > 0.0 ? 60.0 * searches / tracked_minutes : 0.0;
+  }
+};
+FalseAlarms false_alarms(const std::vector<ScenarioRun>& runs);
+
+/// The markdown table (columns in tools/scenarios/README.md), then the false-alarm line.
 void write_table(std::ostream& out, const std::vector<ScenarioRun>& runs);
 
 /// A JSON object: {"map", "config", "runs": [...]} with every field of every run.

@@ -35,7 +35,9 @@ struct Files {
 };
 
 /// 100 frames at 10 Hz along x; the estimate is `error(k)` metres off in y; status TRACKING
-/// where the error is below 0.3; 200 particles; covariance σ = 0.1 m.
+/// where the error is below 0.3; 200 particles; covariance σ = 0.1 m; relocalization searches
+/// start at frames 20 and 45, the counter restarts (a re-initialisation) at frame 50 and a third
+/// search starts at 55; the cloud is replaced at frame 60.
 void write_run(const Files& f, const std::function<double(int)>& error, bool body,
                const Pose3d& T_body_cam) {
   std::vector<service::StampedPose> truth, estimate;
@@ -59,6 +61,8 @@ void write_run(const Files& f, const std::function<double(int)>& error, bool bod
     for (int i = 0; i < 6; ++i) msg.covariance[i][i] = 0.01;
     msg.status = error(k) < 0.3 ? raymcl::estimate_t::TRACKING : raymcl::estimate_t::LOST;
     msg.particle_count = 200 + k;
+    msg.searches = k < 50 ? (k >= 20) + (k >= 45) : (k >= 55);
+    msg.relocalized = k == 60;
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
     msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
     lcm::LogEvent event{};
@@ -104,6 +108,12 @@ TEST(ScenarioMetrics, FromTheReplaysFilesWithAKidnap) {
   EXPECT_DOUBLE_EQ(m.converge_s, 0.0);
   ASSERT_EQ(m.recover_s.size(), 1u);
   EXPECT_NEAR(m.recover_s[0], 2.2, 1e-9);
+  // Searches at 20 (tracked: a false alarm), 45 and 55 (kidnapped), one switch.
+  EXPECT_EQ(m.searches, 3);
+  EXPECT_EQ(m.searches_while_tracked, 1);
+  EXPECT_EQ(m.switches, 1);
+  // Tracked: frames 1-39 and 62-99 close 77 intervals of 0.1 s.
+  EXPECT_NEAR(m.tracked_minutes, 7.7 / 60.0, 1e-9);
 }
 
 TEST(ScenarioMetrics, BodyEstimatesAreComparedWithTheTrueBody) {
