@@ -1,6 +1,7 @@
 #pragma once
 /// \file parallel.hpp
-/// The one seam between raymcl and TBB: every parallel loop goes through here.
+/// The one seam between raymcl and TBB: every parallel loop goes through here (and every pipeline
+/// through ordered_pipeline.hpp).
 #include <cstddef>
 #include <functional>
 #include <memory>
