@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -682,6 +683,96 @@ TEST_F(Sim, DeterministicForASeedAndAnyThreadCount) {
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "same seed, different thread counts: logs differ";
   EXPECT_FALSE(a == c) << "different seeds: identical logs";
+}
+
+// Frames overlap in a pipeline (several rendered at once, written in order): a log with every
+// kind of message (frames of a rig, VO with dropouts, ground truth, wheel odometry between the
+// frames) and a TUM folder are the same bytes for one thread, two, and more threads than cores.
+TEST_F(Sim, PipelinedFramesAreTheSameBytesForAnyThreadCount) {
+  const std::string args = kSmall +
+                           " --frames 24 --seed 4 --rate 30 --rig front-back --vo-dropout 0.2 "
+                           "--wheel-odometry POSE_BODY --wheel-slip 2";
+  std::string first_log, first_depth, first_rgb, first_png;
+  for (const int threads : {1, 2, 5}) {
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    const std::string name = "t" + std::to_string(threads);
+    run_ok(args + " --threads " + std::to_string(threads) + " --out-log " + path(name + ".lcm") +
+           " --tum-dir " + path(name));
+    const std::string log = read_file(path(name + ".lcm"));
+    const std::string depth_list = read_file(path(name + "/depth.txt"));
+    const std::string rgb_list = read_file(path(name + "/rgb.txt"));
+    ASSERT_FALSE(log.empty());
+    ASSERT_EQ(data_lines(path(name + "/depth.txt")).size(), 24u);
+    // One frame's images, the one in the middle.
+    const std::string png = data_lines(path(name + "/depth.txt"))[12];
+    const std::string png_bytes = read_file(path(name + "/" + png.substr(png.find(' ') + 1)));
+    ASSERT_FALSE(png_bytes.empty());
+    if (threads == 1) {
+      first_log = log, first_depth = depth_list, first_rgb = rgb_list, first_png = png_bytes;
+      continue;
+    }
+    EXPECT_TRUE(log == first_log) << "the log differs from the one-thread log";
+    EXPECT_EQ(depth_list, first_depth);
+    EXPECT_EQ(rgb_list, first_rgb);
+    EXPECT_TRUE(png_bytes == first_png) << "frame 12's depth PNG differs";
+  }
+}
+
+// --publish paces the frames at their stamps: the run takes at least the frames' time span, and
+// the log written alongside is the log written without publishing (same messages, same order).
+TEST_F(Sim, PublishingPacesTheFramesAndWritesTheSameLog) {
+  const std::string args = kSmall + " --frames 12 --rate 30 --seed 3 --out-log ";
+  run_ok(args + path("plain.lcm"));
+  const auto start = std::chrono::steady_clock::now();
+  const ProgramResult r =
+      run("--map " + map_ + " " + args + path("live.lcm") + " --publish --lcm-url memq://");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GE(seconds, 11.0 / 30.0) << "11 frame periods at 30 Hz";
+  EXPECT_NE(r.out.find("published at the frame stamps"), std::string::npos) << r.out;
+  EXPECT_TRUE(read_file(path("live.lcm")) == read_file(path("plain.lcm")));
+}
+
+// Live over UDP multicast (a private network namespace, Debian's lcm-logger receiving): every
+// frame arrives, in order, and none before its stamp's time after the first.
+TEST_F(Sim, PublishedFramesArriveInOrderAtTheirStamps) {
+  if (test::run_command("unshare -n sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo'")
+          .exit_code != 0)
+    RAYMCL_SKIP_UNLESS_CI("cannot create a network namespace here (needs root or user namespaces)");
+  if (test::run_command("command -v lcm-logger").exit_code != 0)
+    RAYMCL_SKIP_UNLESS_CI("lcm-logger not installed (liblcm-bin)");
+  const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
+  const int frames = 30;
+  const std::string script = path("live.sh");
+  std::ofstream(script) << "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
+                        << "sysctl -q -w net.core.rmem_max=16777216 2>/dev/null || true; "
+                        << "lcm-logger -q -f --lcm-url='" << url << "' " << path("received.lcm")
+                        << " & LOGGER=$!; sleep 0.5; " << tool_ << " --map " << map_ << " --quiet "
+                        << kSmall << " --frames " << frames << " --rate 30 --publish --lcm-url '"
+                        << url << "'; sleep 0.5; kill -INT $LOGGER; wait $LOGGER || true\n";
+  const test::CommandResult r = test::run_command("unshare -n sh " + script);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // lcm-logger stamps each event with its reception time.
+  std::vector<std::int64_t> frame_utime, received_us;
+  lcm::LogFile file(path("received.lcm"), "r");
+  ASSERT_TRUE(file.good());
+  for (const lcm::LogEvent* e = file.readNextEvent(); e != nullptr; e = file.readNextEvent()) {
+    if (e->channel != "KINECT_FRAME") continue;
+    kinect::frame_msg_t m;
+    ASSERT_GT(m.decode(e->data, 0, e->datalen), 0);
+    frame_utime.push_back(m.timestamp);
+    received_us.push_back(e->timestamp);
+  }
+  ASSERT_EQ(frame_utime.size(), static_cast<std::size_t>(frames)) << r.output;
+  for (int k = 1; k < frames; ++k) {
+    EXPECT_NEAR(frame_utime[k] - frame_utime[k - 1], 33'333, 1) << "frame " << k << " out of order";
+    // Not early: a frame period of slack for when the logger itself read the first frame late
+    // (unpaced, all 30 frames would arrive within a few milliseconds); how late a frame may be
+    // depends on the machine's load, which is raymcl-bench's business, not a test's.
+    EXPECT_GE(received_us[k] - received_us[0], frame_utime[k] - frame_utime[0] - 33'333)
+        << "frame " << k << " went out before its time";
+  }
 }
 
 TEST_F(Sim, BadArgumentsAndFilesGiveOneLineAndAnExitCode) {

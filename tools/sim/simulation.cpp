@@ -20,6 +20,7 @@
 #include "raymcl/kinect_noise.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/mesh_io.hpp"
+#include "raymcl/ordered_pipeline.hpp"
 #include "raymcl/parallel.hpp"
 #include "raymcl/service/kinect_frame_encoder.hpp"
 #include "raymcl/service/tum_trajectory.hpp"
@@ -87,11 +88,29 @@ std::vector<std::unique_ptr<LcmOutput>> open_lcm_outputs(const OutputOptions& ou
   return outputs;
 }
 
-/// The rig's frames after primary frame k (sensor_rig.hpp): each extra camera at its time,
-/// from the body interpolated there; none after the last frame or across a kidnap.
-void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
-                      const DepthRenderer& renderer, const KinectNoise& noise,
-                      std::vector<std::unique_ptr<LcmOutput>>& outputs) {
+/// One encoded LCM message, to be written by the in-order stage.
+struct EncodedMessage {
+  std::string channel;
+  std::int64_t utime = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+/// The buffers of one frame in flight (ordered_pipeline's slot): re-used by the frame
+/// `in_flight` later, so a run allocates them only `in_flight` times.
+struct FrameSlot {
+  RenderedImage image;                      ///< The primary camera's rendering (its colour).
+  std::vector<std::uint16_t> depth_mm;      ///< The primary camera's noisy depth.
+  RenderedImage rig_image;                  ///< Scratch for the rig's extra cameras.
+  std::vector<std::uint16_t> rig_depth_mm;  ///< Scratch for the rig's extra cameras.
+  std::vector<EncodedMessage> messages;     ///< In writing order: frame, VO, truth, rig frames.
+  double render_seconds = 0.0;              ///< Render + noise of the primary camera.
+};
+
+/// The rig's frames after primary frame k (sensor_rig.hpp), encoded into slot.messages: each
+/// extra camera at its time, from the body interpolated there; none after the last frame or
+/// across a kidnap.
+void encode_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
+                       const DepthRenderer& renderer, const KinectNoise& noise, FrameSlot& slot) {
   const auto next = static_cast<std::size_t>(k) + 1;
   if (o.rig.extra.empty()) return;
   const bool kidnap_next =
@@ -101,9 +120,9 @@ void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
   const std::int64_t utime = trajectory.utimes[static_cast<std::size_t>(k)];
   const std::int64_t period_us =
       next < trajectory.utimes.size() ? trajectory.utimes[next] - utime : 0;
-  RenderedImage image;
-  std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
-                                      o.camera.intrinsics.height);
+  RenderedImage& image = slot.rig_image;
+  std::vector<std::uint16_t>& depth_mm = slot.rig_depth_mm;
+  depth_mm.resize(static_cast<std::size_t>(o.camera.intrinsics.width) * o.camera.intrinsics.height);
   for (std::size_t j = 0; j < o.rig.extra.size(); ++j) {
     const std::int64_t t = rig_frame_utime(o.rig, j, utime, period_us);
     const Pose3d& body = trajectory.T_map_body[static_cast<std::size_t>(k)];
@@ -117,10 +136,29 @@ void write_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
                 static_cast<std::uint64_t>(k) + ((static_cast<std::uint64_t>(j) + 1) << 32),
                 depth_mm.data());
     const std::uint8_t* rgb = o.camera.rgb ? image.rgb.data() : nullptr;
-    const auto bytes = encode_message(
-        service::encode_kinect_frame(t, image.width, image.height, depth_mm.data(), rgb));
-    for (auto& output : outputs) output->write(o.rig.extra[j].channel, t, bytes);
+    slot.messages.push_back({o.rig.extra[j].channel, t,
+                             encode_message(service::encode_kinect_frame(
+                                 t, image.width, image.height, depth_mm.data(), rgb))});
   }
+}
+
+/// Frames in flight at once: enough for every thread to work on its own frame while the
+/// in-order writer waits for the oldest, and one more being written.
+std::size_t frames_in_flight(int threads) {
+  return 2 * static_cast<std::size_t>(threads > 0 ? threads : hardware_threads()) + 1;
+}
+
+/// Median and maximum of how late (ms) the live frames went out after their stamps.
+struct Lateness {
+  double median_ms = 0.0;
+  double max_ms = 0.0;
+};
+
+Lateness summarise_lateness(std::vector<double> late_ms) {
+  if (late_ms.empty()) return {};
+  const auto middle = late_ms.begin() + static_cast<std::ptrdiff_t>(late_ms.size() / 2);
+  std::nth_element(late_ms.begin(), middle, late_ms.end());
+  return {*middle, *std::max_element(late_ms.begin(), late_ms.end())};
 }
 
 }  // namespace
@@ -183,55 +221,77 @@ void run_simulation(const SimOptions& o) {
     }
   };
 
-  RenderedImage image;
-  std::vector<std::uint16_t> depth_mm(static_cast<std::size_t>(o.camera.intrinsics.width) *
-                                      o.camera.intrinsics.height);
+  // Frames overlap (ordered_pipeline.hpp): rendering, noise, texture and encoding of several
+  // frames run at once on the worker threads, and the in-order stage writes, publishes and
+  // paces them one by one, so the output is the plain loop's whatever the thread count.
+  const std::size_t in_flight = frames_in_flight(o.threads);
+  std::vector<FrameSlot> slots(in_flight);
+  const std::size_t pixels =
+      static_cast<std::size_t>(o.camera.intrinsics.width) * o.camera.intrinsics.height;
   tools::ProgressBar progress("raymcl-sim", static_cast<std::uint64_t>(frames), !o.quiet);
   double simulate_seconds = 0.0;
+  std::vector<double> late_ms;  // --publish: how late each frame went out after its stamp
   const auto wall_start = std::chrono::steady_clock::now();
-  for (int k = 0; k < frames; ++k) {
+  auto publish_start = wall_start;  // --publish: when the first frame went out
+  const auto work = [&](std::size_t frame, std::size_t slot_index) {
+    const int k = static_cast<int>(frame);
+    FrameSlot& slot = slots[slot_index];
     const std::int64_t utime = trajectory.utimes[k];
     const auto t0 = std::chrono::steady_clock::now();
-    renderer.render(trajectory.T_map_cam[k], image);
-    noise.apply(image.depth_m.data(), image.incidence_cos.data(), image.width, image.height,
-                static_cast<std::uint64_t>(k), depth_mm.data());
-    simulate_seconds +=
+    slot.depth_mm.resize(pixels);
+    renderer.render(trajectory.T_map_cam[k], slot.image);
+    noise.apply(slot.image.depth_m.data(), slot.image.incidence_cos.data(), slot.image.width,
+                slot.image.height, static_cast<std::uint64_t>(k), slot.depth_mm.data());
+    slot.render_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::uint8_t* rgb = o.camera.rgb ? image.rgb.data() : nullptr;
-
+    slot.messages.clear();
+    if (lcm_outputs.empty()) return;
+    const std::uint8_t* rgb = o.camera.rgb ? slot.image.rgb.data() : nullptr;
+    slot.messages.push_back(
+        {out.channel_frame, utime,
+         encode_message(service::encode_kinect_frame(utime, slot.image.width, slot.image.height,
+                                                     slot.depth_mm.data(), rgb))});
+    if (k > 0) {
+      // After its frame, as a live VO publishes it.
+      const auto update = vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1], utime,
+                                    seen_camera_motion(trajectory, static_cast<std::size_t>(k)));
+      if (update) slot.messages.push_back({out.channel_vo, utime, encode_message(*update)});
+    }
+    slot.messages.push_back({out.channel_gt, utime, encode_message(ground_truth[k])});
+    encode_rig_frames(o, trajectory, k, renderer, noise, slot);
+  };
+  const auto finish = [&](std::size_t frame, std::size_t slot_index) {
+    const int k = static_cast<int>(frame);
+    FrameSlot& slot = slots[slot_index];
+    const std::int64_t utime = trajectory.utimes[k];
+    simulate_seconds += slot.render_seconds;
     if (out.publish) {
-      // Live: frame k goes out at its own time after the first (the sensor rate).
-      std::this_thread::sleep_until(wall_start +
-                                    std::chrono::microseconds(utime - trajectory.utimes.front()));
+      // Live: the first frame goes out when it is ready, frame k at its own time after it (the
+      // sensor rate).
+      if (k == 0) publish_start = std::chrono::steady_clock::now();
+      const auto due = publish_start + std::chrono::microseconds(utime - trajectory.utimes.front());
+      std::this_thread::sleep_until(due);
+      late_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due)
+              .count());
     }
     if (!lcm_outputs.empty()) {
-      const auto frame_bytes = encode_message(
-          service::encode_kinect_frame(utime, image.width, image.height, depth_mm.data(), rgb));
-      std::vector<std::uint8_t> vo_bytes;
-      if (k > 0) {
-        const auto update =
-            vo.update(static_cast<std::uint64_t>(k), trajectory.utimes[k - 1], utime,
-                      seen_camera_motion(trajectory, static_cast<std::size_t>(k)));
-        if (update) vo_bytes = encode_message(*update);
-      }
-      const auto gt_bytes = encode_message(ground_truth[k]);
       write_wheel_until(utime);  // the estimator's poses up to the frame's time come before it
-      for (auto& output : lcm_outputs) {
-        output->write(out.channel_frame, utime, frame_bytes);
-        // After its frame, as a live VO publishes it.
-        if (!vo_bytes.empty()) output->write(out.channel_vo, utime, vo_bytes);
-        output->write(out.channel_gt, utime, gt_bytes);
-      }
-      write_rig_frames(o, trajectory, k, renderer, noise, lcm_outputs);
+      for (const EncodedMessage& m : slot.messages)
+        for (auto& output : lcm_outputs) output->write(m.channel, m.utime, m.bytes);
     }
-    if (tum) tum->write(utime, depth_mm.data(), rgb, trajectory.T_map_cam[k]);
+    const std::uint8_t* rgb = o.camera.rgb ? slot.image.rgb.data() : nullptr;
+    if (tum) tum->write(utime, slot.depth_mm.data(), rgb, trajectory.T_map_cam[k]);
     if (!out.cloud_dir.empty())
       write_pcd(out.cloud_dir + "/" + TumDatasetWriter::stamp(utime) + ".pcd", o.camera.intrinsics,
-                depth_mm.data(), rgb);
+                slot.depth_mm.data(), rgb);
     progress.update(static_cast<std::uint64_t>(k + 1));
-  }
+  };
+  ordered_pipeline(static_cast<std::size_t>(frames), in_flight, work, finish);
   write_wheel_until(INT64_MAX);  // the poses after the last frame, which bracket it
   progress.finish();
+  const double wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   if (!out.gt_tum.empty()) {
     std::vector<service::StampedPose> poses;
@@ -261,10 +321,16 @@ void run_simulation(const SimOptions& o) {
     }
     const double ms = 1e3 * simulate_seconds / frames;
     std::printf(
-        "raymcl-sim: %d frames %dx%d, %.1f m of trajectory; render + noise %.2f ms/frame (%.1f "
-        "frames/s, %d threads)\n",
-        frames, o.camera.intrinsics.width, o.camera.intrinsics.height, trajectory.length_m, ms,
-        1e3 / ms, o.threads > 0 ? o.threads : hardware_threads());
+        "raymcl-sim: %d frames %dx%d, %.1f m of trajectory; %.1f frames/s end to end (render + "
+        "noise %.2f ms/frame, %d threads, %zu frames in flight)\n",
+        frames, o.camera.intrinsics.width, o.camera.intrinsics.height, trajectory.length_m,
+        frames / wall_seconds, ms, o.threads > 0 ? o.threads : hardware_threads(), in_flight);
+    if (out.publish) {
+      const Lateness late = summarise_lateness(late_ms);
+      std::printf(
+          "raymcl-sim: published at the frame stamps, late by %.2f ms median, %.2f ms max\n",
+          late.median_ms, late.max_ms);
+    }
   }
 }
 
