@@ -134,27 +134,37 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
     }
     detail::EmbreePacket<K>::intersect(valid, map_.scene(), &context, &rh);
 
+    // Depth, incidence and normals, and where the texture is needed its inputs: the colour pass
+    // below shades all K lanes' texture at once (SurfaceTexture's four-lane brightness).
+    alignas(16) float cos_incidence[K];
+    alignas(16) float footprint_m[K];
+    Eigen::Vector3f p_map[K], ng_map[K];
+    bool hit[K];
     for (int k = 0; k < K; ++k) {
+      hit[k] = false;
+      footprint_m[k] = 1.f;  // a harmless texture input for lanes that are not shaded
+      p_map[k].setZero();
+      ng_map[k] = Eigen::Vector3f::UnitZ();
       if (pixel[k] < 0) continue;
       const std::size_t i = static_cast<std::size_t>(pixel[k]);
-      std::uint8_t* rgb = options_.colors ? &out.rgb[3 * i] : nullptr;
       if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
         out.depth_m[i] = inf;
         out.incidence_cos[i] = 0.f;
         if (options_.normals) out.normal_cam[i].setZero();
-        if (rgb)
-          for (int c = 0; c < 3; ++c) rgb[c] = options_.background[c];
+        if (options_.colors)
+          for (int c = 0; c < 3; ++c) out.rgb[3 * i + c] = options_.background[c];
         continue;
       }
+      hit[k] = true;
       out.depth_m[i] = rh.ray.tfar[k];
       // Incidence in the map frame (no rotation needed): |Ng·dir| / (|Ng| |dir|).
       const float ng_x = rh.hit.Ng_x[k], ng_y = rh.hit.Ng_y[k], ng_z = rh.hit.Ng_z[k];
       const float dot = ng_x * rh.ray.dir_x[k] + ng_y * rh.ray.dir_y[k] + ng_z * rh.ray.dir_z[k];
       const float ng_norm2 = ng_x * ng_x + ng_y * ng_y + ng_z * ng_z;
-      const float cos_incidence =
+      cos_incidence[k] =
           ng_norm2 > 0.f ? std::min(1.f, std::abs(dot) * inv_ray_length_[i] / std::sqrt(ng_norm2))
                          : 1.f;
-      out.incidence_cos[i] = cos_incidence;
+      out.incidence_cos[i] = cos_incidence[k];
       if (options_.normals) {
         // Turned to the side the camera sees (meshes may be two-sided or wound either way).
         const float sign = dot > 0.f ? -1.f : 1.f;
@@ -163,19 +173,27 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
         out.normal_cam[i] = n_norm > 0.f ? Eigen::Vector3f(sign / n_norm * n_cam)
                                          : Eigen::Vector3f(-inv_ray_length_[i] * rays_cam_[i]);
       }
-      if (!rgb) continue;
-      float brightness = 1.f;
-      if (textured) {
+      if (options_.colors && textured) {
         // Hit point in the map frame (the ray's z = 1, so tfar is the optical depth), and the
         // pixel's footprint there: stretched by 1/cos along the slope, sqrt as the mean of both
         // axes.
         const float t_hit = rh.ray.tfar[k];
-        const Eigen::Vector3f p_map(o.x() + t_hit * rh.ray.dir_x[k],
-                                    o.y() + t_hit * rh.ray.dir_y[k],
-                                    o.z() + t_hit * rh.ray.dir_z[k]);
-        const float footprint_m = t_hit * pixel_angle / std::sqrt(std::max(cos_incidence, 0.05f));
-        brightness = texture_.brightness(p_map, Eigen::Vector3f(ng_x, ng_y, ng_z), footprint_m);
+        p_map[k] = Eigen::Vector3f(o.x() + t_hit * rh.ray.dir_x[k], o.y() + t_hit * rh.ray.dir_y[k],
+                                   o.z() + t_hit * rh.ray.dir_z[k]);
+        ng_map[k] = Eigen::Vector3f(ng_x, ng_y, ng_z);
+        footprint_m[k] = t_hit * pixel_angle / std::sqrt(std::max(cos_incidence[k], 0.05f));
       }
+    }
+    if (!options_.colors) continue;
+
+    alignas(16) float brightness[K];
+    if (textured)
+      texture_.brightness(K, p_map, ng_map, footprint_m, brightness);
+    else
+      std::fill(brightness, brightness + K, 1.f);
+    for (int k = 0; k < K; ++k) {
+      if (!hit[k]) continue;
+      std::uint8_t* rgb = &out.rgb[3 * static_cast<std::size_t>(pixel[k])];
       if (vertex_colors) {
         // Embree's barycentrics: hit = (1 − u − v)·p0 + u·p1 + v·p2 on triangle primID.
         const Eigen::Vector3i& t = mesh.triangles[rh.hit.primID[k]];
@@ -184,10 +202,10 @@ void DepthRenderer::render_band(const Pose3d& T_map_cam, int tile_row, RenderedI
         const auto& c1 = mesh.colors[t[1]];
         const auto& c2 = mesh.colors[t[2]];
         for (int c = 0; c < 3; ++c)
-          rgb[c] = to_byte(brightness * (bw * c0[c] + bu * c1[c] + bv * c2[c]));
+          rgb[c] = to_byte(brightness[k] * (bw * c0[c] + bu * c1[c] + bv * c2[c]));
       } else {
         // Lambert with a headlight at the camera: brightness follows the incidence cosine.
-        const float shade = brightness * (ambient + diffuse * cos_incidence);
+        const float shade = brightness[k] * (ambient + diffuse * cos_incidence[k]);
         for (int c = 0; c < 3; ++c) rgb[c] = to_byte(shade * options_.shading_albedo[c]);
       }
     }

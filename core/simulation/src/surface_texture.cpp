@@ -1,5 +1,8 @@
 #include "raymcl/surface_texture.hpp"
 
+#include <emmintrin.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -49,6 +52,56 @@ inline float value_noise(const float* table, float x, float y) {
   return lerp(lerp(row0[ix], row0[jx], tx), lerp(row1[ix], row1[jx], tx), ty);
 }
 
+/// The map-plane coordinates (a, b) of a surface point: the plane most nearly parallel to the
+/// surface (a wall x = c shows (y, z), the floor (x, y)). The choice depends on the surface only,
+/// so every view agrees.
+inline void planar_coordinates(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map,
+                               float& a, float& b) {
+  const Eigen::Vector3f n = normal_map.cwiseAbs();
+  const int drop = n.x() >= n.y() && n.x() >= n.z() ? 0 : (n.y() >= n.z() ? 1 : 2);
+  a = p_map[drop == 0 ? 1 : 0];
+  b = p_map[drop == 2 ? 1 : 2];
+}
+
+/// value_noise() in four lanes: the same operations lane by lane (cvttps2dq truncates as
+/// static_cast<int> does), the four table reads of each lane scalar (SSE2 has no gather).
+inline __m128 value_noise4(const float* table, __m128 x, __m128 y) {
+  const auto floor4 = [](__m128 v) {
+    const __m128i i = _mm_cvttps_epi32(v);
+    // −1 where v < float(i) (negative non-integers), as floor_to_int.
+    return _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(i))));
+  };
+  const __m128i x0 = floor4(x), y0 = floor4(y);
+  const __m128 fx = _mm_cvtepi32_ps(x0), fy = _mm_cvtepi32_ps(y0);
+  alignas(16) std::int32_t xs[4], ys[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(xs), x0);
+  _mm_store_si128(reinterpret_cast<__m128i*>(ys), y0);
+  alignas(16) float v00[4], v01[4], v10[4], v11[4];
+  for (int l = 0; l < 4; ++l) {
+    const int ix = xs[l] & (kTable - 1), iy = ys[l] & (kTable - 1);
+    const int jx = (ix + 1) & (kTable - 1), jy = (iy + 1) & (kTable - 1);
+    const float* row0 = table + iy * kTable;
+    const float* row1 = table + jy * kTable;
+    v00[l] = row0[ix];
+    v01[l] = row0[jx];
+    v10[l] = row1[ix];
+    v11[l] = row1[jx];
+  }
+  const auto fade4 = [](__m128 t) {
+    // t·t·t·(t·(t·6 − 15) + 10), in fade()'s order.
+    const __m128 inner =
+        _mm_add_ps(_mm_mul_ps(t, _mm_sub_ps(_mm_mul_ps(t, _mm_set1_ps(6.f)), _mm_set1_ps(15.f))),
+                   _mm_set1_ps(10.f));
+    return _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(t, t), t), inner);
+  };
+  const auto lerp4 = [](__m128 a, __m128 b, __m128 t) {
+    return _mm_add_ps(a, _mm_mul_ps(t, _mm_sub_ps(b, a)));
+  };
+  const __m128 tx = fade4(_mm_sub_ps(x, fx)), ty = fade4(_mm_sub_ps(y, fy));
+  return lerp4(lerp4(_mm_load_ps(v00), _mm_load_ps(v01), tx),
+               lerp4(_mm_load_ps(v10), _mm_load_ps(v11), tx), ty);
+}
+
 inline float smoothstep(float edge0, float edge1, float x) {
   float t = (x - edge0) / (edge1 - edge0);
   t = t < 0.f ? 0.f : (t > 1.f ? 1.f : t);  // not fmin/fmax: library calls on baseline x86-64
@@ -84,11 +137,8 @@ SurfaceTexture::SurfaceTexture(const SurfaceTextureOptions& options) : options_(
 float SurfaceTexture::brightness(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map,
                                  float footprint_m) const {
   if (options_.kind == SurfaceTextureKind::kNone) return 1.f;
-  // Project on the map plane most nearly parallel to the surface: a wall x = c shows (y, z), the
-  // floor (x, y). The choice depends on the surface only, so every view agrees.
-  const Eigen::Vector3f n = normal_map.cwiseAbs();
-  const int drop = n.x() >= n.y() && n.x() >= n.z() ? 0 : (n.y() >= n.z() ? 1 : 2);
-  const float a = p_map[drop == 0 ? 1 : 0], b = p_map[drop == 2 ? 1 : 2];
+  float a = 0.f, b = 0.f;
+  planar_coordinates(p_map, normal_map, a, b);
   float inv_wavelength = 1.f / options_.coarsest_wavelength_m, amplitude = 1.f, sum = 0.f;
   for (int i = 0; i < options_.octaves;
        ++i, inv_wavelength *= 2.f, amplitude *= options_.persistence) {
@@ -105,6 +155,63 @@ float SurfaceTexture::brightness(const Eigen::Vector3f& p_map, const Eigen::Vect
   }
   const float n_sum = sum / amplitude_sum_;  // in [−1, 1]
   return 1.f - options_.contrast * 0.5f * (1.f - n_sum);
+}
+
+void SurfaceTexture::brightness(int count, const Eigen::Vector3f* p_map,
+                                const Eigen::Vector3f* normal_map, const float* footprint_m,
+                                float* out) const {
+  if (options_.kind == SurfaceTextureKind::kNone) {
+    std::fill(out, out + std::max(count, 0), 1.f);
+    return;
+  }
+  const float edge0 = options_.min_wavelength_px, edge1 = 2.f * options_.min_wavelength_px;
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.f);
+  for (int first = 0; first < count; first += 4) {
+    const int lanes = std::min(4, count - first);
+    // Unused lanes: a harmless point, masked off by never being stored.
+    alignas(16) float a[4] = {0.f, 0.f, 0.f, 0.f}, b[4] = {0.f, 0.f, 0.f, 0.f};
+    alignas(16) float footprint[4] = {1.f, 1.f, 1.f, 1.f};
+    for (int l = 0; l < lanes; ++l) {
+      planar_coordinates(p_map[first + l], normal_map[first + l], a[l], b[l]);
+      footprint[l] = footprint_m[first + l];
+    }
+    const __m128 va = _mm_load_ps(a), vb = _mm_load_ps(b), vfoot = _mm_load_ps(footprint);
+    const __m128 has_footprint = _mm_cmpgt_ps(vfoot, zero);
+    // Lanes still adding octaves: the scalar loop's `break` at the first zero weight, per lane.
+    __m128 alive = _mm_castsi128_ps(_mm_set1_epi32(-1));
+    __m128 sum = zero;
+    float inv_wavelength = 1.f / options_.coarsest_wavelength_m, amplitude = 1.f;
+    for (int i = 0; i < options_.octaves;
+         ++i, inv_wavelength *= 2.f, amplitude *= options_.persistence) {
+      const __m128 pixels_per_wavelength =
+          _mm_or_ps(_mm_and_ps(has_footprint,
+                               _mm_div_ps(one, _mm_mul_ps(_mm_set1_ps(inv_wavelength), vfoot))),
+                    _mm_andnot_ps(has_footprint, _mm_set1_ps(1e9f)));
+      // smoothstep(edge0, edge1, ·): the clamp as min/max (equal for every non-NaN t; a zero t
+      // gives a zero weight either way).
+      __m128 t = _mm_div_ps(_mm_sub_ps(pixels_per_wavelength, _mm_set1_ps(edge0)),
+                            _mm_set1_ps(edge1 - edge0));
+      t = _mm_min_ps(_mm_max_ps(t, zero), one);
+      const __m128 weight = _mm_mul_ps(
+          _mm_mul_ps(t, t), _mm_sub_ps(_mm_set1_ps(3.f), _mm_mul_ps(_mm_set1_ps(2.f), t)));
+      alive = _mm_and_ps(alive, _mm_cmpgt_ps(weight, zero));
+      if (_mm_movemask_ps(alive) == 0) break;  // finer octaves are finer still
+      const float offset = 0.3183f * static_cast<float>(i + 1);
+      const __m128 x = _mm_add_ps(_mm_mul_ps(va, _mm_set1_ps(inv_wavelength)), _mm_set1_ps(offset));
+      const __m128 y =
+          _mm_add_ps(_mm_mul_ps(vb, _mm_set1_ps(inv_wavelength)), _mm_set1_ps(1.618f * offset));
+      const __m128 noise =
+          value_noise4(&lattice_[static_cast<std::size_t>(i) * kTable * kTable], x, y);
+      const __m128 term = _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(amplitude), weight), noise);
+      sum = _mm_add_ps(sum, _mm_and_ps(alive, term));  // a finished lane adds +0: unchanged
+    }
+    const __m128 n_sum = _mm_div_ps(sum, _mm_set1_ps(amplitude_sum_));
+    const __m128 result =
+        _mm_sub_ps(one, _mm_mul_ps(_mm_set1_ps(options_.contrast * 0.5f), _mm_sub_ps(one, n_sum)));
+    alignas(16) float lane_out[4];
+    _mm_store_ps(lane_out, result);
+    std::copy(lane_out, lane_out + lanes, out + first);
+  }
 }
 
 SurfaceTextureKind parse_surface_texture_kind(const char* text) {

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "raymcl/surface_texture.hpp"
 
@@ -85,6 +87,44 @@ TEST(SurfaceTexture, DetailFadesWithThePixelFootprint) {
   EXPECT_GT(near, far);
   EXPECT_GT(far, farthest);
   EXPECT_LT(farthest, 1e-6);  // a pixel wider than the coarsest octave sees the mean
+}
+
+TEST(SurfaceTexture, ManyPointsAtOnceAreTheSameBitsAsOneByOne) {
+  // Points on every kind of surface, negative coordinates (floor of negatives), footprints from
+  // sub-millimetre (every octave) through the fading band to wider than the coarsest octave (no
+  // octave), zero and NaN (no band limit), and counts that are not multiples of four.
+  for (const int octaves : {1, 5, 12}) {
+    SurfaceTextureOptions o = noise();
+    o.octaves = octaves;
+    const SurfaceTexture t(o);
+    const float footprints[] = {0.0001f, 0.002f, 0.004f, 0.0123f, 0.03f, 0.1f,         0.26f,
+                                0.5f,    2.f,    40.f,   0.f,     -1.f,  std::nanf("")};
+    std::vector<Eigen::Vector3f> points, normals;
+    std::vector<float> footprint;
+    for (int i = 0; i < 2000; ++i) {
+      points.emplace_back(0.37f * i - 300.f, 5.f - 0.011f * i, -0.05f * i + 7.f);
+      normals.emplace_back(std::sin(0.1f * i), std::cos(0.13f * i), 0.8f * std::sin(0.07f * i));
+      footprint.push_back(footprints[i % 13] * (1.f + 0.001f * (i % 7)));
+    }
+    for (const int count : {0, 1, 3, 4, 7, 2000}) {
+      std::vector<float> batch(static_cast<std::size_t>(count) + 1, -5.f);
+      t.brightness(count, points.data(), normals.data(), footprint.data(), batch.data());
+      for (int i = 0; i < count; ++i) {
+        const float one = t.brightness(points[i], normals[i], footprint[i]);
+        ASSERT_EQ(std::memcmp(&batch[i], &one, sizeof one), 0)
+            << octaves << " octaves, point " << i << ": " << batch[i] << " vs " << one;
+      }
+      EXPECT_EQ(batch[count], -5.f) << "wrote past the end";
+    }
+  }
+  const SurfaceTexture none;
+  float out[3] = {0.f, 0.f, 0.f};
+  const Eigen::Vector3f p[3] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Ones(),
+                                Eigen::Vector3f::UnitX()};
+  const float footprint[3] = {0.01f, 0.01f, 0.01f};
+  none.brightness(3, p, p, footprint, out);
+  EXPECT_EQ(out[0], 1.f);
+  EXPECT_EQ(out[2], 1.f);
 }
 
 TEST(SurfaceTexture, RejectsBadOptions) {

@@ -40,6 +40,13 @@ class SurfaceTexture {
   float brightness(const Eigen::Vector3f& p_map, const Eigen::Vector3f& normal_map,
                    float footprint_m) const;
 
+  /// brightness() of `count` surface points at once, out[i] = brightness(p_map[i],
+  /// normal_map[i], footprint_m[i]) bit for bit: four points at a time in SSE2 lanes with the
+  /// same float operations in the same order (and the same early end of the octaves, per lane),
+  /// about twice as fast as one by one.
+  void brightness(int count, const Eigen::Vector3f* p_map, const Eigen::Vector3f* normal_map,
+                  const float* footprint_m, float* out) const;
+
   bool enabled() const { return options_.kind != SurfaceTextureKind::kNone; }
   const SurfaceTextureOptions& options() const { return options_; }
 
