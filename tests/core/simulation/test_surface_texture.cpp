@@ -93,18 +93,28 @@ TEST(SurfaceTexture, ManyPointsAtOnceAreTheSameBitsAsOneByOne) {
   // Points on every kind of surface, negative coordinates (floor of negatives), footprints from
   // sub-millimetre (every octave) through the fading band to wider than the coarsest octave (no
   // octave), zero and NaN (no band limit), and counts that are not multiples of four.
-  for (const int octaves : {1, 5, 12}) {
+  // Options: the default fade band and coarsest wavelength and others; footprints include
+  // extremes (1e−35, 3e35).
+  struct Case {
+    int octaves;
+    float min_wavelength_px, coarsest_wavelength_m;
+  };
+  for (const Case c : {Case{1, 2.f, 1.f}, Case{5, 2.f, 1.f}, Case{12, 2.f, 1.f}, Case{5, 3.f, 1.f},
+                       Case{5, 2.f, 0.37f}, Case{7, 1.3f, 2.9f}}) {
     SurfaceTextureOptions o = noise();
-    o.octaves = octaves;
+    o.octaves = c.octaves;
+    o.min_wavelength_px = c.min_wavelength_px;
+    o.coarsest_wavelength_m = c.coarsest_wavelength_m;
     const SurfaceTexture t(o);
-    const float footprints[] = {0.0001f, 0.002f, 0.004f, 0.0123f, 0.03f, 0.1f,         0.26f,
-                                0.5f,    2.f,    40.f,   0.f,     -1.f,  std::nanf("")};
+    const float footprints[] = {0.0001f, 0.002f, 0.004f,        0.0123f, 0.03f,
+                                0.1f,    0.26f,  0.5f,          2.f,     40.f,
+                                0.f,     -1.f,   std::nanf(""), 1e-35f,  3e35f};
     std::vector<Eigen::Vector3f> points, normals;
     std::vector<float> footprint;
     for (int i = 0; i < 2000; ++i) {
       points.emplace_back(0.37f * i - 300.f, 5.f - 0.011f * i, -0.05f * i + 7.f);
       normals.emplace_back(std::sin(0.1f * i), std::cos(0.13f * i), 0.8f * std::sin(0.07f * i));
-      footprint.push_back(footprints[i % 13] * (1.f + 0.001f * (i % 7)));
+      footprint.push_back(footprints[i % 15] * (1.f + 0.001f * (i % 7)));
     }
     for (const int count : {0, 1, 3, 4, 7, 2000}) {
       std::vector<float> batch(static_cast<std::size_t>(count) + 1, -5.f);
@@ -112,7 +122,8 @@ TEST(SurfaceTexture, ManyPointsAtOnceAreTheSameBitsAsOneByOne) {
       for (int i = 0; i < count; ++i) {
         const float one = t.brightness(points[i], normals[i], footprint[i]);
         ASSERT_EQ(std::memcmp(&batch[i], &one, sizeof one), 0)
-            << octaves << " octaves, point " << i << ": " << batch[i] << " vs " << one;
+            << c.octaves << " octaves, band " << c.min_wavelength_px << " px, point " << i << ": "
+            << batch[i] << " vs " << one;
       }
       EXPECT_EQ(batch[count], -5.f) << "wrote past the end";
     }
