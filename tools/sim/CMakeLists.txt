@@ -29,6 +29,7 @@ add_library(raymcl_sim_tool STATIC
   run_info.cpp
   ground_truth.cpp
   lcm_output.cpp
+  paced_writer.cpp
   tum_dataset_writer.cpp
   pcd_writer.cpp
   sensor_rig.cpp

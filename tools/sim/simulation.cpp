@@ -9,11 +9,11 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ground_truth.hpp"
 #include "lcm_output.hpp"
+#include "paced_writer.hpp"
 #include "pcd_writer.hpp"
 #include "progress_bar.hpp"
 #include "raymcl/depth_renderer.hpp"
@@ -87,13 +87,6 @@ std::vector<std::unique_ptr<LcmOutput>> open_lcm_outputs(const OutputOptions& ou
   }
   return outputs;
 }
-
-/// One encoded LCM message, to be written by the in-order stage.
-struct EncodedMessage {
-  std::string channel;
-  std::int64_t utime = 0;
-  std::vector<std::uint8_t> bytes;
-};
 
 /// The buffers of one frame in flight (ordered_pipeline's slot): re-used by the frame
 /// `in_flight` later, so a run allocates them only `in_flight` times.
@@ -213,26 +206,28 @@ void run_simulation(const SimOptions& o) {
       o.wheel.channel.empty() ? std::vector<WheelPose>{}
                               : simulate_wheel_odometry(o.wheel, trajectory, o.platform.T_body_cam);
   std::size_t wheel_next = 0;  // the next wheel pose to write, in time order with the frames
-  const auto write_wheel_until = [&](std::int64_t until_utime) {
-    for (; wheel_next < wheel.size() && wheel[wheel_next].msg.utime <= until_utime; ++wheel_next) {
-      const auto bytes = encode_message(wheel[wheel_next].msg);
-      for (auto& output : lcm_outputs)
-        output->write(o.wheel.channel, wheel[wheel_next].msg.utime, bytes);
-    }
+  const auto wheel_until = [&](std::int64_t until_utime, std::vector<EncodedMessage>& batch) {
+    for (; wheel_next < wheel.size() && wheel[wheel_next].msg.utime <= until_utime; ++wheel_next)
+      batch.push_back(
+          {o.wheel.channel, wheel[wheel_next].msg.utime, encode_message(wheel[wheel_next].msg)});
   };
 
   // Frames overlap (ordered_pipeline.hpp): rendering, noise, texture and encoding of several
-  // frames run at once on the worker threads, and the in-order stage writes, publishes and
-  // paces them one by one, so the output is the plain loop's whatever the thread count.
+  // frames run at once on the worker threads; the in-order stage writes the TUM folder and
+  // clouds and hands the messages, in frame order, to the writer thread, which writes the log
+  // and publishes (live: at the frames' times). The output is the plain loop's whatever the
+  // thread count.
   const std::size_t in_flight = frames_in_flight(o.threads);
   std::vector<FrameSlot> slots(in_flight);
   const std::size_t pixels =
       static_cast<std::size_t>(o.camera.intrinsics.width) * o.camera.intrinsics.height;
   tools::ProgressBar progress("raymcl-sim", static_cast<std::uint64_t>(frames), !o.quiet);
   double simulate_seconds = 0.0;
-  std::vector<double> late_ms;  // --publish: how late each frame went out after its stamp
+  // Holds back the pipeline once in_flight frames wait to be written or are not yet due.
+  std::unique_ptr<PacedWriter> writer;
+  if (!lcm_outputs.empty())
+    writer = std::make_unique<PacedWriter>(lcm_outputs, out.publish, in_flight);
   const auto wall_start = std::chrono::steady_clock::now();
-  auto publish_start = wall_start;  // --publish: when the first frame went out
   const auto work = [&](std::size_t frame, std::size_t slot_index) {
     const int k = static_cast<int>(frame);
     FrameSlot& slot = slots[slot_index];
@@ -265,20 +260,14 @@ void run_simulation(const SimOptions& o) {
     FrameSlot& slot = slots[slot_index];
     const std::int64_t utime = trajectory.utimes[k];
     simulate_seconds += slot.render_seconds;
-    if (out.publish) {
-      // Live: the first frame goes out when it is ready, frame k at its own time after it (the
-      // sensor rate).
-      if (k == 0) publish_start = std::chrono::steady_clock::now();
-      const auto due = publish_start + std::chrono::microseconds(utime - trajectory.utimes.front());
-      std::this_thread::sleep_until(due);
-      late_ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due)
-              .count());
-    }
-    if (!lcm_outputs.empty()) {
-      write_wheel_until(utime);  // the estimator's poses up to the frame's time come before it
-      for (const EncodedMessage& m : slot.messages)
-        for (auto& output : lcm_outputs) output->write(m.channel, m.utime, m.bytes);
+    if (writer) {
+      // The estimator's poses up to the frame's time come before it, and after the last frame
+      // the poses that bracket it.
+      std::vector<EncodedMessage> batch;
+      wheel_until(utime, batch);
+      for (EncodedMessage& m : slot.messages) batch.push_back(std::move(m));
+      if (k + 1 == frames) wheel_until(INT64_MAX, batch);
+      writer->push(utime - trajectory.utimes.front(), std::move(batch));
     }
     const std::uint8_t* rgb = o.camera.rgb ? slot.image.rgb.data() : nullptr;
     if (tum) tum->write(utime, slot.depth_mm.data(), rgb, trajectory.T_map_cam[k]);
@@ -288,7 +277,7 @@ void run_simulation(const SimOptions& o) {
     progress.update(static_cast<std::uint64_t>(k + 1));
   };
   ordered_pipeline(static_cast<std::size_t>(frames), in_flight, work, finish);
-  write_wheel_until(INT64_MAX);  // the poses after the last frame, which bracket it
+  if (writer) writer->finish();
   progress.finish();
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -325,8 +314,8 @@ void run_simulation(const SimOptions& o) {
         "noise %.2f ms/frame, %d threads, %zu frames in flight)\n",
         frames, o.camera.intrinsics.width, o.camera.intrinsics.height, trajectory.length_m,
         frames / wall_seconds, ms, o.threads > 0 ? o.threads : hardware_threads(), in_flight);
-    if (out.publish) {
-      const Lateness late = summarise_lateness(late_ms);
+    if (out.publish && writer) {
+      const Lateness late = summarise_lateness(writer->late_ms());
       std::printf(
           "raymcl-sim: published at the frame stamps, late by %.2f ms median, %.2f ms max\n",
           late.median_ms, late.max_ms);
