@@ -136,9 +136,11 @@ void encode_rig_frames(const SimOptions& o, const Trajectory& trajectory, int k,
 }
 
 /// Frames in flight at once: enough for every thread to work on its own frame while the
-/// in-order writer waits for the oldest, and one more being written.
+/// in-order writer waits for the oldest, and one more being written. TBB runs no more threads
+/// than the machine has, so more slots than that would only hold memory (≈ 6 MB each at 640×480).
 std::size_t frames_in_flight(int threads) {
-  return 2 * static_cast<std::size_t>(threads > 0 ? threads : hardware_threads()) + 1;
+  const int workers = threads > 0 ? std::min(threads, hardware_threads()) : hardware_threads();
+  return 2 * static_cast<std::size_t>(std::max(workers, 1)) + 1;
 }
 
 /// Median and maximum of how late (ms) the live frames went out after their stamps.
