@@ -54,7 +54,8 @@ ParticleFilter::ParticleFilter(const Map& map, const FreeSpace* free_space,
       likelihood_(config.likelihood),
       scorer_(likelihood_),
       monitor_(config.monitor),
-      relocalizer_(config.relocalization, candidate_seed(config.seed)) {
+      relocalizer_(config.relocalization, candidate_seed(config.seed),
+                   config.likelihood.tempering) {
   if (config.initial_particles < 1 || config.global_particles < 1 ||
       config.global_particles_min < 1 || !(config.global_particles_per_m2 >= 0.0))
     throw std::invalid_argument("filter: particle counts must be positive");

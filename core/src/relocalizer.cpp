@@ -9,8 +9,10 @@
 
 namespace raymcl {
 
-Relocalizer::Relocalizer(const RelocalizerParams& params, std::uint64_t seed)
-    : params_(params), seed_(seed) {
+Relocalizer::Relocalizer(const RelocalizerParams& params, std::uint64_t seed, double tempering)
+    : params_(params), seed_(seed), switch_threshold_(params.switch_log_ratio * tempering) {
+  if (!(tempering >= 0.0) || !std::isfinite(tempering))
+    throw std::invalid_argument("relocalizer: tempering must be finite and >= 0");
   if (!(params.switch_log_ratio > 0.0) || !(params.max_search_s > params.min_lead_s) ||
       !(params.min_lead_s >= 0.0) || !(params.cooldown_s >= 0.0) ||
       !(params.confirm_distance_m >= 0.0) || !(params.confirm_heading_deg >= 0.0) ||
@@ -80,7 +82,7 @@ RelocalizationEvent Relocalizer::step(const Weigh& weigh, double cloud_log_evide
   age_s_ += seconds;
   lead_s_ = log_ratio_ > 0.0 ? lead_s_ + seconds : 0.0;
 
-  if (log_ratio_ >= params_.switch_log_ratio && lead_s_ >= params_.min_lead_s)
+  if (log_ratio_ >= switch_threshold_ && lead_s_ >= params_.min_lead_s)
     return RelocalizationEvent::kSwitched;
   double mass = 0.0;
   const PoseEstimate estimate =
@@ -95,7 +97,7 @@ RelocalizationEvent Relocalizer::step(const Weigh& weigh, double cloud_log_evide
     drop(false);
     return RelocalizationEvent::kConfirmed;
   }
-  if (age_s_ >= params_.max_search_s || log_ratio_ <= -params_.switch_log_ratio) {
+  if (age_s_ >= params_.max_search_s || log_ratio_ <= -switch_threshold_) {
     drop(true);
     return RelocalizationEvent::kAbandoned;
   }

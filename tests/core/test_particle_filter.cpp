@@ -264,10 +264,23 @@ TEST(ParticleFilter, GlobalSearchKeepsTheCameraAmongItsHypotheses) {
   EXPECT_GE(found[1], found[0] + 3);
 }
 
-TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
-  // At frame 25 the camera is carried from the corridor into a room 4 m away and turned
-  // around; the odometry does not see it. Found again = within 0.75 m from then on (the far
-  // walls of a room pin the position less tightly than the corridor's).
+namespace {
+
+/// The real-depth calibration (maps/redkitchen/raymcl.yaml, README "Tuning"): each frame counts
+/// as a tenth of its pixels. The relocalizer's threshold scales with it (switch_log_ratio is in
+/// untempered nats), so recovery needs no retuning.
+LikelihoodParams real_depth_calibration() {
+  LikelihoodParams p;
+  p.sigma2 = 0.003;
+  p.tempering = 0.1;
+  return p;
+}
+
+/// At frame 25 the camera is carried from the corridor into a room 4 m away and turned around;
+/// the odometry does not see it. Found again = within 0.75 m from then on (the far walls of a
+/// room pin the position less tightly than the corridor's). Returns the seeds of 1–3 found within
+/// 3 s.
+int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what) {
   Scene& s = scene();
   Walk walk;
   walk.T_map_body = kidnap_walk(25, 50);
@@ -277,6 +290,7 @@ TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
     FilterConfig config;
     config.initial_particles = 300;
     config.seed = seed;
+    config.likelihood = likelihood;
     ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
     filter.init_gaussian(walk.T_map_body[0], sigma_of(0.2, 0.05, 2, 5));
     std::vector<FilterEstimate> estimates;
@@ -285,17 +299,29 @@ TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
     int settled = static_cast<int>(errors.size());
     while (settled > 0 && errors[settled - 1] < 0.75) --settled;
     const double after_s = (settled - 25) * 0.1;
-    std::printf("kidnap, seed %d: found again %.1f s after the jump, %d searches\n",
+    std::printf("kidnap (%s), seed %d: found again %.1f s after the jump, %d searches\n", what,
                 static_cast<int>(seed), after_s, estimates.back().searches);
     found += settled < static_cast<int>(errors.size()) && after_s <= 3.0;
-    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << seed;
+    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << what << " " << seed;
   }
-  EXPECT_EQ(found, 3);
+  return found;
 }
 
-TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
-  // For 1 s a box the map lacks stands right in front of the camera: the fit collapses, a search
-  // may run, but nothing better than the tracked place exists, so the cloud is never replaced.
+}  // namespace
+
+TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
+  EXPECT_EQ(kidnapped_camera_found(LikelihoodParams{}, "defaults"), 3);
+}
+
+TEST(ParticleFilter, FindsAKidnappedCameraAgainWithTheRealDepthCalibration) {
+  EXPECT_EQ(kidnapped_camera_found(real_depth_calibration(), "real-depth calibration"), 3);
+}
+
+namespace {
+
+/// For 1 s a box the map lacks stands right in front of the camera: the fit collapses, a search
+/// may run, but nothing better than the tracked place exists, so the cloud is never replaced.
+void expect_blocked_view_is_no_kidnapping(const LikelihoodParams& likelihood) {
   Scene& s = scene();
   Walk walk;
   walk.T_map_body = test::corridor_body_walk(50);
@@ -304,6 +330,7 @@ TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
     FilterConfig config;
     config.initial_particles = 300;
     config.seed = seed;
+    config.likelihood = likelihood;
     ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
     filter.init_gaussian(walk.T_map_body[0], sigma_of(0.1, 0.02, 1, 3));
     std::vector<FilterEstimate> estimates;
@@ -312,6 +339,16 @@ TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
     EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.3) << seed;
     EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << seed;
   }
+}
+
+}  // namespace
+
+TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
+  expect_blocked_view_is_no_kidnapping(LikelihoodParams{});
+}
+
+TEST(ParticleFilter, ABlockedViewIsNoKidnappingWithTheRealDepthCalibration) {
+  expect_blocked_view_is_no_kidnapping(real_depth_calibration());
 }
 
 TEST(ParticleFilter, TracksWithoutAnyOdometry) {

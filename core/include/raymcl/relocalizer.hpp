@@ -24,7 +24,9 @@ namespace raymcl {
 struct RelocalizerParams {
   bool enabled = true;              ///< Search when the monitor suspects a kidnapping.
   double switch_log_ratio = 20.0;   ///< Evidence (nats) the candidate must gain over the cloud,
-                                    ///< summed over the frames after its search, to replace it...
+                                    ///< summed over the frames after its search, to replace it,
+                                    ///< in nats of the untempered pixel likelihood: the test
+                                    ///< compares the tempered Λ with this × tempering...
   double min_lead_s = 1.0;          ///< ... while leading without a break for this long (s): a
                                     ///< person or a door in front of the camera for a moment can
                                     ///< make a wrong place look better, a real kidnapping lasts.
@@ -52,12 +54,18 @@ class Relocalizer {
   using Weigh = std::function<void(ParticleCloud&)>;
 
   /// `seed` keys the candidate's own random streams (never shared with the filter's cloud).
-  Relocalizer(const RelocalizerParams& params, std::uint64_t seed);
+  /// `tempering` is the likelihood's (LikelihoodParams::tempering): the evidence Λ sums is
+  /// tempered, so the switch threshold is switch_log_ratio × tempering, and a calibration that
+  /// counts each frame as a tenth of its pixels needs no retuned relocalizer (docs/filter.md §7).
+  /// Preconditions (std::invalid_argument): the params' bounds, tempering finite and ≥ 0.
+  Relocalizer(const RelocalizerParams& params, std::uint64_t seed, double tempering = 1.0);
 
   bool active() const { return active_; }
   const ParticleCloud& candidate() const { return candidate_; }
-  /// Evidence gained by the candidate so far (nats).
+  /// Evidence gained by the candidate so far (tempered nats).
   double log_ratio() const { return log_ratio_; }
+  /// The Λ a candidate must reach to switch (and −Λ to lose): switch_log_ratio × tempering.
+  double switch_threshold() const { return switch_threshold_; }
   /// Searches started since construction.
   int searches() const { return searches_; }
 
@@ -96,6 +104,7 @@ class Relocalizer {
 
   RelocalizerParams params_;
   std::uint64_t seed_;
+  double switch_threshold_;  ///< switch_log_ratio × the likelihood's tempering.
   ParticleCloud candidate_;
   bool active_ = false;
   bool fresh_ = false;  ///< The candidate's weights still carry its search frame.
