@@ -8,6 +8,8 @@
 # on simulated, independent pixel noise; with them the posterior on real data is overconfident
 # (under 5 % of estimates within their 3-sigma ellipse). These two values are a property of the
 # sensor and of fused maps, not of this kitchen: use them for any real camera in a scanned map.
+# The relocalizer's switch threshold scales with the tempering (recovery.switch_log_ratio is in
+# untempered nats), so kidnap recovery needs no other change.
 #
 # There is no map file here: the map is fused from the recording itself by `make redkitchen`
 # (scripts/redkitchen.sh; README "Getting a map"), which passes it with --map:
