@@ -52,7 +52,7 @@ ParticleFilter::ParticleFilter(const Map& map, const FreeSpace* free_space,
       sensors_(make_sensors(map, cameras, config.likelihood.d_max)),
       config_(config),
       likelihood_(config.likelihood),
-      scorer_(likelihood_),
+      scorer_(likelihood_, config.scoring),
       monitor_(config.monitor),
       relocalizer_(config.relocalization, candidate_seed(config.seed)) {
   if (config.initial_particles < 1 || config.global_particles < 1 ||

@@ -146,6 +146,20 @@ RayCaster::RayCaster(const Map& map, std::vector<Eigen::Vector3f> rays_cam,
     lane_dirs_[2 * lanes + l] = d.z();
   }
 
+  double extent_sum = 0.0;
+  int extent_groups = 0;
+  for (std::size_t g = 0; g < group_count_; ++g) {
+    if (group_sizes_[g] < 2) continue;
+    Eigen::AlignedBox2f box;
+    for (int k = 0; k < group_sizes_[g]; ++k) {
+      const Eigen::Vector3f& d = rays_cam_[group_rays_[g * K + k]];
+      box.extend(Eigen::Vector2f(d.x() / d.z(), d.y() / d.z()));
+    }
+    extent_sum += box.diagonal().norm();
+    ++extent_groups;
+  }
+  group_extent_ = extent_groups > 0 ? extent_sum / extent_groups : 0.0;
+
   mode_ = options.mode;
   if (mode_ == RayCastMode::kAuto) {
     distinct_hit_share_ = measure_distinct_hit_share();
@@ -271,6 +285,74 @@ void RayCaster::trace_packets(const Pose3d& T_map_cam, const unsigned* groups, s
     const int size = group_sizes_[groups[i]];
     for (int k = 0; k < size; ++k)
       depth[rays[k]] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[k] : inf;
+  }
+}
+
+void RayCaster::render_across(const Pose3d* T_map_cam, int count, float* depth) const {
+  if (count < 1 || count > packet_width_)
+    throw std::invalid_argument("RayCaster::render_across: need 1 <= count <= packet_width");
+  const FlushDenormalsScope flush_denormals;
+  switch (packet_width_) {
+    case 16:
+      trace_across<16>(T_map_cam, count, depth);
+      break;
+    case 8:
+      trace_across<8>(T_map_cam, count, depth);
+      break;
+    default:
+      trace_across<4>(T_map_cam, count, depth);
+      break;
+  }
+}
+
+template <int K>
+void RayCaster::trace_across(const Pose3d* T_map_cam, int count, float* depth) const {
+  const float inf = std::numeric_limits<float>::infinity();
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+
+  // Lane k is pose k (padding lanes repeat pose 0 and are masked off): its origin is set once,
+  // its rotation kept as structure-of-arrays so the per-ray direction loop vectorises.
+  alignas(64) typename Packet<K>::RayHit rh;
+  alignas(64) int valid[K];
+  alignas(64) float r[9][K];
+  detail::init_packet_lanes<K>(rh, 0.f, 0.f, 0.f, options_.min_range);
+  for (int k = 0; k < K; ++k) {
+    const Pose3d& T = T_map_cam[k < count ? k : 0];
+    const Eigen::Matrix3f R = T.linear().cast<float>();
+    const Eigen::Vector3f o = T.translation().cast<float>();
+    rh.ray.org_x[k] = o.x();
+    rh.ray.org_y[k] = o.y();
+    rh.ray.org_z[k] = o.z();
+    for (int i = 0; i < 9; ++i) r[i][k] = R(i / 3, i % 3);
+    valid[k] = k < count ? -1 : 0;
+  }
+
+  // Rays in the Z-order of the groups, so consecutive packets stay in the same BVH nodes.
+  const std::size_t lanes = group_rays_.size();
+  const std::size_t rays = rays_cam_.size();
+  const float* dx = lane_dirs_.data();
+  const float* dy = dx + lanes;
+  const float* dz = dy + lanes;
+  for (std::size_t g = 0; g < group_count_; ++g) {
+    const std::size_t base = g * static_cast<std::size_t>(packet_width_);
+    for (int j = 0; j < group_sizes_[g]; ++j) {
+      const float x = dx[base + j], y = dy[base + j], z = dz[base + j];
+      for (int k = 0; k < K; ++k) {
+        // The same expression as the single-pose paths, per lane.
+        rh.ray.dir_x[k] = r[0][k] * x + r[1][k] * y + r[2][k] * z;
+        rh.ray.dir_y[k] = r[3][k] * x + r[4][k] * y + r[5][k] * z;
+        rh.ray.dir_z[k] = r[6][k] * x + r[7][k] * y + r[8][k] * z;
+        rh.ray.tfar[k] = options_.max_range;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      Packet<K>::intersect(valid, map_.scene(), &context, &rh);
+      const unsigned ray = group_rays_[base + j];
+      for (int k = 0; k < count; ++k)
+        depth[k * rays + ray] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[k] : inf;
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace raymcl {
@@ -22,7 +23,82 @@ constexpr double kTraceCell = 2.0;
 /// A cloud spanning at most this (m) in x and y is traced in index order.
 constexpr double kCompactCloud = 4.0 * kTraceCell;
 
+/// Metres per radian of heading in block_trace_order: a typical indoor depth (3 m), at which a
+/// heading difference moves a ray's hit as far as the same difference in position.
+constexpr double kHeadingScale = 3.0;
+
+/// Interleaves the low 10 bits of v with two zeros between bits (one axis of a 3D Morton code).
+std::uint32_t spread_bits_3d(std::uint32_t v) {
+  v &= 0x3ff;
+  v = (v | (v << 16)) & 0x030000ff;
+  v = (v | (v << 8)) & 0x0300f00f;
+  v = (v | (v << 4)) & 0x030c30c3;
+  v = (v | (v << 2)) & 0x09249249;
+  return v;
+}
+
+/// Stable LSD radix sort of (key << 32 | index) entries on the 32 key bits, 8 at a time.
+void radix_sort_keys(std::vector<std::uint64_t>& order, std::vector<std::uint64_t>& scratch) {
+  scratch.resize(order.size());
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::size_t start[257] = {};
+    for (const std::uint64_t e : order) ++start[((e >> shift) & 0xff) + 1];
+    for (int b = 0; b < 256; ++b) start[b + 1] += start[b];
+    for (const std::uint64_t e : order) scratch[start[(e >> shift) & 0xff]++] = e;
+    order.swap(scratch);
+  }
+}
+
 }  // namespace
+
+void block_trace_order(const std::vector<Particle>& particles,
+                       const Eigen::Vector3d& view_axis_body, std::vector<std::uint64_t>& order,
+                       std::vector<std::uint64_t>& scratch) {
+  const std::size_t n = particles.size();
+  order.resize(n);
+  if (n == 0) return;
+  // Headings relative to the cloud's mean heading (of the unit vectors), wrapped to (−π, π], so
+  // that a cloud around ±π is not cut in two; kept as float bits in the key half of `order`
+  // until the keys are made.
+  const auto heading_of = [&view_axis_body](const Particle& p) {
+    const Eigen::Vector3d f = p.T_map_body.linear() * view_axis_body;
+    return std::atan2(f.y(), f.x());
+  };
+  double sum_cos = 0.0, sum_sin = 0.0;
+  for (const Particle& p : particles) {
+    const double psi = heading_of(p);
+    sum_cos += std::cos(psi), sum_sin += std::sin(psi);
+  }
+  const double heading0 = std::atan2(sum_sin, sum_cos);
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d t = particles[i].T_map_body.translation();
+    const auto heading =
+        static_cast<float>(std::remainder(heading_of(particles[i]) - heading0, 2.0 * M_PI));
+    std::uint32_t bits;
+    std::memcpy(&bits, &heading, sizeof bits);
+    order[i] = static_cast<std::uint64_t>(bits) << 32 | i;
+    const double v[3] = {t.x(), t.y(), kHeadingScale * heading};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
+  }
+  // One cell size (m) for the three axes, the largest range over 1023 cells.
+  const double step = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / 1023.0;
+  const auto cell = [&](double v, int a) -> std::uint32_t {
+    if (!(step > 0.0) || !(v == v)) return 0;  // All particles alike, or NaN.
+    return static_cast<std::uint32_t>(std::clamp((v - lo[a]) / step, 0.0, 1023.0));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d t = particles[i].T_map_body.translation();
+    const auto bits = static_cast<std::uint32_t>(order[i] >> 32);
+    float heading;
+    std::memcpy(&heading, &bits, sizeof heading);
+    const std::uint64_t key = spread_bits_3d(cell(t.x(), 0)) | spread_bits_3d(cell(t.y(), 1)) << 1 |
+                              spread_bits_3d(cell(kHeadingScale * heading, 2)) << 2;
+    order[i] = key << 32 | i;
+  }
+  radix_sort_keys(order, scratch);
+}
 
 void coherent_trace_order(const std::vector<Particle>& particles,
                           const Eigen::Vector3d& view_axis_body, std::vector<std::uint64_t>& order,
@@ -52,15 +128,8 @@ void coherent_trace_order(const std::vector<Particle>& particles,
     order[i] = key << 32 | i;
   }
   if (compact) return;
-  // Stable LSD radix sort on the 31 key bits, 8 at a time: O(n), ties stay in index order.
-  scratch.resize(n);
-  for (int shift = 32; shift < 64; shift += 8) {
-    std::size_t start[257] = {};
-    for (const std::uint64_t e : order) ++start[((e >> shift) & 0xff) + 1];
-    for (int b = 0; b < 256; ++b) start[b + 1] += start[b];
-    for (const std::uint64_t e : order) scratch[start[(e >> shift) & 0xff]++] = e;
-    order.swap(scratch);
-  }
+  // Stable radix sort on the 31 key bits: O(n), ties stay in index order.
+  radix_sort_keys(order, scratch);
 }
 
 }  // namespace raymcl

@@ -28,6 +28,7 @@ filter:                   # docs/filter.md
   adaptive: true          # KLD-adaptive particle count
   resample_ess_ratio: 0.5 # resample when ESS < ratio * N
   recovery: true          # kidnap detection and relocalization (docs/filter.md section 7)
+  particle_packets: off   # packets across particles: off, on, auto (docs/ray_casting.md 3)
 recovery:                 # the monitor: when the fit of the best particle collapses...
   fast_time_s: 0.3        # time constant of its short-term average (s)
   slow_time_s: 10.0       # time constant of its long-term average (s)

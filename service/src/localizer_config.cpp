@@ -330,6 +330,14 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("adaptive", f.resampling.adaptive);
     s.get_fraction("resample_ess_ratio", f.resampling.ess_ratio);
     s.get("recovery", f.relocalization.enabled);
+    std::string particle_packets = to_string(f.scoring.particle_packets);
+    s.get("particle_packets", particle_packets);
+    if (!parse_particle_packets(particle_packets, f.scoring.particle_packets))
+      s.fail(s.join("particle_packets"),
+             "expected auto, on or off, got '" + particle_packets + "'");
+    s.get("particle_packets_max_spread_ratio", f.scoring.auto_max_spread_ratio);
+    if (!(f.scoring.auto_max_spread_ratio >= 0.0 && f.scoring.auto_max_spread_ratio <= 1e6))
+      s.fail(s.join("particle_packets_max_spread_ratio"), "must be in [0, 1000000]");
   }
   {
     Section s = top.child("recovery");

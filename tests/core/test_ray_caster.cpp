@@ -141,6 +141,86 @@ TEST(RayCaster, PacketWidthsMatchScalarInWillowGarage) {
   EXPECT_GT(finite, 100 * 300 / 2);
 }
 
+namespace {
+
+/// render_across on blocks of 1 .. K nearby poses (a tracking cloud: σ 0.5 m, 10° of yaw) and on
+/// blocks of poses anywhere in [lo, hi], against render_scalar of every pose.
+void expect_across_matches_scalar(const Map& map, const std::vector<Eigen::Vector3f>& rays,
+                                  const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                  int* finite_count) {
+  for (const RayCastMode mode : {RayCastMode::kPackets, RayCastMode::kSingleRays})
+    for (int width : {4, 8, 16}) {
+      const RayCaster caster(map, rays, {8.f, 0.f, width, mode});
+      RandomStream rng(7, 0, 0, StreamPurpose::kTest);
+      std::vector<float> scalar(rays.size()), across(rays.size() * width);
+      std::vector<Pose3d> poses(width);
+      for (int block = 0; block < 24; ++block) {
+        const int count = 1 + block % width;  // Every block size, partial ones included.
+        const bool tracking = block % 2 == 0;
+        const Eigen::Vector3d centre(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
+                                     rng.uniform(lo.z(), hi.z()));
+        const double yaw = rng.uniform(-M_PI, M_PI);
+        for (int k = 0; k < count; ++k)
+          poses[k] =
+              tracking
+                  ? camera_pose(centre.x() + rng.normal(0, 0.5), centre.y() + rng.normal(0, 0.5),
+                                centre.z() + rng.normal(0, 0.05), 0.0, 0.0,
+                                yaw + rng.normal(0, 10 * M_PI / 180))
+                  : camera_pose(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
+                                rng.uniform(lo.z(), hi.z()), rng.normal(0, 0.3), rng.normal(0, 0.3),
+                                rng.uniform(-M_PI, M_PI));
+        caster.render_across(poses.data(), count, across.data());
+        for (int k = 0; k < count; ++k) {
+          caster.render_scalar(poses[k], scalar.data());
+          const float* depth = across.data() + k * rays.size();
+          for (std::size_t i = 0; i < rays.size(); ++i) {
+            if (std::isinf(scalar[i])) {
+              ASSERT_TRUE(std::isinf(depth[i]))
+                  << "width " << width << " block " << block << " lane " << k << " ray " << i;
+            } else {
+              ASSERT_NEAR(depth[i], scalar[i], 1e-4f)
+                  << "width " << width << " block " << block << " lane " << k << " ray " << i;
+              ++*finite_count;
+            }
+          }
+        }
+      }
+      EXPECT_THROW(caster.render_across(poses.data(), 0, across.data()), std::invalid_argument);
+      EXPECT_THROW(caster.render_across(poses.data(), width + 1, across.data()),
+                   std::invalid_argument);
+    }
+}
+
+}  // namespace
+
+TEST(RayCaster, RenderAcrossPosesMatchesScalarOnBundledMaps) {
+  for (const char* name : {"office/office.ply", "room/room.ply"}) {
+    const Map map(load_mesh(std::string(RAYMCL_SOURCE_DIR) + "/maps/" + name));
+    const Eigen::AlignedBox3f box = map.bounds();
+    const Eigen::Vector3d lo = box.min().cast<double>(), size = box.sizes().cast<double>();
+    int finite = 0;
+    const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
+    expect_across_matches_scalar(map, cam.rays(),
+                                 lo + Eigen::Vector3d(0.1, 0.1, 0.3).cwiseProduct(size),
+                                 lo + Eigen::Vector3d(0.9, 0.9, 0.7).cwiseProduct(size), &finite);
+    EXPECT_GT(finite, 50000) << name;                     // Of 2 modes × 744 views × 300 rays.
+    const DecimatedCamera odd(Intrinsics{}, {37, 1, 1});  // A partial last ray group.
+    expect_across_matches_scalar(map, odd.rays(),
+                                 lo + Eigen::Vector3d(0.1, 0.1, 0.3).cwiseProduct(size),
+                                 lo + Eigen::Vector3d(0.9, 0.9, 0.7).cwiseProduct(size), &finite);
+  }
+}
+
+TEST(RayCaster, RenderAcrossPosesMatchesScalarInWillowGarage) {
+  const std::string path = willow_path();
+  if (path.empty()) RAYMCL_SKIP_ALLOWED("shared data absent");
+  const Map map(load_mesh(path));
+  const DecimatedCamera cam(Intrinsics{}, {20, 15, 5});
+  int finite = 0;
+  expect_across_matches_scalar(map, cam.rays(), {1, 1, 0.8}, {57, 43, 2.0}, &finite);
+  EXPECT_GT(finite, 30000);
+}
+
 TEST(RayCaster, ExactlyAxisAlignedRaysHit) {
   // Camera axes exactly along map axes (no cos(π/2) ≈ 6e-17 residue) and an odd image, so the
   // centre ray is exactly (0, 0, 1) and its map direction has two exactly zero components.

@@ -60,7 +60,24 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.budget.margin, d.budget.margin);
     EXPECT_EQ(c.budget.window, d.budget.window);
     EXPECT_EQ(c.budget.rise, d.budget.rise);
+    EXPECT_EQ(c.filter.scoring.particle_packets, d.filter.scoring.particle_packets);
   }
+}
+
+TEST(LocalizerConfig, ParticlePacketsKeys) {
+  LocalizerConfig c;
+  EXPECT_EQ(c.filter.scoring.particle_packets, ParticlePackets::kOff);
+  apply_localizer_yaml(
+      "filter:\n  particle_packets: auto\n  particle_packets_max_spread_ratio: 0.5\n", "t.yaml",
+      "/base", c);
+  EXPECT_EQ(c.filter.scoring.particle_packets, ParticlePackets::kAuto);
+  EXPECT_EQ(c.filter.scoring.auto_max_spread_ratio, 0.5);
+  apply_localizer_yaml("filter:\n  particle_packets: on\n", "t.yaml", "/base", c);
+  EXPECT_EQ(c.filter.scoring.particle_packets, ParticlePackets::kOn);
+  EXPECT_EQ(error_of("filter:\n  particle_packets: yes\n"),
+            "test.yaml: filter.particle_packets: expected auto, on or off, got 'yes'");
+  EXPECT_EQ(error_of("filter:\n  particle_packets_max_spread_ratio: -1\n"),
+            "test.yaml: filter.particle_packets_max_spread_ratio: must be in [0, 1000000]");
 }
 
 TEST(LocalizerConfig, DaemonTimingKeys) {

@@ -378,6 +378,32 @@ TEST_F(BenchTool, BadArgumentsExitTwoWithOneLine) {
   expect_error("--spread sideways", 2, "sideways");
   expect_error("--repeat 0", 2, "--repeat");
   expect_error("--json --markdown", 2, "--markdown");
+  expect_error("--particle-packets sometimes", 2, "--particle-packets");
+}
+
+TEST_F(BenchTool, ParticlePacketsAreSweptInnermost) {
+  const ProgramResult r = run("--map " + kRoom +
+                              " --particles 40,64 --size 16x12 --threads 1 --spread tracking"
+                              " --sigma 0.05,0.05,0.02,0,0,1 --particle-packets off,on,auto"
+                              " --repeat 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 6u) << r.out;
+  const char* expected[] = {"off", "on", "auto"};
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    SCOPED_TRACE(lines[i]);
+    const Json j = JsonParser(lines[i]).parse_document();
+    EXPECT_EQ(j.num("particles"), i < 3 ? 40.0 : 64.0);
+    const std::string mode = j.at("particle_packets").string;
+    EXPECT_EQ(mode, expected[i % 3]);
+    ASSERT_EQ(j.at("particle_packets_used").type, Json::Type::kBool);
+    EXPECT_EQ(j.at("particle_packets_used").number == 1.0, mode != "off");
+    // Only auto measures the spread: a cloud of σ 5 cm and 1° is tighter than a ray group.
+    if (mode == "auto")
+      EXPECT_LT(j.num("spread_ratio"), 1.0);
+    else
+      EXPECT_EQ(j.at("spread_ratio").type, Json::Type::kNull);
+  }
 }
 
 TEST_F(BenchTool, MissingMapExitsOneNamingIt) {

@@ -183,7 +183,8 @@ Scene prepare_scene(const std::string& path, const BenchOptions& options, int fr
 }
 
 ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int threads,
-                        Spread spread, const BenchOptions& options) {
+                        Spread spread, const BenchOptions& options,
+                        ParticlePackets particle_packets) {
   ConfigResult r;
   r.map = scene.path;
   r.map_name = scene.name;
@@ -192,6 +193,7 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   r.size = size;
   r.threads = threads;
   r.spread = spread;
+  r.particle_packets = particle_packets;
   r.load1 = load_average_1min();
   if (spread == Spread::kGlobal && !scene.free_space)
     throw std::runtime_error(scene.path + ": the global spread needs free space, the map has none");
@@ -212,6 +214,7 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
   // The step on a global cloud, not the one-time first-frame search after init_global (which
   // costs up to `rounds` more ray-cast stages; README "Tuning").
   config.global_search.rounds = 0;
+  config.scoring.particle_packets = particle_packets;
   std::vector<std::vector<float>> measured(scene.frames.size());
   for (std::size_t f = 0; f < scene.frames.size(); ++f)
     camera.decimate(scene.frames[f].depth_mm.data(), config.likelihood.d_min,
@@ -298,6 +301,8 @@ ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int t
     initialise(static_cast<std::size_t>(i));
     const StepTimes s = step();
     if (s.resampled) ++r.resampled;
+    r.particle_packets_used = filter.scorer().used_particle_packets();
+    r.spread_ratio = filter.scorer().spread_ratio();
     cpu_s += s.cpu_s;
     cpu.push_back(s.cpu_s * 1e3);
     update_cpu.push_back(s.update_cpu_s * 1e3);

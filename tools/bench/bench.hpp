@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "raymcl/camera_model.hpp"
+#include "raymcl/cloud_scorer.hpp"
 #include "raymcl/free_space.hpp"
 #include "raymcl/map.hpp"
 #include "raymcl/pose.hpp"
@@ -40,6 +41,10 @@ struct BenchOptions {
   std::vector<ImageSize> sizes{{20, 15}, {40, 30}, {80, 60}};  ///< Likelihood image sizes.
   std::vector<int> threads{1, 2};                              ///< Thread limits (ThreadLimit).
   std::vector<Spread> spreads{Spread::kTracking, Spread::kGlobal};  ///< Cloud spreads.
+  std::vector<ParticlePackets> particle_packets{
+      CloudScorerParams{}
+          .particle_packets};  ///< The
+                               ///< scorer's modes (innermost sweep); the filter's default.
   int repeat = 10;             ///< Timed steps per configuration (after one warm-up step).
   int min_repeat = 3;          ///< Timed steps always run, whatever max_seconds says.
   double max_seconds = 0.0;    ///< Stop a configuration's repeats once its timed steps took this
@@ -105,7 +110,11 @@ struct ConfigResult {
   ImageSize size;
   int threads = 0;
   Spread spread = Spread::kTracking;
-  int repeats = 0;       ///< Timed steps actually run.
+  ParticlePackets particle_packets = ParticlePackets::kAuto;  ///< The scorer's setting.
+  bool particle_packets_used = false;  ///< Whether the timed steps traced across particles.
+  double spread_ratio = 0.0;           ///< CloudScorer::spread_ratio() of the last step (NaN:
+                                       ///< not measured, i.e. not kAuto).
+  int repeats = 0;                     ///< Timed steps actually run.
   int resampled = 0;     ///< Timed steps in which the filter resampled (should be all).
   int valid_pixels = 0;  ///< Valid pixels of the decimated measured image.
   StageTimes ms;
@@ -143,7 +152,8 @@ struct ConfigResult {
 /// Times one configuration: ThreadLimit(threads); filter with a fixed count (KLD off) that
 /// resamples every step; per repeat re-initialise, predict a 0.1 m forward VO delta, update.
 ConfigResult run_config(const Scene& scene, int particles, ImageSize size, int threads,
-                        Spread spread, const BenchOptions& options);
+                        Spread spread, const BenchOptions& options,
+                        ParticlePackets particle_packets = ParticlePackets::kAuto);
 
 /// Output formats.
 std::string json_line(const ConfigResult& r);

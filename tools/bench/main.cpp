@@ -128,6 +128,16 @@ BenchOptions options_from(const po::variables_map& vm, const BenchOptions& defau
       }
     }
   }
+  if (vm.count("particle-packets")) {
+    o.particle_packets.clear();
+    for (const std::string& item :
+         split_list(vm["particle-packets"].as<std::vector<std::string>>(), "--particle-packets")) {
+      ParticlePackets mode;
+      if (!parse_particle_packets(item, mode))
+        throw UsageError("--particle-packets: '" + item + "' is not auto, on or off");
+      o.particle_packets.push_back(mode);
+    }
+  }
   o.repeat =
       static_cast<int>(parse_integer(vm["repeat"].as<std::string>(), "--repeat", 1, 1000000));
   o.min_repeat = static_cast<int>(
@@ -183,6 +193,9 @@ int main(int argc, char** argv) {
       "spread", po::value<std::vector<std::string>>()->composing(),
       "tracking (Gaussian of --sigma around the true pose), global (uniform free space) and/or "
       "trajectory (Gaussian of --sigma around every --poses pose); default tracking,global")(
+      "particle-packets", po::value<std::vector<std::string>>()->composing(),
+      "the scorer's packets across particles: auto, on and/or off, swept innermost so that the "
+      "settings of one configuration run one after another (default off, the filter's)")(
       "poses", po::value<std::string>(),
       "TUM trajectory (camera optical frame in the map): true poses of the measured frames, "
       "evenly spaced along it, one per step (default: one sampled free-space pose per map)")(
@@ -268,23 +281,26 @@ int main(int argc, char** argv) {
     if (!json && !markdown) std::cout << table_header() << "\n";
     std::cout.flush();
     const std::size_t per_map = options.spreads.size() * options.sizes.size() *
-                                options.threads.size() * options.particles.size();
+                                options.threads.size() * options.particles.size() *
+                                options.particle_packets.size();
     tools::ProgressBar progress("raymcl-bench", per_map * options.maps.size(), !vm.count("quiet"));
     for (const std::string& path : options.maps) {
       const Scene scene = prepare_scene(path, options, options.repeat + 1);
       for (const Spread spread : options.spreads)
         for (const ImageSize size : options.sizes)
           for (const int threads : options.threads)
-            for (const int particles : options.particles) {
-              progress.update(results.size(), scene.name);
-              results.push_back(run_config(scene, particles, size, threads, spread, options));
-              progress.finish();
-              const ConfigResult& r = results.back();
-              std::cout << (json       ? json_line(r)
-                            : markdown ? markdown_row(r)
-                                       : table_row(r))
-                        << std::endl;
-            }
+            for (const int particles : options.particles)
+              for (const ParticlePackets packets : options.particle_packets) {
+                progress.update(results.size(), scene.name);
+                results.push_back(
+                    run_config(scene, particles, size, threads, spread, options, packets));
+                progress.finish();
+                const ConfigResult& r = results.back();
+                std::cout << (json       ? json_line(r)
+                              : markdown ? markdown_row(r)
+                                         : table_row(r))
+                          << std::endl;
+              }
     }
     progress.finish();
     if (!png.empty())

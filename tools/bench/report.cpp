@@ -50,6 +50,9 @@ std::string json_line(const ConfigResult& r) {
   s += ",\"load1\":" + num(r.load1);
   s += ",\"ray_cast_mode\":" + json_string(r.ray_cast_mode);
   s += ",\"coherence\":" + tools::json_number(r.coherence, "%.9g");
+  s += ",\"particle_packets\":" + json_string(to_string(r.particle_packets));
+  s += ",\"particle_packets_used\":" + std::string(r.particle_packets_used ? "true" : "false");
+  s += ",\"spread_ratio\":" + tools::json_number(r.spread_ratio, "%.9g");
   s += ",\"update_cpu_ms\":" + num(r.update_cpu_ms);
   s += ",\"particles_at_10hz_cpu\":" + std::to_string(r.particles_at_10hz_cpu);
   if (r.prototype.run) {

@@ -36,6 +36,7 @@ struct FilterConfig {
   int global_particles_min = 5000;        ///< ... and at least this many.
   std::uint64_t seed = 1;                 ///< Fixes every random draw together with the inputs.
   LikelihoodParams likelihood;            ///< Measurement model (docs/measurement_model.md).
+  CloudScorerParams scoring;              ///< How the cloud is ray-cast (docs/ray_casting.md §3).
   MotionNoiseParams motion;               ///< Prediction noise (docs/filter.md §3).
   ResamplingParams resampling;            ///< ESS trigger and KLD-adaptive count (§5).
   ClusterParams cluster;                  ///< Clustering for the heaviest-cluster estimate.
@@ -122,6 +123,8 @@ class ParticleFilter {
   const std::vector<Particle>& particles() const { return cloud_.particles; }
   const std::vector<double>& weights() const { return cloud_.weights; }
   const StepTimings& timings() const { return timings_; }
+  /// The cloud's scorer (how the last weighing ray-cast it).
+  const CloudScorer& scorer() const { return scorer_; }
   const FilterConfig& config() const { return config_; }
   int camera_count() const { return static_cast<int>(sensors_.size()); }
   const CameraSensor& sensor(int camera) const { return sensors_.at(camera); }

@@ -48,6 +48,12 @@ class RayCaster {
   /// Same as render() with single rays in input order (rtcIntersect1): the reference the packet
   /// path is tested against.
   void render_scalar(const Pose3d& T_map_cam, float* depth) const;
+  /// Packets across poses (docs/ray_casting.md §3): the rays seen from `count` camera poses
+  /// T_map_cam[0 .. count), 1 <= count <= packet_width(), with one packet per ray whose lanes are
+  /// that ray from each pose (the lanes of the missing poses masked off). Pose k's depths go to
+  /// depth[k · ray_count() .. (k + 1) · ray_count()), +infinity for a miss. Always packets,
+  /// whatever mode(): nearby poses make nearly parallel lanes even where the map is fine.
+  void render_across(const Pose3d* T_map_cam, int count, float* depth) const;
 
   std::size_t ray_count() const { return rays_cam_.size(); }
   int packet_width() const { return packet_width_; }
@@ -64,6 +70,11 @@ class RayCaster {
   /// (mode given, or no sample view saw anything).
   double coherence() const { return distinct_hit_share_; }
 
+  /// Mean angular size (rad) of a ray group: the diagonal of the bounding box of its rays'
+  /// x/z, y/z, over the groups of at least two rays (0 when there are none). How far apart the
+  /// lanes of one image's packets are, to compare packets across poses with.
+  double group_extent() const { return group_extent_; }
+
   /// Packet width this CPU supports best (16, 8 or 4).
   static int native_packet_width();
 
@@ -74,6 +85,8 @@ class RayCaster {
   template <int K>
   void trace_packets(const Pose3d& T_map_cam, const unsigned* groups, std::size_t count,
                      float* depth) const;
+  template <int K>
+  void trace_across(const Pose3d* T_map_cam, int count, float* depth) const;
   void trace_single(const Pose3d& T_map_cam, const unsigned* groups, std::size_t count,
                     float* depth, unsigned* prim_ids) const;
   double measure_distinct_hit_share() const;
@@ -84,6 +97,7 @@ class RayCaster {
   int packet_width_ = 4;
   RayCastMode mode_ = RayCastMode::kPackets;
   double distinct_hit_share_;
+  double group_extent_ = 0.0;
   std::size_t group_count_ = 0;
   // Group g occupies lanes [g·K, (g+1)·K) of these, K = packet_width_: the ray index of each
   // lane (padding lanes repeat the group's last ray and are masked off), the directions as

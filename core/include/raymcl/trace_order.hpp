@@ -20,4 +20,13 @@ void coherent_trace_order(const std::vector<Particle>& particles,
                           const Eigen::Vector3d& view_axis_body, std::vector<std::uint64_t>& order,
                           std::vector<std::uint64_t>& scratch);
 
+/// The order for packets across particles (docs/ray_casting.md §3), where K consecutive entries
+/// are one packet's lanes and must look alike: a 3D Z-order curve over the particles' x, y (m)
+/// and heading of `view_axis_body` relative to the cloud's mean heading (wrapped to ±π, scaled
+/// by 3 m per radian), on one grid of 1024 cells along the largest of the three ranges.
+/// Same layout, scratch and precondition as coherent_trace_order; ties in index order.
+void block_trace_order(const std::vector<Particle>& particles,
+                       const Eigen::Vector3d& view_axis_body, std::vector<std::uint64_t>& order,
+                       std::vector<std::uint64_t>& scratch);
+
 }  // namespace raymcl
