@@ -397,6 +397,37 @@ TEST(ParticleFilter, IdenticalForOneAndTwoThreads) {
   expect_same_clouds(searched[0], searched[1]);
 }
 
+TEST(ParticleFilter, PacketsAcrossParticlesIdenticalForOneAndTwoThreadsAndTrack) {
+  // filter.particle_packets on: the blocks of particles are fixed by the sorted cloud, not by
+  // the thread split, so every estimate and particle is the same bits; and it tracks.
+  Scene& s = scene();
+  Walk walk;
+  walk.T_map_body = test::corridor_body_walk(12);
+  FilterConfig config;
+  config.initial_particles = 500;
+  config.seed = 23;
+  config.scoring.particle_packets = ParticlePackets::kOn;
+  std::vector<std::vector<FilterEstimate>> runs(2);
+  std::vector<std::vector<Particle>> clouds(2);
+  std::vector<double> errors;
+  for (int threads = 1; threads <= 2; ++threads) {
+    ThreadLimit limit(threads);
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(walk.T_map_body[0], sigma_of(0.3, 0.05, 1.0, 8));
+    errors = run_walk(filter, walk, 4, &runs[threads - 1]);
+    EXPECT_TRUE(filter.scorer().used_particle_packets());
+    clouds[threads - 1] = filter.particles();
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t k = 0; k < runs[0].size(); ++k) {
+    EXPECT_TRUE(runs[0][k].pose.T_map_body.matrix() == runs[1][k].pose.T_map_body.matrix())
+        << "frame " << k;
+    EXPECT_TRUE(runs[0][k].pose.covariance == runs[1][k].pose.covariance) << "frame " << k;
+  }
+  expect_same_clouds(clouds[0], clouds[1]);
+  EXPECT_LT(errors.back(), 0.3);
+}
+
 TEST(ParticleFilter, RejectsImplausibleVoJump) {
   Scene& s = scene();
   FilterConfig config;
