@@ -83,6 +83,14 @@ std::vector<unsigned> coherent_order(const std::vector<Eigen::Vector3f>& rays) {
   return order;
 }
 
+/// An intersect context flagged coherent: Embree's hint for packets of neighbouring rays.
+RTCIntersectContext coherent_context() {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  return context;
+}
+
 }  // namespace
 
 const char* to_string(RayCastMode mode) {
@@ -255,9 +263,7 @@ void RayCaster::trace_packets(const Pose3d& T_map_cam, const unsigned* groups, s
   const Eigen::Vector3f o = T_map_cam.translation().cast<float>();
   const float inf = std::numeric_limits<float>::infinity();
 
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext context = coherent_context();
 
   // Embree writes only tfar and the hit fields, so origin, tnear, mask etc. are set once.
   alignas(64) typename Packet<K>::RayHit rh;
@@ -308,9 +314,7 @@ void RayCaster::render_across(const Pose3d* T_map_cam, int count, float* depth) 
 template <int K>
 void RayCaster::trace_across(const Pose3d* T_map_cam, int count, float* depth) const {
   const float inf = std::numeric_limits<float>::infinity();
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext context = coherent_context();
 
   // Lane k is pose k (padding lanes repeat pose 0 and are masked off): its origin is set once,
   // its rotation kept as structure-of-arrays so the per-ray direction loop vectorises.

@@ -74,8 +74,8 @@ motion:                   # docs/filter.md eq. 3.1: noise per metre, per radian 
   rot_per_metre: 0.01     # sigma (rad) over 1 m travelled
   trans_per_second: 0.01  # sigma (m) of the random walk over 1 s
   rot_per_second: 0.005   # sigma (rad) of the random walk over 1 s
-  accel_trans: 1.0        # without odometry: sigma of the velocity change over 1 s ((m/s)/sqrt(s))
-  accel_rot: 2.0          # ... of the turn rate ((rad/s)/sqrt(s))
+  accel_trans: 0.2        # without odometry: sigma of the velocity change over 1 s ((m/s)/sqrt(s))
+  accel_rot: 0.5          # ... of the turn rate ((rad/s)/sqrt(s))
   no_odometry_inflation: 2.0  # pose noise multiplier without odometry
   initial_speed_sigma: 0.5  # sigma (m/s) of a new particle's unknown velocity
   initial_turn_sigma: 0.5   # sigma (rad/s) of its unknown turn rate

@@ -24,9 +24,11 @@ struct MotionNoiseParams {
   double rot_per_metre = 0.01;     ///< σ (rad) a rotation accumulates over 1 m travelled.
   double trans_per_second = 0.01;  ///< σ (m) of the random walk over 1 s, moving or not.
   double rot_per_second = 0.005;   ///< σ (rad) of the random walk over 1 s.
-  double accel_trans = 1.0;  ///< Without odometry: σ ((m/s)/√s) of a particle's velocity change
-                             ///< over 1 s (a hand-held camera's acceleration; README "Tuning").
-  double accel_rot = 2.0;    ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change.
+  double accel_trans = 0.2;  ///< Without odometry: σ ((m/s)/√s) of a particle's velocity change
+                             ///< over 1 s. 1.0 tracks a camera that never has VO far better
+                             ///< (README "Tuning"), but loses VO dropouts: not the default.
+  double accel_rot = 0.5;    ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change
+                             ///< (2.0 for a camera that never has VO).
   double no_odometry_inflation = 2.0;  ///< Multiplies the pose noise when predicting without
                                        ///< odometry.
   double initial_speed_sigma = 0.5;    ///< σ (m/s, per axis) of the velocity a new particle starts
