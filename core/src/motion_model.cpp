@@ -11,10 +11,11 @@ namespace raymcl {
 namespace {
 
 void check_params(const MotionNoiseParams& p) {
-  const double values[] = {p.trans_per_metre,     p.trans_per_radian,  p.rot_per_radian,
-                           p.rot_per_metre,       p.trans_per_second,  p.rot_per_second,
-                           p.accel_trans,         p.accel_rot,         p.no_odometry_inflation,
-                           p.initial_speed_sigma, p.initial_turn_sigma};
+  const double values[] = {p.trans_per_metre,       p.trans_per_radian,   p.rot_per_radian,
+                           p.rot_per_metre,         p.trans_per_second,   p.rot_per_second,
+                           p.accel_trans,           p.accel_rot,          p.no_odometry_inflation,
+                           p.initial_speed_sigma,   p.initial_turn_sigma, p.accel_trans_no_odometry,
+                           p.accel_rot_no_odometry, p.odometry_memory};
   for (double v : values) {
     if (!(v >= 0.0) || !std::isfinite(v))
       throw std::invalid_argument("MotionNoiseParams: noise terms must be finite and >= 0");
@@ -127,9 +128,30 @@ Vector6d sample_initial_velocity(const MotionNoiseParams& params, RandomStream& 
   return v;
 }
 
-void predict_particles(ParticleCloud& cloud, const std::optional<Odometry>& odometry, double dt,
-                       const MotionNoiseParams& params, std::uint64_t seed, std::uint64_t frame) {
+Eigen::Vector2d velocity_walk_sigma(double seconds_without_odometry,
+                                    const MotionNoiseParams& params) {
   check_params(params);
+  if (std::isnan(seconds_without_odometry))
+    throw std::invalid_argument("velocity_walk_sigma: NaN time without odometry");
+  // docs/filter.md eq. 3.4: the velocities VO last gave are kept for odometry_memory, then the
+  // walk widens to a camera's own accelerations, which the frames alone must follow.
+  const double memory = params.odometry_memory;
+  double blend = 1.0;  // 0: the VO's velocity is trusted; 1: no odometry for long (or ever).
+  if (seconds_without_odometry <= memory)
+    blend = 0.0;
+  else if (std::isfinite(seconds_without_odometry) && memory > 0.0)
+    blend = std::min(1.0, (seconds_without_odometry - memory) / memory);
+  const auto lerp = [blend](double a, double b) { return a + blend * (b - a); };
+  return {lerp(params.accel_trans, params.accel_trans_no_odometry),
+          lerp(params.accel_rot, params.accel_rot_no_odometry)};
+}
+
+void predict_particles(ParticleCloud& cloud, const std::optional<Odometry>& odometry, double dt,
+                       double seconds_without_odometry, const MotionNoiseParams& params,
+                       std::uint64_t seed, std::uint64_t frame) {
+  check_params(params);
+  const Eigen::Vector2d accel =
+      odometry ? Eigen::Vector2d::Zero() : velocity_walk_sigma(seconds_without_odometry, params);
   const double seconds = std::isfinite(dt) ? std::max(dt, 0.0) : 0.0;
   std::optional<Matrix6d> factor;  // Once per frame, not once per particle.
   if (odometry && odometry->covariance && valid_motion_covariance(*odometry->covariance))
@@ -147,8 +169,8 @@ void predict_particles(ParticleCloud& cloud, const std::optional<Odometry>& odom
       } else {
         // Constant velocity with a random-walk velocity (docs/filter.md eq. 3.2): the particles
         // whose velocity matches the camera's survive the update, so the cloud learns it.
-        for (int k = 0; k < 3; ++k) p.velocity(k) += params.accel_trans * sqrt_dt * rng.normal();
-        for (int k = 3; k < 6; ++k) p.velocity(k) += params.accel_rot * sqrt_dt * rng.normal();
+        for (int k = 0; k < 3; ++k) p.velocity(k) += accel(0) * sqrt_dt * rng.normal();
+        for (int k = 3; k < 6; ++k) p.velocity(k) += accel(1) * sqrt_dt * rng.normal();
         const Pose3d delta = exp_twist(p.velocity * seconds);
         p.T_map_body = p.T_map_body * sample_noisy_delta(delta, nullptr, seconds,
                                                          params.no_odometry_inflation, params, rng);

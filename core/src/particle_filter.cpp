@@ -159,8 +159,15 @@ void ParticleFilter::predict(const std::optional<Odometry>& odometry, double dt)
   last_odometry_rejected_ = odometry && !plausible_delta(odometry->T_prev_curr, dt, config_.motion);
   last_odometry_used_ = odometry && !last_odometry_rejected_;
   const std::optional<Odometry> used = last_odometry_used_ ? odometry : std::nullopt;
-  predict_particles(cloud_, used, dt, config_.motion, config_.seed, frame_);
-  relocalizer_.predict(used, dt, config_.motion, frame_);
+  // Time since the last odometry at the end of this step (+∞ until the first): how far the
+  // particles' velocities are still the VO's (eq. 3.4).
+  if (last_odometry_used_)
+    seconds_without_odometry_ = 0.0;
+  else if (std::isfinite(dt) && dt > 0.0)
+    seconds_without_odometry_ += dt;
+  predict_particles(cloud_, used, dt, seconds_without_odometry_, config_.motion, config_.seed,
+                    frame_);
+  relocalizer_.predict(used, dt, seconds_without_odometry_, config_.motion, frame_);
   if (std::isfinite(dt) && dt > 0.0) dt_since_update_ += dt;
   lap.into(timings_.predict_ms);
 }

@@ -54,8 +54,10 @@ int Relocalizer::start(int particles, const GlobalPrior& prior,
 }
 
 void Relocalizer::predict(const std::optional<Odometry>& odometry, double dt,
-                          const MotionNoiseParams& motion, std::uint64_t frame) {
-  if (active_) predict_particles(candidate_, odometry, dt, motion, seed_, frame);
+                          double seconds_without_odometry, const MotionNoiseParams& motion,
+                          std::uint64_t frame) {
+  if (active_)
+    predict_particles(candidate_, odometry, dt, seconds_without_odometry, motion, seed_, frame);
 }
 
 RelocalizationEvent Relocalizer::step(const Weigh& weigh, double cloud_log_evidence,

@@ -74,8 +74,14 @@ motion:                   # docs/filter.md eq. 3.1: noise per metre, per radian 
   rot_per_metre: 0.01     # sigma (rad) over 1 m travelled
   trans_per_second: 0.01  # sigma (m) of the random walk over 1 s
   rot_per_second: 0.005   # sigma (rad) of the random walk over 1 s
-  accel_trans: 0.2        # without odometry: sigma of the velocity change over 1 s ((m/s)/sqrt(s))
+  accel_trans: 0.2        # without odometry, up to odometry_memory after the last VO delta: sigma
+                          # of the velocity change over 1 s ((m/s)/sqrt(s)), the VO's velocity kept
   accel_rot: 0.5          # ... of the turn rate ((rad/s)/sqrt(s))
+  accel_trans_no_odometry: 1.0  # from 2 x odometry_memory without VO on (or with none ever): the
+                          # camera's own accelerations, which the frames must follow
+  accel_rot_no_odometry: 2.0  # ... of the turn rate
+  odometry_memory: 2.0    # s the VO's last velocity is trusted; the sigmas then grow linearly over
+                          # as long again (docs/filter.md eq. 3.3)
   no_odometry_inflation: 2.0  # pose noise multiplier without odometry
   initial_speed_sigma: 0.5  # sigma (m/s) of a new particle's unknown velocity
   initial_turn_sigma: 0.5   # sigma (rad/s) of its unknown turn rate

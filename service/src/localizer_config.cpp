@@ -434,6 +434,9 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
           {"rot_per_second", &m.rot_per_second},
           {"accel_trans", &m.accel_trans},
           {"accel_rot", &m.accel_rot},
+          {"accel_trans_no_odometry", &m.accel_trans_no_odometry},
+          {"accel_rot_no_odometry", &m.accel_rot_no_odometry},
+          {"odometry_memory", &m.odometry_memory},
           {"no_odometry_inflation", &m.no_odometry_inflation},
           {"initial_speed_sigma", &m.initial_speed_sigma},
           {"initial_turn_sigma", &m.initial_turn_sigma}}) {

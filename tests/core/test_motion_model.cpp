@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <tuple>
 #include <vector>
 
 #include "raymcl/motion_model.hpp"
@@ -53,7 +55,7 @@ double spread_after_walk(int steps, double seconds, const MotionNoiseParams& p, 
   Odometry odometry;
   odometry.T_prev_curr.translation() = Eigen::Vector3d(1.0 / steps, 0.0, 0.0);
   for (int k = 0; k < steps; ++k)
-    predict_particles(cloud, odometry, seconds / steps, p, 11, static_cast<std::uint64_t>(k));
+    predict_particles(cloud, odometry, seconds / steps, 0.0, p, 11, static_cast<std::uint64_t>(k));
   double sum = 0.0, sum_sq = 0.0;
   for (const Particle& q : cloud.particles) {
     const double y = q.T_map_body.translation().y();  // sideways: no systematic motion
@@ -208,26 +210,63 @@ TEST(MotionModel, CameraOdometryBecomesBodyOdometry) {
 
 TEST(MotionModel, WithoutOdometryParticlesKeepTheirVelocity) {
   MotionNoiseParams p = no_noise();
-  p.accel_trans = p.accel_rot = 0.0;
+  p.accel_trans = p.accel_rot = p.accel_trans_no_odometry = p.accel_rot_no_odometry = 0.0;
   ParticleCloud cloud;
   cloud.particles.assign(3, Particle{});
   cloud.reset_weights();
   Odometry odometry;
   odometry.T_prev_curr = make_pose_rpy(0.05, 0.0, 0.0, 0.0, 0.0, 0.01);
-  predict_particles(cloud, odometry, 0.1, p, 1, 1);  // learns 0.5 m/s, 0.1 rad/s
+  predict_particles(cloud, odometry, 0.1, 0.0, p, 1, 1);  // learns 0.5 m/s, 0.1 rad/s
   EXPECT_NEAR(cloud.particles[0].velocity(0), 0.5, 1e-12);
   EXPECT_NEAR(cloud.particles[0].velocity(5), 0.1, 1e-12);
-  predict_particles(cloud, std::nullopt, 0.2, p, 1, 2);  // coasts 0.1 m more
+  predict_particles(cloud, std::nullopt, 0.2, 0.2, p, 1, 2);  // coasts 0.1 m more
   EXPECT_NEAR(cloud.particles[0].T_map_body.translation().norm(), 0.15, 2e-3);
-  // With acceleration noise the velocities spread as σ = accel·√t.
-  p.accel_trans = 0.5;
-  ParticleCloud many;
-  many.particles.assign(4000, Particle{});
-  many.reset_weights();
-  for (int k = 0; k < 30; ++k) predict_particles(many, std::nullopt, 1.0 / 30, p, 3, k);
-  double sum_sq = 0.0;
-  for (const Particle& q : many.particles) sum_sq += q.velocity(1) * q.velocity(1);
-  EXPECT_NEAR(std::sqrt(sum_sq / 4000.0), 0.5, 0.03);
+}
+
+TEST(MotionModel, VelocityWalkWidensWithTheTimeWithoutOdometry) {
+  MotionNoiseParams p;
+  p.accel_trans = 0.2;
+  p.accel_rot = 0.5;
+  p.accel_trans_no_odometry = 1.0;
+  p.accel_rot_no_odometry = 2.0;
+  p.odometry_memory = 2.0;
+  // eq. 3.4: the VO's velocity is kept for odometry_memory, then the walk widens linearly to the
+  // camera's own accelerations over as long again; a camera that never had VO has those at once.
+  for (const auto& [seconds, trans, rot] : {std::tuple{0.0, 0.2, 0.5},
+                                            {2.0, 0.2, 0.5},
+                                            {3.0, 0.6, 1.25},
+                                            {4.0, 1.0, 2.0},
+                                            {60.0, 1.0, 2.0},
+                                            {std::numeric_limits<double>::infinity(), 1.0, 2.0},
+                                            {-1.0, 0.2, 0.5}}) {
+    const Eigen::Vector2d sigma = velocity_walk_sigma(seconds, p);
+    EXPECT_NEAR(sigma(0), trans, 1e-12) << seconds;
+    EXPECT_NEAR(sigma(1), rot, 1e-12) << seconds;
+  }
+  EXPECT_THROW(velocity_walk_sigma(std::nan(""), p), std::invalid_argument);
+  p.odometry_memory = 0.0;  // no memory: the no-odometry walk right away
+  EXPECT_NEAR(velocity_walk_sigma(0.0, p)(0), 0.2, 1e-12);
+  EXPECT_NEAR(velocity_walk_sigma(0.1, p)(0), 1.0, 1e-12);
+  p.accel_trans_no_odometry = -1.0;
+  EXPECT_THROW(velocity_walk_sigma(1.0, p), std::invalid_argument);
+
+  // The particles' velocities spread as σ = accel·√t: 0.5 over 1 s right after VO stopped, the
+  // no-odometry σ of 1.0 once it has been gone long.
+  for (const auto& [since, expected] : {std::pair{0.0, 0.5}, {100.0, 1.0}}) {
+    MotionNoiseParams q = no_noise();
+    q.accel_trans = 0.5;
+    q.accel_trans_no_odometry = 1.0;
+    q.odometry_memory = 2.0;
+    ParticleCloud many;
+    many.particles.assign(4000, Particle{});
+    many.reset_weights();
+    for (int k = 0; k < 30; ++k)
+      predict_particles(many, std::nullopt, 1.0 / 30, since + k / 30.0, q, 3, k);
+    double sum_sq = 0.0;
+    for (const Particle& particle : many.particles)
+      sum_sq += particle.velocity(1) * particle.velocity(1);
+    EXPECT_NEAR(std::sqrt(sum_sq / 4000.0), expected, 0.06 * expected) << since;
+  }
 }
 
 TEST(MotionModel, DeterministicByStream) {

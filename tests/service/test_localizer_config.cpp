@@ -61,6 +61,12 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.budget.window, d.budget.window);
     EXPECT_EQ(c.budget.rise, d.budget.rise);
     EXPECT_EQ(c.filter.scoring.particle_packets, d.filter.scoring.particle_packets);
+    const MotionNoiseParams &motion = c.filter.motion, &default_motion = d.filter.motion;
+    EXPECT_EQ(motion.accel_trans, default_motion.accel_trans) << name;
+    EXPECT_EQ(motion.accel_rot, default_motion.accel_rot) << name;
+    EXPECT_EQ(motion.accel_trans_no_odometry, default_motion.accel_trans_no_odometry) << name;
+    EXPECT_EQ(motion.accel_rot_no_odometry, default_motion.accel_rot_no_odometry) << name;
+    EXPECT_EQ(motion.odometry_memory, default_motion.odometry_memory) << name;
   }
 }
 

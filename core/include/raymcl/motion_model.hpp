@@ -3,7 +3,8 @@
 /// Prediction (docs/filter.md §3): the odometry delta composed on each particle with noise
 /// whose variance grows with the distance travelled, the angle turned and the time elapsed, so
 /// that a 30 Hz and a 10 Hz camera get the same spread for the same motion; without odometry,
-/// each particle moves with its own velocity, which itself random-walks.
+/// each particle moves with its own velocity, which itself random-walks, the more widely the
+/// longer odometry has been absent (eq. 3.4).
 #include <cstdint>
 #include <optional>
 
@@ -24,11 +25,18 @@ struct MotionNoiseParams {
   double rot_per_metre = 0.01;     ///< σ (rad) a rotation accumulates over 1 m travelled.
   double trans_per_second = 0.01;  ///< σ (m) of the random walk over 1 s, moving or not.
   double rot_per_second = 0.005;   ///< σ (rad) of the random walk over 1 s.
-  double accel_trans = 0.2;  ///< Without odometry: σ ((m/s)/√s) of a particle's velocity change
-                             ///< over 1 s. 1.0 tracks a camera that never has VO far better
-                             ///< (README "Tuning"), but loses VO dropouts: not the default.
-  double accel_rot = 0.5;    ///< Without odometry: σ ((rad/s)/√s) of its turn-rate change
-                             ///< (2.0 for a camera that never has VO).
+  double accel_trans = 0.2;        ///< Without odometry, while the particles' velocities are still
+                                   ///< the VO's (up to odometry_memory s after its last delta): σ
+                                   ///< ((m/s)/√s) of a particle's velocity change over 1 s.
+  double accel_rot = 0.5;          ///< ... σ ((rad/s)/√s) of its turn-rate change.
+  double accel_trans_no_odometry = 1.0;  ///< Once odometry has been absent for twice
+                                         ///< odometry_memory, or never came: σ ((m/s)/√s) of
+                                         ///< the velocity change, a hand-held camera's
+                                         ///< accelerations (README "Tuning").
+  double accel_rot_no_odometry = 2.0;    ///< ... σ ((rad/s)/√s) of the turn-rate change.
+  double odometry_memory = 2.0;  ///< s: how long the velocity VO last gave is trusted (accel_*);
+                                 ///< the σ then grows linearly to the *_no_odometry values over
+                                 ///< as long again (eq. 3.4).
   double no_odometry_inflation = 2.0;  ///< Multiplies the pose noise when predicting without
                                        ///< odometry.
   double initial_speed_sigma = 0.5;    ///< σ (m/s, per axis) of the velocity a new particle starts
@@ -82,11 +90,22 @@ bool plausible_delta(const Pose3d& T_prev_curr, double dt, const MotionNoisePara
 /// N(0, initial_turn_sigma²) per rotation axis (6 draws).
 Vector6d sample_initial_velocity(const MotionNoiseParams& params, RandomStream& rng);
 
+/// σ (trans (m/s)/√s, rot (rad/s)/√s) of the velocity random walk after
+/// `seconds_without_odometry` without odometry (docs/filter.md eq. 3.4): accel_trans/accel_rot
+/// up to odometry_memory, the *_no_odometry values from twice that on, linear in between. +∞
+/// (a camera that never had odometry) gives the *_no_odometry values. Precondition: not NaN
+/// (std::invalid_argument); negative reads as 0.
+Eigen::Vector2d velocity_walk_sigma(double seconds_without_odometry,
+                                    const MotionNoiseParams& params);
+
 /// Moves every particle of `cloud` over dt seconds: by the odometry delta with noise (and sets
 /// its velocity to the sampled delta / dt), or, with no odometry, by its own velocity after a
-/// random-walk step of that velocity (accel_*), with the pose noise inflated. Particle i draws
-/// from the stream (seed, frame, i, kMotion): the result does not depend on the thread count.
+/// random-walk step of that velocity (σ from velocity_walk_sigma at seconds_without_odometry,
+/// the time since the last odometry at the end of this step), with the pose noise inflated.
+/// Particle i draws from the stream (seed, frame, i, kMotion): the result does not depend on
+/// the thread count.
 void predict_particles(ParticleCloud& cloud, const std::optional<Odometry>& odometry, double dt,
-                       const MotionNoiseParams& params, std::uint64_t seed, std::uint64_t frame);
+                       double seconds_without_odometry, const MotionNoiseParams& params,
+                       std::uint64_t seed, std::uint64_t frame);
 
 }  // namespace raymcl

@@ -7,6 +7,7 @@
 /// status_classifier); this class holds the state and runs them in order.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -168,6 +169,8 @@ class ParticleFilter {
   int verifications_pending_ = 0;  ///< Searches still to check a new place (verify_searches).
   bool measured_once_ = false;     ///< A frame has been weighed since the last initialisation.
   double dt_since_update_ = 0.0;   ///< Seconds predicted since the last update.
+  double seconds_without_odometry_ =
+      std::numeric_limits<double>::infinity();  ///< Since the last odometry used (+∞: none yet).
   bool last_odometry_used_ = false, last_odometry_rejected_ = false;
   FilterEstimate estimate_;
   StepTimings timings_;

@@ -77,9 +77,9 @@ class Relocalizer {
             const MotionNoiseParams& motion, const Weigh& weigh, const GlobalSearchParams& search,
             std::uint64_t first_frame);
 
-  /// Moves the candidate like the filter's cloud (its own streams).
-  void predict(const std::optional<Odometry>& odometry, double dt, const MotionNoiseParams& motion,
-               std::uint64_t frame);
+  /// Moves the candidate like the filter's cloud (its own streams; predict_particles).
+  void predict(const std::optional<Odometry>& odometry, double dt, double seconds_without_odometry,
+               const MotionNoiseParams& motion, std::uint64_t frame);
 
   /// One frame after the search: weighs the candidate, adds log E_candidate − log E_cloud to the
   /// evidence, and decides (switch, confirm, abandon or go on). `cloud_log_evidence` is the
