@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "raymcl/parallel.hpp"
+#include "raymcl/pose.hpp"
 #include "raymcl/trace_order.hpp"
 
 namespace raymcl {
@@ -71,8 +72,7 @@ double CloudScorer::block_spread(const std::vector<Particle>& particles,
     for (std::size_t j = 0; j < block; ++j) {
       const Particle& p = particles[order[b * block + j] & 0xffffffffu];
       box.extend(p.T_map_body.translation().head<2>());
-      const Eigen::Vector3d f = p.T_map_body.linear() * view_axis_body;
-      const double psi = std::atan2(f.y(), f.x());
+      const double psi = heading_of_axis(p.T_map_body, view_axis_body);
       if (j == 0) psi0 = psi;
       const double relative = std::remainder(psi - psi0, 2.0 * M_PI);
       psi_lo = std::min(psi_lo, relative), psi_hi = std::max(psi_hi, relative);

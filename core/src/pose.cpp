@@ -49,14 +49,17 @@ Pose3d default_T_body_cam() {
   return T;
 }
 
+double heading_of_axis(const Pose3d& T_map_frame, const Eigen::Vector3d& axis_frame) {
+  const Eigen::Vector3d axis_map = T_map_frame.linear() * axis_frame;
+  return std::atan2(axis_map.y(), axis_map.x());
+}
+
 double camera_yaw(const Pose3d& T_map_cam) {
-  const Eigen::Vector3d forward = T_map_cam.linear().col(2);
-  return std::atan2(forward.y(), forward.x());
+  return heading_of_axis(T_map_cam, Eigen::Vector3d::UnitZ());
 }
 
 double body_heading(const Pose3d& T_map_body) {
-  const Eigen::Vector3d forward = T_map_body.linear().col(0);
-  return std::atan2(forward.y(), forward.x());
+  return heading_of_axis(T_map_body, Eigen::Vector3d::UnitX());
 }
 
 Matrix6d adjoint(const Pose3d& T) {

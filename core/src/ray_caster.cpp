@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "raymcl/detail/embree_packet.hpp"
+#include "raymcl/detail/morton.hpp"
 #include "raymcl/parallel.hpp"
 
 namespace raymcl {
@@ -26,16 +27,6 @@ constexpr std::size_t kSampleGroupsPerView = 512;
 /// (docs/ray_casting.md §2): where neighbouring rays keep hitting their own triangles, a packet's
 /// traversal is the union of its rays' paths and single rays are cheaper.
 constexpr double kPacketDistinctHitShare = 0.5;
-
-/// Interleaves the low 16 bits of v with zeros (for a 2D Morton code).
-std::uint32_t spread_bits(std::uint32_t v) {
-  v &= 0xffff;
-  v = (v | (v << 8)) & 0x00ff00ff;
-  v = (v | (v << 4)) & 0x0f0f0f0f;
-  v = (v | (v << 2)) & 0x33333333;
-  v = (v | (v << 1)) & 0x55555555;
-  return v;
-}
 
 /// Trace order of the rays: along a Z-order curve over their image-plane coordinates, so each
 /// group of K consecutive rays is a compact bundle (a 4×4 or 4×2 tile rather than a strip of a
@@ -73,8 +64,8 @@ std::vector<unsigned> coherent_order(const std::vector<Eigen::Vector3f>& rays) {
   // Sort (Morton code, index) pairs packed in one integer: ties keep input order.
   std::vector<std::uint64_t> keyed(rays.size());
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    const std::uint64_t code = spread_bits(quantise(xs[i], min_x, max_x, step_x)) |
-                               (spread_bits(quantise(ys[i], min_y, max_y, step_y)) << 1);
+    const std::uint64_t code = detail::spread_bits_2d(quantise(xs[i], min_x, max_x, step_x)) |
+                               (detail::spread_bits_2d(quantise(ys[i], min_y, max_y, step_y)) << 1);
     keyed[i] = (code << 32) | i;
   }
   std::sort(keyed.begin(), keyed.end());

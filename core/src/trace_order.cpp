@@ -5,18 +5,14 @@
 #include <cstring>
 #include <limits>
 
+#include "raymcl/detail/morton.hpp"
+#include "raymcl/pose.hpp"
+
 namespace raymcl {
 namespace {
 
-/// Interleaves the low 14 bits of v with zeros (one axis of a 2D Morton code).
-std::uint32_t spread_bits(std::uint32_t v) {
-  v &= 0x3fff;
-  v = (v | (v << 8)) & 0x00ff00ff;
-  v = (v | (v << 4)) & 0x0f0f0f0f;
-  v = (v | (v << 2)) & 0x33333333;
-  v = (v | (v << 1)) & 0x55555555;
-  return v;
-}
+using detail::spread_bits_2d;
+using detail::spread_bits_3d;
 
 /// Side (m) of the cells particles are grouped by for tracing.
 constexpr double kTraceCell = 2.0;
@@ -26,16 +22,6 @@ constexpr double kCompactCloud = 4.0 * kTraceCell;
 /// Metres per radian of heading in block_trace_order: a typical indoor depth (3 m), at which a
 /// heading difference moves a ray's hit as far as the same difference in position.
 constexpr double kHeadingScale = 3.0;
-
-/// Interleaves the low 10 bits of v with two zeros between bits (one axis of a 3D Morton code).
-std::uint32_t spread_bits_3d(std::uint32_t v) {
-  v &= 0x3ff;
-  v = (v | (v << 16)) & 0x030000ff;
-  v = (v | (v << 8)) & 0x0300f00f;
-  v = (v | (v << 4)) & 0x030c30c3;
-  v = (v | (v << 2)) & 0x09249249;
-  return v;
-}
 
 /// Stable LSD radix sort of (key << 32 | index) entries on the 32 key bits, 8 at a time.
 void radix_sort_keys(std::vector<std::uint64_t>& order, std::vector<std::uint64_t>& scratch) {
@@ -61,8 +47,7 @@ void block_trace_order(const std::vector<Particle>& particles,
   // that a cloud around ±π is not cut in two; kept as float bits in the key half of `order`
   // until the keys are made.
   const auto heading_of = [&view_axis_body](const Particle& p) {
-    const Eigen::Vector3d f = p.T_map_body.linear() * view_axis_body;
-    return std::atan2(f.y(), f.x());
+    return heading_of_axis(p.T_map_body, view_axis_body);
   };
   double sum_cos = 0.0, sum_sin = 0.0;
   for (const Particle& p : particles) {
@@ -123,7 +108,8 @@ void coherent_trace_order(const std::vector<Particle>& particles,
       };
       const std::uint32_t octant =
           (f.x() < 0.0) << 2 | (f.y() < 0.0) << 1 | (std::abs(f.x()) < std::abs(f.y()));
-      key = (spread_bits(cell(t.x(), lo_x)) | spread_bits(cell(t.y(), lo_y)) << 1) << 3 | octant;
+      key = (spread_bits_2d(cell(t.x(), lo_x)) | spread_bits_2d(cell(t.y(), lo_y)) << 1) << 3 |
+            octant;
     }
     order[i] = key << 32 | i;
   }

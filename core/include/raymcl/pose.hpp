@@ -32,6 +32,10 @@ Eigen::Matrix3d R_body_optical();
 /// body +X (rotation R_body_optical, no translation).
 Pose3d default_T_body_cam();
 
+/// Heading in the map of the direction `axis_frame` of a frame posed at T_map_frame: the yaw of
+/// that direction projected on the map's XY plane, radians in (-pi, pi].
+double heading_of_axis(const Pose3d& T_map_frame, const Eigen::Vector3d& axis_frame);
+
 /// Heading of a camera optical frame in the map: the yaw of its viewing direction (optical +Z)
 /// projected on the map's XY plane, radians in (-pi, pi].
 double camera_yaw(const Pose3d& T_map_cam);
