@@ -9,12 +9,14 @@
 #  - latency from frame reception to published estimate (raymcl.estimate_t.latency_ms): p50,
 #    p99, max; accuracy against the simulator's ground truth.
 # Usage: scripts/soak.sh [--minutes M (10)] [--build-dir DIR (build)] [--out DIR] [--rate HZ (30)]
-#                        [--particles N (config default)] [--warmup S (60)]
+#                        [--particles N (config default)] [--warmup S (60)] [--no-vo]
+# --no-vo: the simulator publishes no VO (a camera and raymcl only): the daemon must notice and
+# stop waiting for it (odometry_wait_s), and still estimate at least 95 % of the frames.
 # Needs root or user namespaces (unshare -n), iproute2 and liblcm-bin (lcm-logger).
 # Exit 0 when every check passes, 1 otherwise, 2 for bad arguments or a missing tool.
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")/.." && pwd)"
-MINUTES=10 BUILD="$HERE/build" OUT="" RATE=30 PARTICLES="" WARMUP=60
+MINUTES=10 BUILD="$HERE/build" OUT="" RATE=30 PARTICLES="" WARMUP=60 NO_VO=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) MINUTES="$2"; shift 2 ;;
@@ -23,7 +25,8 @@ while [ $# -gt 0 ]; do
     --rate) RATE="$2"; shift 2 ;;
     --particles) PARTICLES="$2"; shift 2 ;;
     --warmup) WARMUP="$2"; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --no-vo) NO_VO=--no-vo; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "soak: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -41,7 +44,7 @@ if [ -z "${RAYMCL_SOAK_IN_NETNS:-}" ]; then
   # Everything below runs in a fresh network namespace: only loopback, multicast routed on it,
   # nothing leaves this machine.
   RAYMCL_SOAK_IN_NETNS=1 exec unshare -n bash "$0" --minutes "$MINUTES" --build-dir "$BUILD" --out "$OUT" \
-    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"}
+    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"} $NO_VO
 fi
 
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "soak: cannot set up loopback multicast" >&2; exit 2; }
@@ -52,7 +55,7 @@ CONFIG="$HERE/maps/office/raymcl.yaml"
 SECONDS_TOTAL=$(python3 -c "print(int(round($MINUTES * 60)))")
 FRAMES=$(python3 -c "print(int(round($MINUTES * 60 * $RATE)))")
 SEED=7
-echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480), output in $OUT"
+echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}), output in $OUT"
 
 # The walk's first pose, to initialise the daemon (the generated tour does not depend on its length).
 "$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames 1 --seed $SEED --quiet --no-rgb \
@@ -73,7 +76,7 @@ sleep 3
   done ) >"$OUT/rss.csv" &
 SAMPLER=$!
 START=$(date +%s)
-"$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames "$FRAMES" --rate "$RATE" --seed $SEED --no-rgb \
+"$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames "$FRAMES" --rate "$RATE" --seed $SEED --no-rgb $NO_VO \
   --publish --lcm-url "$URL" --gt-tum "$OUT/gt.txt" >"$OUT/sim.out" 2>&1
 SIM_RC=$?
 sleep 2
@@ -85,9 +88,10 @@ ELAPSED=$(( $(date +%s) - START ))
 echo "soak: sim exit $SIM_RC after ${ELAPSED}s: $(tail -1 "$OUT/sim.out")"
 echo "soak: daemon alive at the end: $ALIVE, exit code on SIGINT: $DAEMON_RC"
 
-python3 - "$OUT" "$BUILD/lcmtypes/python" "$WARMUP" "$ALIVE" "$DAEMON_RC" "$SIM_RC" <<'EOF'
+python3 - "$OUT" "$BUILD/lcmtypes/python" "$WARMUP" "$ALIVE" "$DAEMON_RC" "$SIM_RC" "$FRAMES" <<'EOF'
 import bisect, math, struct, sys
 out, pydir, warmup, alive, daemon_rc, sim_rc = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+frames_sent = int(sys.argv[7])
 sys.path.insert(0, pydir)
 from raymcl import estimate_t, status_t
 
@@ -126,7 +130,7 @@ if s:
     print(f"  frames: {s.frames_received} received, {s.frames_processed} processed, {s.frames_dropped} dropped, "
           f"{s.frames_rejected} rejected; VO {s.odometry_received} received, {s.odometry_rejected} rejected; "
           f"undecodable {s.messages_undecodable}; reasons: {reasons}")
-print(f"  estimates: {len(est)}; latency frame -> estimate: p50 {pct(0.5):.1f} ms, p99 {pct(0.99):.1f} ms, max {lat[-1] if lat else float('nan'):.1f} ms")
+print(f"  estimates: {len(est)} of {frames_sent} frames sent ({100.0 * len(est) / max(frames_sent, 1):.1f} %); latency frame -> estimate: p50 {pct(0.5):.1f} ms, p99 {pct(0.99):.1f} ms, max {lat[-1] if lat else float('nan'):.1f} ms")
 if est:
     counts = sorted(e.particle_count for e in est)
     print(f"  particles: median {counts[len(counts) // 2]}, max {counts[-1]}; total_ms median {median([e.total_ms for e in est]):.1f}")
@@ -151,6 +155,7 @@ check(alive == 1 and daemon_rc == 0, "daemon ran to the end and exited 0 on SIGI
 check(s is not None and s.frames_received == s.frames_processed + s.frames_dropped + s.frames_rejected,
       "frames_received == processed + dropped + rejected")
 check(s is not None and s.frames_received > 0.9 * len(est) and len(est) > 0, "estimates published")
+check(len(est) >= 0.95 * frames_sent, "at least 95 % of the frames sent estimated")
 check(abs(growth) < 5.0, "RSS flat after warm-up (< 5 % growth)")
 sys.exit(0 if ok else 1)
 EOF

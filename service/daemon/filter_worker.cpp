@@ -43,15 +43,18 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
     try {
       auto frame = localizer_.accept(item.channel, std::move(item.input), item.recv_utime);
       if (!frame) continue;
-      // The newest frame is the one to process: a frame of its camera still waiting for its VO
-      // is stale.
+      // The next frame of its camera came: the waiting one goes now without its VO (after any
+      // older frame of another camera), as in replay (FrameScheduler). Dropping it instead would
+      // lose every frame while VO is late or not yet known to be absent, since odometry_wait_s
+      // (50 ms) outlasts a 30 Hz frame period. A filter that cannot keep up still loses frames:
+      // the inbox supersedes them before they reach this point.
       const auto same_camera = std::find_if(pending_.begin(), pending_.end(), [&](const Posted& p) {
         return std::get<DepthImage>(p.input).camera == frame->camera;
       });
       if (same_camera != pending_.end()) {
-        localizer_.drop_frame(Reason::kSuperseded, std::get<DepthImage>(same_camera->input).utime,
-                              {}, 1, frame->camera);
-        pending_.erase(same_camera);
+        const std::int64_t until = std::get<DepthImage>(same_camera->input).utime;
+        while (!pending_.empty() && std::get<DepthImage>(pending_.front().input).utime <= until)
+          process_pending();
       }
       const std::int64_t utime = frame->utime;
       item.input = std::move(*frame);

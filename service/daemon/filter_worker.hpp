@@ -1,8 +1,9 @@
 #pragma once
 /// \file filter_worker.hpp
 /// The daemon's filter thread, without threads or LCM: applies what the LCM thread posted (in
-/// arrival order, through the Localizer, which counts everything), keeps the newest frame
-/// waiting for its VO at most lcm.odometry_wait_s (not at all while VO is absent), processes it,
+/// arrival order, through the Localizer, which counts everything), keeps a frame waiting for
+/// its VO at most lcm.odometry_wait_s or until its camera's next frame comes (not at all while
+/// VO is absent), processes it,
 /// publishes, and sets the particle ceiling from the step time (ParticleBudget). Anything a step
 /// throws is caught, counted (filter_exception), reported on RAYMCL_STATUS, and the daemon goes
 /// on. Time is passed in, so that tests drive it with their own clock.
@@ -26,8 +27,8 @@ class FilterWorker {
 
   FilterWorker(Localizer& localizer, Publish publish, Clock clock);
 
-  /// Applies a batch taken from the inbox: counts overflow, supersedes a waiting frame when a
-  /// newer one came, and hands everything else to the Localizer.
+  /// Applies a batch taken from the inbox: counts overflow, processes a waiting frame when its
+  /// camera's next one came (the replay's rule), and hands everything else to the Localizer.
   void apply(Inbox::Batch&& batch);
   /// Processes the waiting frame if it is due at `now_utime`: its VO is in, VO is absent, its
   /// wait is over, or no more input will come. Returns when the waiting frame falls due (µs),
@@ -51,7 +52,7 @@ class FilterWorker {
   Clock clock_;
   ParticleBudget budget_;
   /// The newest good frame of each camera, waiting for its VO, sorted by frame time: a frame
-  /// supersedes only its own camera's (docs/filter.md "Several cameras").
+  /// ends the wait of its own camera's only (docs/filter.md "Several cameras").
   std::vector<Posted> pending_;
   bool input_closed_ = false;
   std::int64_t last_latency_us_ = 0;

@@ -1,7 +1,7 @@
 // The daemon's filter thread without threads or LCM (service/daemon/filter_worker.hpp), on a
-// clock the test drives: a frame waits for its VO at most lcm.odometry_wait_s, not at all while
-// VO is absent; an exception in a step is caught, counted and reported, and the next frame is
-// processed; the particle ceiling follows the step time.
+// clock the test drives: a frame waits for its VO at most lcm.odometry_wait_s or until its
+// camera's next frame, not at all while VO is absent; an exception in a step is caught, counted and
+// reported, and the next frame is processed; the particle ceiling follows the step time.
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -34,6 +34,7 @@ struct Harness {
 
   /// A frame of time t, received at `at`, then one worker round at `at`.
   std::optional<std::int64_t> frame(std::int64_t t, std::int64_t at) {
+    now = at;  // a waiting frame may be processed while this one is applied
     post({kFrame, BusInput{flat_frame(t, 64, 48, 1500)}, at, {}});
     return round(at);
   }
@@ -83,13 +84,19 @@ TEST(FilterWorker, AFrameWaitsForItsVoAtMostTheConfiguredTime) {
   EXPECT_FALSE(h.round(kT0 + 2 * kPeriod + 50000));
   ASSERT_EQ(h.published.size(), 3u);
   EXPECT_NEAR(h.latencies_ms.back(), 50.0, 1e-9) << "latency runs from reception to publication";
-  // A frame waiting is superseded by a newer one.
+  // A frame waiting when the next one comes is processed then, without its VO (as in
+  // replay), and the newer one waits: nothing is lost while VO is late.
   ASSERT_TRUE(h.frame(kT0 + 3 * kPeriod, kT0 + 3 * kPeriod));
+  ASSERT_EQ(h.published.size(), 3u);
   ASSERT_TRUE(h.frame(kT0 + 4 * kPeriod, kT0 + 4 * kPeriod));
-  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 1);
+  ASSERT_EQ(h.published.size(), 4u);
+  EXPECT_EQ(h.published.back(), kT0 + 3 * kPeriod);
+  EXPECT_NEAR(h.latencies_ms.back(), kPeriod * 1e-3, 1e-9);
+  EXPECT_TRUE(h.worker.frame_waiting());
+  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 0);
   h.worker.shutdown();
   EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kShutdown), 1);
-  EXPECT_EQ(h.localizer.stats().frames_processed, 3);
+  EXPECT_EQ(h.localizer.stats().frames_processed, 4);
   expect_frames_balance(h.localizer.stats());
 }
 
@@ -182,13 +189,20 @@ TEST(FilterWorker, EachCameraKeepsItsOwnFrameWaitingForVo) {
   ASSERT_TRUE(h.vo(kT0, kT0 + kPeriod, kT0 + kPeriod + 12000));
   ASSERT_EQ(h.published.size(), 2u);
   EXPECT_EQ(h.published[1], kT0 + kPeriod);
-  // A newer BACK frame supersedes only BACK's waiting frame.
+  // A FRONT frame waits for its VO; a newer BACK frame ends the wait of BACK's waiting frame
+  // only: that one is processed, FRONT's keeps waiting.
+  ASSERT_TRUE(frame("FRONT", kT0 + 2 * kPeriod, kT0 + 2 * kPeriod));
   ASSERT_TRUE(frame("BACK", kT0 + 2 * kPeriod + 10000, kT0 + 2 * kPeriod + 10000));
-  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 1);
-  // Its wait over, it is processed.
-  EXPECT_FALSE(h.round(kT0 + 2 * kPeriod + 60000));
   ASSERT_EQ(h.published.size(), 3u);
-  EXPECT_EQ(h.published[2], kT0 + 2 * kPeriod + 10000);
-  EXPECT_EQ(h.localizer.stats().frames_processed, 3);
+  EXPECT_EQ(h.published[2], kT0 + kPeriod + 10000);
+  EXPECT_EQ(h.localizer.stats().reasons.count(Reason::kSuperseded), 0);
+  // FRONT's VO: FRONT's frame goes; BACK's, 10 ms later, waits until its wait is over.
+  ASSERT_TRUE(h.vo(kT0 + kPeriod, kT0 + 2 * kPeriod, kT0 + 2 * kPeriod + 12000));
+  ASSERT_EQ(h.published.size(), 4u);
+  EXPECT_EQ(h.published[3], kT0 + 2 * kPeriod);
+  EXPECT_FALSE(h.round(kT0 + 2 * kPeriod + 60000));
+  ASSERT_EQ(h.published.size(), 5u);
+  EXPECT_EQ(h.published[4], kT0 + 2 * kPeriod + 10000);
+  EXPECT_EQ(h.localizer.stats().frames_processed, 5);
   expect_frames_balance(h.localizer.stats());
 }
