@@ -13,7 +13,8 @@ std::optional<FloorObservation> observe_floor(const std::vector<float>& depth_m,
                                               const FloorObservationParams& params) {
   // Valid pixels as points in the body frame; the candidates lie below the camera.
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> tolerance;  // per point: the depth noise grows with depth²
+  std::vector<double> tolerance;   // per point: the depth noise grows with depth²
+  std::vector<std::size_t> pixel;  // per point: its index in the image
   int valid = 0;
   const Eigen::Vector3d camera_centre = T_body_cam.translation();
   for (std::size_t i = 0; i < depth_m.size() && i < camera.rays().size(); ++i) {
@@ -23,6 +24,7 @@ std::optional<FloorObservation> observe_floor(const std::vector<float>& depth_m,
     const Eigen::Vector3d p = T_body_cam * (camera.rays()[i].cast<double>() * d);
     if (p.z() <= camera_centre.z() - params.min_below_m) {
       points.push_back(p);
+      pixel.push_back(i);
       tolerance.push_back(params.inlier_m + params.inlier_per_m2 * static_cast<double>(d) * d);
     }
   }
@@ -83,6 +85,9 @@ std::optional<FloorObservation> observe_floor(const std::vector<float>& depth_m,
 
   FloorObservation floor;
   floor.support = inliers;
+  floor.on_floor.assign(depth_m.size(), 0);
+  for (int i = 0; i < n; ++i)
+    if (weight[i] > 0.0) floor.on_floor[pixel[i]] = 1;
   // The rotation taking the observed normal (body frame) onto +Z, about the axis between them.
   floor.R_level_body =
       Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ()).toRotationMatrix();

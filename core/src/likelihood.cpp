@@ -335,11 +335,21 @@ double InverseDepthLikelihood::log_likelihood(const Prepared& measured,
 
 double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
                                                   const float* simulated_depth_m) const {
+  int judged = 0;
+  return explained_fraction(measured, simulated_depth_m, nullptr, judged);
+}
+
+double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
+                                                  const float* simulated_depth_m,
+                                                  const std::uint8_t* excluded, int& judged) const {
   const int m = static_cast<int>(measured.size());
+  judged = 0;
   if (m == 0) return 0.0;
   if (simulated_depth_m == nullptr) throw std::invalid_argument("explained_fraction: null image");
   double sum = 0.0;
   for (int j = 0; j < m; ++j) {
+    if (excluded != nullptr && excluded[measured.pixels[j]] != 0) continue;
+    ++judged;
     const double z_hat = simulated_inverse_depth(simulated_depth_m[measured.pixels[j]]);
     const double d = measured.z[j] - z_hat;
     // Responsibility of the normal term = logistic(log gain − misfit), eq. 2.3, relative to
@@ -347,7 +357,7 @@ double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
     const double gain = log_gain_exact(z_hat);
     sum += logistic(gain - d * d * inv_two_sigma2_) / logistic(gain);
   }
-  return sum / m;
+  return judged > 0 ? sum / judged : 0.0;
 }
 
 double normalize_log_weights(const std::vector<double>& log_weights, std::vector<double>& weights) {

@@ -212,7 +212,7 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   const Relocalizer::Weigh weigh = [&](ParticleCloud& cloud) {
     scorer_.score(cloud.particles, sensor, measured_, cloud.log_likelihood);
   };
-  // The floor of this frame, found once and only when a global cloud is drawn on it.
+  // The floor of this frame, found once: for a global cloud drawn on it, and for the monitor.
   std::optional<std::optional<FloorObservation>> floor;
   const auto frame_floor = [&]() -> const std::optional<FloorObservation>& {
     if (!floor)
@@ -244,13 +244,21 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
     log_evidence = accumulate_weights();
   }
   lap.into(timings_.raycast_ms);
+  // The monitor judges the fit off the floor (RecoveryMonitorParams::off_floor): floor pixels
+  // fit anywhere, and a frame that sees little else is not judged (min_valid_pixels).
   const int valid_pixels = static_cast<int>(measured_.size());
-  monitor_.observe(best_particle_fit(sensor), valid_pixels, dt);
+  const std::uint8_t* floor_pixels =
+      config_.monitor.off_floor && frame_floor() ? frame_floor()->on_floor.data() : nullptr;
+  const auto observe_fit = [&](double seconds) {
+    int judged = 0;
+    const double fit = best_particle_fit(sensor, floor_pixels, judged);
+    monitor_.observe(fit, judged, seconds);
+  };
+  observe_fit(dt);
   lap.into(timings_.score_ms);
   estimate_cloud();
   lap.into(timings_.estimate_ms);
-  if (relocalize(weigh, frame_floor, log_evidence, dt))
-    monitor_.observe(best_particle_fit(sensor), valid_pixels, 0.0);
+  if (relocalize(weigh, frame_floor, log_evidence, dt)) observe_fit(0.0);
   lap.into(timings_.relocalize_ms);
   measured_once_ = true;
   const double sigma_xy =
@@ -289,10 +297,12 @@ double ParticleFilter::accumulate_weights() {
   return log_evidence;
 }
 
-double ParticleFilter::best_particle_fit(const CameraSensor& sensor) const {
+double ParticleFilter::best_particle_fit(const CameraSensor& sensor, const std::uint8_t* excluded,
+                                         int& judged) const {
   const auto best = std::max_element(cloud_.weights.begin(), cloud_.weights.end());
   const std::size_t i = static_cast<std::size_t>(best - cloud_.weights.begin());
-  return scorer_.explained_fraction(cloud_.particles[i].T_map_body, sensor, measured_);
+  return scorer_.explained_fraction(cloud_.particles[i].T_map_body, sensor, measured_, excluded,
+                                    judged);
 }
 
 void ParticleFilter::estimate_cloud() {

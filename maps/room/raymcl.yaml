@@ -36,6 +36,7 @@ recovery:                 # the monitor: when the fit of the best particle colla
   min_fit: 0.35           # ... or short-term < min_fit ...
   hold_s: 0.3             # ... for this long (s)
   min_valid_pixels: 20    # frames with fewer scored pixels are not judged
+  off_floor: true         # judge the fit without the pixels on the frame's floor (it fits anywhere)
   switch_log_ratio: 20.0  # a searched candidate replaces the cloud after gaining this many nats (x tempering)
   min_lead_s: 1.0         # ... while leading for this long (s)
   max_search_s: 3.0       # a candidate that has not won by then is dropped (s)

@@ -352,6 +352,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");
     s.get("min_valid_pixels", m.min_valid_pixels);
     if (m.min_valid_pixels < 0) s.fail(s.join("min_valid_pixels"), "must be non-negative");
+    s.get("off_floor", m.off_floor);
     RelocalizerParams& r = c.filter.relocalization;
     s.get_positive("switch_log_ratio", r.switch_log_ratio);
     s.get("min_lead_s", r.min_lead_s);

@@ -52,9 +52,11 @@ class CloudScorer {
                    const InverseDepthLikelihood::Prepared& measured,
                    std::vector<double>& log_likelihood) const;
 
-  /// InverseDepthLikelihood::explained_fraction of the view from one body pose.
+  /// InverseDepthLikelihood::explained_fraction of the view from one body pose; `excluded`
+  /// (per image pixel, or null) and `judged` as in the likelihood's.
   double explained_fraction(const Pose3d& T_map_body, const CameraSensor& sensor,
-                            const InverseDepthLikelihood::Prepared& measured) const;
+                            const InverseDepthLikelihood::Prepared& measured,
+                            const std::uint8_t* excluded, int& judged) const;
 
   const InverseDepthLikelihood& likelihood() const { return likelihood_; }
   const CloudScorerParams& params() const { return params_; }

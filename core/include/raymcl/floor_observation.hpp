@@ -3,6 +3,7 @@
 /// The floor in a measured frame (docs/filter.md §2): where a camera sees the floor, its height
 /// above it and its tilt are measured, not guessed. Global samples drawn with them search three
 /// unknowns (x, y, heading) instead of six.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct FloorObservation {
   /// rotation (before its heading), the floor's normal is the map's +Z.
   Eigen::Matrix3d R_level_body = Eigen::Matrix3d::Identity();
   int support = 0;  ///< Pixels on the plane.
+  /// Per pixel of the image observed (its index): 1 where the pixel lies on the plane. The
+  /// recovery monitor judges the fit without them: a flat floor fits at any place.
+  std::vector<std::uint8_t> on_floor;
 };
 
 /// Looks for the floor in a decimated image (camera.pixel_count() optical depths in metres, NaN

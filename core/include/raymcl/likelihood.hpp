@@ -4,6 +4,7 @@
 /// eq. 1.1, 1.2):
 ///   p(z | ẑ) = β · c_r(ẑ) · N(z; ẑ, σ²) + (1 − β) · U(z; 0, z_max),   z_max = 1 / d_min.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace raymcl {
@@ -87,6 +88,11 @@ class InverseDepthLikelihood {
   /// simulated image fits, independent of how many pixels had a return: what the recovery
   /// monitor watches.
   double explained_fraction(const Prepared& measured, const float* simulated_depth_m) const;
+  /// The same over the scored pixels whose image index i has excluded[i] == 0 (excluded: one
+  /// entry per image pixel, or null for none); `judged` receives how many those are. 0 when
+  /// none is left.
+  double explained_fraction(const Prepared& measured, const float* simulated_depth_m,
+                            const std::uint8_t* excluded, int& judged) const;
 
  private:
   struct Accumulator;

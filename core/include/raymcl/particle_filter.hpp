@@ -142,7 +142,10 @@ class ParticleFilter {
   const CameraSensor& checked_sensor(int camera, const std::vector<float>& measured_depth_m) const;
   /// w_i ∝ w_i,prev · p(z | x_i); returns log Σ w_i,prev p(z | x_i).
   double accumulate_weights();
-  double best_particle_fit(const CameraSensor& sensor) const;
+  /// The heaviest particle's explained fraction, without the pixels `excluded` (per pixel, or
+  /// null); `judged` receives how many pixels it is over.
+  double best_particle_fit(const CameraSensor& sensor, const std::uint8_t* excluded,
+                           int& judged) const;
   void estimate_cloud();
   using FrameFloor = std::function<const std::optional<FloorObservation>&()>;
   /// Runs the relocalizer on this frame; true when it replaced the cloud.

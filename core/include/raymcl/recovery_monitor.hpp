@@ -17,6 +17,9 @@ struct RecoveryMonitorParams {
   double min_fit = 0.35;      ///< ... or below this explained fraction (a fit that never was).
   double hold_s = 0.3;        ///< ... for at least this long (s), so one odd frame is no alarm.
   int min_valid_pixels = 20;  ///< Frames with fewer scored pixels are not judged.
+  bool off_floor = true;      ///< Judge the fit on the pixels off the frame's observed floor
+                              ///< (floor_observation.hpp): a flat floor fits at any place, so a
+                              ///< camera looking down would hide a kidnapping.
 };
 
 /// What the monitor concluded from the frames so far.
