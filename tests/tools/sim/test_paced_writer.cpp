@@ -73,13 +73,19 @@ TEST(PacedWriter, PacedBatchesGoOutNoEarlierThanTheirOffsets) {
   writer.finish();
   const auto& r = static_cast<const RecordingOutput&>(*outputs[0]);
   ASSERT_EQ(r.times.size(), 12u);
+  ASSERT_EQ(writer.late_ms().size(), 6u);
+  // Each batch is due at the writer's start + its offset, measured on the writer's own clock.
+  for (const double late : writer.late_ms()) EXPECT_GE(late, 0.0);
+  // Seen from the output, the first batch goes out after the start by its own lateness and the
+  // write (microseconds; more under the sanitizers: CI once saw batch 3 at 59,997 µs), so batch
+  // k may follow it by that much less than k periods, and no more.
+  const double first_after_start_us = writer.late_ms()[0] * 1e3 + 1000.0;
   for (int k = 1; k < 6; ++k) {
     const auto since_first =
         std::chrono::duration_cast<std::chrono::microseconds>(r.times[2 * k] - r.times[0]).count();
-    EXPECT_GE(since_first, k * period_us) << "batch " << k << " went out early";
+    EXPECT_GE(static_cast<double>(since_first), k * period_us - first_after_start_us)
+        << "batch " << k << " went out early";
   }
-  ASSERT_EQ(writer.late_ms().size(), 6u);
-  for (const double late : writer.late_ms()) EXPECT_GE(late, 0.0);
 }
 
 TEST(PacedWriter, AFailingOutputStopsItAndTheErrorReachesTheCaller) {
