@@ -334,12 +334,6 @@ double InverseDepthLikelihood::log_likelihood(const Prepared& measured,
 }
 
 double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
-                                                  const float* simulated_depth_m) const {
-  int judged = 0;
-  return explained_fraction(measured, simulated_depth_m, nullptr, judged);
-}
-
-double InverseDepthLikelihood::explained_fraction(const Prepared& measured,
                                                   const float* simulated_depth_m,
                                                   const std::uint8_t* excluded, int& judged) const {
   const int m = static_cast<int>(measured.size());

@@ -3,10 +3,10 @@
 /// The daemon's filter thread, without threads or LCM: applies what the LCM thread posted (in
 /// arrival order, through the Localizer, which counts everything), keeps a frame waiting for
 /// its VO at most lcm.odometry_wait_s or until its camera's next frame comes (not at all while
-/// VO is absent), processes it,
-/// publishes, and sets the particle ceiling from the step time (ParticleBudget). Anything a step
-/// throws is caught, counted (filter_exception), reported on RAYMCL_STATUS, and the daemon goes
-/// on. Time is passed in, so that tests drive it with their own clock.
+/// VO is absent), processes it, publishes, and sets the particle ceiling from the step time
+/// (ParticleBudget). Anything a step throws is caught, counted (filter_exception), reported on
+/// RAYMCL_STATUS, and the daemon goes on. Time is passed in, so that tests drive it with their
+/// own clock.
 #include <cstdint>
 #include <functional>
 #include <optional>

@@ -86,11 +86,9 @@ class InverseDepthLikelihood {
   /// perfect match (z = ẑ), so that a perfect image gives 1 whatever β and σ are
   /// (docs/measurement_model.md eq. 2.3); in [0, 1], 0 when no pixel is scored. How well one
   /// simulated image fits, independent of how many pixels had a return: what the recovery
-  /// monitor watches.
-  double explained_fraction(const Prepared& measured, const float* simulated_depth_m) const;
-  /// The same over the scored pixels whose image index i has excluded[i] == 0 (excluded: one
-  /// entry per image pixel, or null for none); `judged` receives how many those are. 0 when
-  /// none is left.
+  /// monitor watches. Only the scored pixels whose image index i has excluded[i] == 0 count
+  /// (excluded: one entry per image pixel, or null for all); `judged` receives how many those
+  /// are, and the fraction is 0 when none is left.
   double explained_fraction(const Prepared& measured, const float* simulated_depth_m,
                             const std::uint8_t* excluded, int& judged) const;
 
