@@ -7,16 +7,19 @@
 #  - resident memory (VmRSS from /proc, every 5 s) is flat after warm-up: growth < 5 %;
 #  - every frame is accounted for: frames_received = processed + dropped + rejected;
 #  - latency from frame reception to published estimate (raymcl.estimate_t.latency_ms): p50,
-#    p99, max; accuracy against the simulator's ground truth.
+#    p99, max, and p99 under one frame period; accuracy against the simulator's ground truth.
 # Usage: scripts/soak.sh [--minutes M (10)] [--build-dir DIR (build)] [--out DIR] [--rate HZ (30)]
 #                        [--particles N (config default)] [--warmup S (60)] [--no-vo]
+#                        [--cpus LIST]
+# --cpus: pin the daemon to these CPUs (taskset -c LIST, e.g. 0: one core); the particle budget
+# must then keep it up with the camera on what it has.
 # --no-vo: the simulator publishes no VO (a camera and raymcl only): the daemon must notice and
 # stop waiting for it (odometry_wait_s), and still estimate at least 95 % of the frames.
 # Needs root or user namespaces (unshare -n), iproute2 and liblcm-bin (lcm-logger).
 # Exit 0 when every check passes, 1 otherwise, 2 for bad arguments or a missing tool.
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")/.." && pwd)"
-MINUTES=10 BUILD="$HERE/build" OUT="" RATE=30 PARTICLES="" WARMUP=60 NO_VO=""
+MINUTES=10 BUILD="$HERE/build" OUT="" RATE=30 PARTICLES="" WARMUP=60 NO_VO="" CPUS=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) MINUTES="$2"; shift 2 ;;
@@ -26,7 +29,8 @@ while [ $# -gt 0 ]; do
     --particles) PARTICLES="$2"; shift 2 ;;
     --warmup) WARMUP="$2"; shift 2 ;;
     --no-vo) NO_VO=--no-vo; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --cpus) CPUS="$2"; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "soak: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -36,6 +40,7 @@ OUT="$(cd "$OUT" && pwd)"
 for tool in unshare ip lcm-logger python3; do
   command -v "$tool" >/dev/null || { echo "soak: $tool not found" >&2; exit 2; }
 done
+[ -z "$CPUS" ] || command -v taskset >/dev/null || { echo "soak: taskset not found (util-linux)" >&2; exit 2; }
 for prog in raymcl-sim raymcl-daemon; do
   [ -x "$BUILD/bin/$prog" ] || { echo "soak: $BUILD/bin/$prog not built (make build)" >&2; exit 2; }
 done
@@ -44,7 +49,7 @@ if [ -z "${RAYMCL_SOAK_IN_NETNS:-}" ]; then
   # Everything below runs in a fresh network namespace: only loopback, multicast routed on it,
   # nothing leaves this machine.
   RAYMCL_SOAK_IN_NETNS=1 exec unshare -n bash "$0" --minutes "$MINUTES" --build-dir "$BUILD" --out "$OUT" \
-    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"} $NO_VO
+    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"} $NO_VO ${CPUS:+--cpus "$CPUS"}
 fi
 
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "soak: cannot set up loopback multicast" >&2; exit 2; }
@@ -55,7 +60,7 @@ CONFIG="$HERE/maps/office/raymcl.yaml"
 SECONDS_TOTAL=$(python3 -c "print(int(round($MINUTES * 60)))")
 FRAMES=$(python3 -c "print(int(round($MINUTES * 60 * $RATE)))")
 SEED=7
-echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}), output in $OUT"
+echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}${CPUS:+, daemon on CPUs $CPUS}), output in $OUT"
 
 # The walk's first pose, to initialise the daemon (the generated tour does not depend on its length).
 "$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames 1 --seed $SEED --quiet --no-rgb \
@@ -63,7 +68,7 @@ echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}), 
 
 lcm-logger -q -f --lcm-url="$URL" -c 'RAYMCL_(ESTIMATE|STATUS)' "$OUT/daemon_out.lcm" &
 LOGGER=$!
-"$BUILD/bin/raymcl-daemon" --config "$CONFIG" --lcm-url "$URL" --init-tum "$OUT/first.txt" --quiet \
+${CPUS:+taskset -c "$CPUS"} "$BUILD/bin/raymcl-daemon" --config "$CONFIG" --lcm-url "$URL" --init-tum "$OUT/first.txt" --quiet \
   ${PARTICLES:+--particles "$PARTICLES"} 2>"$OUT/daemon.err" &
 DAEMON=$!
 sleep 3
@@ -88,10 +93,10 @@ ELAPSED=$(( $(date +%s) - START ))
 echo "soak: sim exit $SIM_RC after ${ELAPSED}s: $(tail -1 "$OUT/sim.out")"
 echo "soak: daemon alive at the end: $ALIVE, exit code on SIGINT: $DAEMON_RC"
 
-python3 - "$OUT" "$BUILD/lcmtypes/python" "$WARMUP" "$ALIVE" "$DAEMON_RC" "$SIM_RC" "$FRAMES" <<'EOF'
+python3 - "$OUT" "$BUILD/lcmtypes/python" "$WARMUP" "$ALIVE" "$DAEMON_RC" "$SIM_RC" "$FRAMES" "$RATE" <<'EOF'
 import bisect, math, struct, sys
 out, pydir, warmup, alive, daemon_rc, sim_rc = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
-frames_sent = int(sys.argv[7])
+frames_sent, rate_hz = int(sys.argv[7]), float(sys.argv[8])
 sys.path.insert(0, pydir)
 from raymcl import estimate_t, status_t
 
@@ -156,6 +161,7 @@ check(s is not None and s.frames_received == s.frames_processed + s.frames_dropp
       "frames_received == processed + dropped + rejected")
 check(s is not None and s.frames_received > 0.9 * len(est) and len(est) > 0, "estimates published")
 check(len(est) >= 0.95 * frames_sent, "at least 95 % of the frames sent estimated")
+check(bool(lat) and pct(0.99) < 1000.0 / rate_hz, f"latency p99 under one frame period ({1000.0 / rate_hz:.1f} ms)")
 check(abs(growth) < 5.0, "RSS flat after warm-up (< 5 % growth)")
 sys.exit(0 if ok else 1)
 EOF

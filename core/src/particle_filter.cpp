@@ -205,12 +205,15 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   if (measured_.size() == 0) {
     // Not one scored pixel: no information; the cloud and its weights stay as predicted.
     estimate_.valid_pixels = 0;
+    estimate_.particles_weighed = 0;
     estimate_.camera = camera;
     estimate_.resampled = estimate_.relocalized = false;
     return estimate_;
   }
+  weighed_ = 0;
   const Relocalizer::Weigh weigh = [&](ParticleCloud& cloud) {
     scorer_.score(cloud.particles, sensor, measured_, cloud.log_likelihood);
+    weighed_ += cloud.size();
   };
   // The floor of this frame, found once: for a global cloud drawn on it, and for the monitor.
   std::optional<std::optional<FloorObservation>> floor;
@@ -258,7 +261,7 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   lap.into(timings_.score_ms);
   estimate_cloud();
   lap.into(timings_.estimate_ms);
-  if (relocalize(weigh, frame_floor, log_evidence, dt)) observe_fit(0.0);
+  if (relocalize(weigh, frame_floor, log_evidence, dt, camera)) observe_fit(0.0);
   lap.into(timings_.relocalize_ms);
   measured_once_ = true;
   const double sigma_xy =
@@ -278,7 +281,10 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
                        monitor_.state().suspect || estimate_.verifying, measured_once_},
                       config_.status);
   RandomStream rng(config_.seed, frame_, 0, StreamPurpose::kResample);
-  estimate_.resampled = kld_resample(cloud_, config_.resampling, particle_ceiling(), rng).resampled;
+  const int ceiling = relocalizer_.active() ? std::min(particle_ceiling(), relocalization_share())
+                                            : particle_ceiling();
+  estimate_.resampled = kld_resample(cloud_, config_.resampling, ceiling, rng).resampled;
+  estimate_.particles_weighed = static_cast<int>(weighed_);
   lap.into(timings_.resample_ms);
   return estimate_;
 }
@@ -324,20 +330,57 @@ void ParticleFilter::begin_verification() {
   relocalizer_.defer(config_.relocalization.verify_delay_s);
 }
 
+int ParticleFilter::relocalization_share() const {
+  return ceiling_ > 0 ? std::max(1, ceiling_ / 2) : std::numeric_limits<int>::max();
+}
+
+void ParticleFilter::weigh_search_range(ParticleCloud& cloud, std::size_t begin, std::size_t end) {
+  const CameraSensor& sensor = sensors_[static_cast<std::size_t>(search_camera_)];
+  if (begin == 0 && end == cloud.size()) {
+    scorer_.score(cloud.particles, sensor, search_measured_, cloud.log_likelihood);
+  } else {
+    search_particles_.assign(cloud.particles.begin() + static_cast<std::ptrdiff_t>(begin),
+                             cloud.particles.begin() + static_cast<std::ptrdiff_t>(end));
+    scorer_.score(search_particles_, sensor, search_measured_, search_log_likelihood_);
+    std::copy(search_log_likelihood_.begin(), search_log_likelihood_.end(),
+              cloud.log_likelihood.begin() + static_cast<std::ptrdiff_t>(begin));
+  }
+  weighed_ += end - begin;
+}
+
 bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, const FrameFloor& frame_floor,
-                                double log_evidence, double dt) {
+                                double log_evidence, double dt, int camera) {
   bool switched = false;
   if (!config_.relocalization.enabled || !prior_) return switched;
+  const int share = relocalization_share();
+  // Under a budget the search takes what the cloud left of the ceiling this step, and at least
+  // a quarter of it, so that it always progresses.
+  const std::size_t search_weighings =
+      ceiling_ > 0 ? static_cast<std::size_t>(std::max<long long>(
+                         {static_cast<long long>(ceiling_) - static_cast<long long>(weighed_),
+                          ceiling_ / 4, 1}))
+                   : std::numeric_limits<std::size_t>::max();
+  const WeighRange weigh_search = [&](ParticleCloud& cloud, std::size_t begin, std::size_t end) {
+    weigh_search_range(cloud, begin, end);
+  };
   if (!relocalizer_.active()) {
     relocalizer_.tick(dt);
     if (!monitor_.state().suspect && verifications_pending_ == 0) return switched;
+    // The search weighs against this frame for as many steps as it takes (under a budget).
+    search_measured_ = measured_;
+    search_camera_ = camera;
     const int rounds = relocalizer_.start(global_particle_count(), *prior_, frame_floor(),
-                                          config_.motion, weigh, config_.global_search, frame_ + 1);
+                                          config_.motion, weigh_search, config_.global_search,
+                                          frame_ + 1, search_weighings, share, config_.resampling);
     frame_ += static_cast<std::uint64_t>(rounds);
     if (rounds > 0) ++estimate_.searches;
+  } else if (relocalizer_.searching()) {
+    relocalizer_.continue_search(weigh_search, search_weighings, config_.motion, config_.resampling,
+                                 share);
   } else if (std::isfinite(log_evidence)) {
     switch (relocalizer_.step(weigh, log_evidence, estimate_.pose, config_.cluster,
-                              config_.resampling, dt, frame_)) {
+                              config_.resampling, dt, frame_,
+                              std::min(config_.resampling.kld.n_max, share))) {
       case RelocalizationEvent::kSwitched:
         cloud_ = relocalizer_.take();
         monitor_.reset();

@@ -26,8 +26,9 @@ Relocalizer::Relocalizer(const RelocalizerParams& params, std::uint64_t seed, do
 
 int Relocalizer::start(int particles, const GlobalPrior& prior,
                        const std::optional<FloorObservation>& floor,
-                       const MotionNoiseParams& motion, const Weigh& weigh,
-                       const GlobalSearchParams& search, std::uint64_t first_frame) {
+                       const MotionNoiseParams& motion, const WeighRange& weigh,
+                       const GlobalSearchParams& search, std::uint64_t first_frame,
+                       std::size_t max_weighings, int ceiling, const ResamplingParams& resampling) {
   if (active_ || cooldown_left_s_ > 0.0 || particles < 1) return 0;
   candidate_.particles.assign(static_cast<std::size_t>(particles), Particle{});
   parallel_for(candidate_.size(), 256, [&](std::size_t begin, std::size_t end) {
@@ -38,25 +39,57 @@ int Relocalizer::start(int particles, const GlobalPrior& prior,
     }
   });
   candidate_.reset_weights();
-  int rounds = 1;
-  if (search.rounds > 0) {
-    rounds = global_search(candidate_, weigh, search, seed_, first_frame);
-  } else {
-    weigh(candidate_);
-    candidate_.log_weights = candidate_.log_likelihood;
-    normalize_log_weights(candidate_.log_weights, candidate_.weights);
-  }
   active_ = true;
   log_ratio_ = 0.0;
   age_s_ = lead_s_ = 0.0;
   ++searches_;
+  if (search.rounds <= 0) {
+    candidate_.log_likelihood.resize(candidate_.size());
+    weigh(candidate_, 0, candidate_.size());
+    candidate_.log_weights = candidate_.log_likelihood;
+    normalize_log_weights(candidate_.log_weights, candidate_.weights);
+    return 1;
+  }
+  search_.emplace(search, seed_, first_frame);
+  search_frame_ = first_frame;
+  recorded_.clear();
+  if (!search_->advance(candidate_, weigh, max_weighings)) return search.rounds;
+  const int rounds = search_->rounds();
+  finish_search(motion, resampling, ceiling);
   return rounds;
+}
+
+std::size_t Relocalizer::continue_search(const WeighRange& weigh, std::size_t max_weighings,
+                                         const MotionNoiseParams& motion,
+                                         const ResamplingParams& resampling, int ceiling) {
+  if (!search_) return 0;
+  const std::size_t before = search_->weighings();
+  const bool done = search_->advance(candidate_, weigh, max_weighings);
+  const std::size_t weighed = search_->weighings() - before;
+  if (done) finish_search(motion, resampling, ceiling);
+  return weighed;
+}
+
+void Relocalizer::finish_search(const MotionNoiseParams& motion, const ResamplingParams& resampling,
+                                int ceiling) {
+  search_.reset();
+  if (static_cast<int>(candidate_.size()) > ceiling) {
+    RandomStream rng(seed_, search_frame_, 1, StreamPurpose::kResample);
+    kld_resample(candidate_, resampling, ceiling, rng);
+  }
+  // The candidate stands where the search's frame saw it: bring it to the present.
+  for (const RecordedMotion& m : recorded_)
+    predict_particles(candidate_, m.odometry, m.dt, m.seconds_without_odometry, motion, seed_,
+                      m.frame);
+  recorded_.clear();
 }
 
 void Relocalizer::predict(const std::optional<Odometry>& odometry, double dt,
                           double seconds_without_odometry, const MotionNoiseParams& motion,
                           std::uint64_t frame) {
-  if (active_)
+  if (search_)
+    recorded_.push_back({odometry, dt, seconds_without_odometry, frame});
+  else if (active_)
     predict_particles(candidate_, odometry, dt, seconds_without_odometry, motion, seed_, frame);
 }
 
@@ -64,8 +97,9 @@ RelocalizationEvent Relocalizer::step(const Weigh& weigh, double cloud_log_evide
                                       const PoseEstimate& cloud_estimate,
                                       const ClusterParams& cluster,
                                       const ResamplingParams& resampling, double dt,
-                                      std::uint64_t frame) {
+                                      std::uint64_t frame, int ceiling) {
   if (!active_) return RelocalizationEvent::kNone;
+  if (search_) throw std::logic_error("relocalizer: step() while the search runs");
   weigh(candidate_);
   // The candidate's evidence for this frame: its predictive distribution (weights before this
   // frame) times the frame's likelihood, summed: log Σ w_i p(z | x_i).
@@ -104,7 +138,7 @@ RelocalizationEvent Relocalizer::step(const Weigh& weigh, double cloud_log_evide
     return RelocalizationEvent::kAbandoned;
   }
   RandomStream rng(seed_, frame, 0, StreamPurpose::kResample);
-  kld_resample(candidate_, resampling, resampling.kld.n_max, rng);
+  kld_resample(candidate_, resampling, ceiling, rng);
   return RelocalizationEvent::kNone;
 }
 
@@ -125,6 +159,8 @@ void Relocalizer::reset() {
 
 void Relocalizer::drop(bool cooldown) {
   active_ = false;
+  search_.reset();
+  recorded_.clear();
   candidate_ = ParticleCloud{};
   log_ratio_ = 0.0;
   age_s_ = lead_s_ = 0.0;

@@ -99,7 +99,7 @@ void FilterWorker::process_pending() {
     last_latency_us_ = now_utime - frame.recv_utime;
     if (localizer_.config().budget.enabled)
       localizer_.set_particle_ceiling(
-          budget_.add_step(out->timings.total_ms(), out->estimate.particle_count,
+          budget_.add_step(out->timings.total_ms(), out->estimate.particles_weighed,
                            localizer_.stats().frame_period_ms.median()));
     publish_(*out, static_cast<double>(last_latency_us_) * 1e-3, now_utime);
   } catch (const std::exception& e) {

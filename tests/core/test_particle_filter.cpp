@@ -279,8 +279,10 @@ LikelihoodParams real_depth_calibration() {
 /// At frame 25 the camera is carried from the corridor into a room 4 m away and turned around;
 /// the odometry does not see it. Found again = within 0.75 m from then on (the far walls of a
 /// room pin the position less tightly than the corridor's). Returns the seeds of 1–3 found within
-/// 3 s.
-int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what) {
+/// `within_s`. `ceiling` > 0: under that time budget (set_particle_ceiling); `most_weighed`
+/// receives the most particles one step weighed.
+int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what,
+                           double within_s = 3.0, int ceiling = 0, int* most_weighed = nullptr) {
   Scene& s = scene();
   Walk walk;
   walk.T_map_body = kidnap_walk(25, 50);
@@ -292,16 +294,19 @@ int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what)
     config.seed = seed;
     config.likelihood = likelihood;
     ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.set_particle_ceiling(ceiling);
     filter.init_gaussian(walk.T_map_body[0], sigma_of(0.2, 0.05, 2, 5));
     std::vector<FilterEstimate> estimates;
     const auto errors = run_walk(filter, walk, 70 + seed, &estimates);
+    for (const FilterEstimate& e : estimates)
+      if (most_weighed) *most_weighed = std::max(*most_weighed, e.particles_weighed);
     EXPECT_GT(errors[26], 2.0) << "the jump is a kidnapping";
     int settled = static_cast<int>(errors.size());
     while (settled > 0 && errors[settled - 1] < 0.75) --settled;
     const double after_s = (settled - 25) * 0.1;
     std::printf("kidnap (%s), seed %d: found again %.1f s after the jump, %d searches\n", what,
                 static_cast<int>(seed), after_s, estimates.back().searches);
-    found += settled < static_cast<int>(errors.size()) && after_s <= 3.0;
+    found += settled < static_cast<int>(errors.size()) && after_s <= within_s;
     EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << what << " " << seed;
   }
   return found;
@@ -310,11 +315,25 @@ int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what)
 }  // namespace
 
 TEST(ParticleFilter, FindsAKidnappedCameraAgain) {
-  EXPECT_EQ(kidnapped_camera_found(LikelihoodParams{}, "defaults"), 3);
+  int most_weighed = 0;
+  EXPECT_EQ(kidnapped_camera_found(LikelihoodParams{}, "defaults", 3.0, 0, &most_weighed), 3);
+  // Without a budget a search runs its rounds on one frame: 5,000 particles, several times.
+  EXPECT_GT(most_weighed, 10000);
 }
 
 TEST(ParticleFilter, FindsAKidnappedCameraAgainWithTheRealDepthCalibration) {
   EXPECT_EQ(kidnapped_camera_found(real_depth_calibration(), "real-depth calibration"), 3);
+}
+
+TEST(ParticleFilter, FindsAKidnappedCameraAgainUnderATimeBudget) {
+  // The daemon's budget: 2,000 particles a step. The search of the 5,000-particle candidate is
+  // spread over frames, and the cloud and the candidate share the ceiling while they compete.
+  constexpr int kCeiling = 2000;
+  int most_weighed = 0;
+  EXPECT_EQ(kidnapped_camera_found(LikelihoodParams{}, "budget", 5.0, kCeiling, &most_weighed), 3);
+  std::printf("most particles weighed in one step under a ceiling of %d: %d\n", kCeiling,
+              most_weighed);
+  EXPECT_LE(most_weighed, kCeiling * 5 / 4);
 }
 
 namespace {

@@ -65,7 +65,9 @@ struct StepTimings {
 struct FilterEstimate {
   PoseEstimate pose;  ///< Heaviest-cluster mean T_map_body and covariance.
   FilterStatus status = FilterStatus::kInitializing;
-  int particle_count = 0;  ///< Particles weighed for this estimate.
+  int particle_count = 0;     ///< Particles of the cloud weighed for this estimate.
+  int particles_weighed = 0;  ///< All the step weighed: the cloud, a relocalization candidate
+                              ///< and its search (what the step's time is spent on).
   double effective_sample_size = 0.0;
   double cluster_mass = 0.0;  ///< Weight share of the heaviest cluster.
   int cluster_count = 0;
@@ -112,7 +114,11 @@ class ParticleFilter {
   /// estimates and resamples.
   const FilterEstimate& update(const std::vector<float>& measured_depth_m, int camera = 0);
 
-  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max).
+  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max). Under it, a
+  /// relocalization shares the ceiling with the cloud: while one runs, the cloud and the
+  /// candidate are each resampled to at most half of it, and a search weighs per step what the
+  /// cloud left of it (at least a quarter), spread over as many frames as it needs
+  /// (docs/filter.md §7).
   void set_particle_ceiling(int particles) { ceiling_ = particles; }
   /// The count KLD may reach now: min(kld.n_max, ceiling).
   int particle_ceiling() const;
@@ -150,7 +156,12 @@ class ParticleFilter {
   using FrameFloor = std::function<const std::optional<FloorObservation>&()>;
   /// Runs the relocalizer on this frame; true when it replaced the cloud.
   bool relocalize(const Relocalizer::Weigh& weigh, const FrameFloor& frame_floor,
-                  double log_evidence, double dt);
+                  double log_evidence, double dt, int camera);
+  /// The most particles a relocalization candidate keeps: half the time budget's ceiling, or,
+  /// without a budget, no limit.
+  int relocalization_share() const;
+  /// Weighs particles [begin, end) of a relocalization candidate against its search's frame.
+  void weigh_search_range(ParticleCloud& cloud, std::size_t begin, std::size_t end);
   /// A new place (global initialisation, switch): up to verify_searches searches check it.
   void begin_verification();
 
@@ -160,7 +171,12 @@ class ParticleFilter {
   FilterConfig config_;
   InverseDepthLikelihood likelihood_;
   CloudScorer scorer_;
-  InverseDepthLikelihood::Prepared measured_;  ///< The frame being weighed (reused storage).
+  InverseDepthLikelihood::Prepared measured_;         ///< The frame being weighed (reused storage).
+  InverseDepthLikelihood::Prepared search_measured_;  ///< The frame a relocalization searches.
+  int search_camera_ = 0;                             ///< ... and its camera.
+  std::vector<Particle> search_particles_;            ///< Scratch: a range of the candidate...
+  std::vector<double> search_log_likelihood_;         ///< ... and its weighing.
+  std::size_t weighed_ = 0;                           ///< Particles weighed in this step.
   std::optional<GlobalPrior> prior_;
   RecoveryMonitor monitor_;
   Relocalizer relocalizer_;

@@ -8,9 +8,16 @@
 /// once it has explained the frames after its search better by switch_log_ratio nats. A false
 /// alarm therefore costs a search, never the track; and a real kidnapping is answered by a
 /// search over the whole map instead of a trickle of uniform particles.
+///
+/// Under a time budget (the daemon's particle ceiling) a search can be spread over the frames
+/// that arrive while it runs: it weighs a share of its cloud per frame, always against the frame
+/// it started on, and the motion of the frames in between is applied to the candidate once the
+/// search is done (docs/filter.md §7). Without a budget it runs on its frame at once.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
+#include <vector>
 
 #include "raymcl/estimate.hpp"
 #include "raymcl/global_prior.hpp"
@@ -70,24 +77,44 @@ class Relocalizer {
   int searches() const { return searches_; }
 
   /// Draws `particles` bodies from `prior` (with the frame's floor, when it shows one), with
-  /// initial velocities from `motion` (streams (seed, frame, i, kRecovery)), and runs the
-  /// global search on the current frame; frames first_frame, first_frame + 1, ... key its rounds.
-  /// Returns the number of rounds run. Ignored (returns 0) while in cooldown or active.
+  /// initial velocities from `motion` (streams (seed, frame, i, kRecovery)), and begins the
+  /// global search on the current frame (`weigh` weighs against it, now and in later
+  /// continue_search() calls); frames first_frame, first_frame + 1, ... key its rounds. At most
+  /// `max_weighings` particles are weighed now; a search that does not finish goes on in
+  /// continue_search(). A finished search's candidate is resampled to at most `ceiling`
+  /// particles when larger (KLD, from the search's weights). Returns the frame keys it takes: the
+  /// rounds run when it finished, else search.rounds (all it may need). Ignored (returns 0) while
+  /// in cooldown or active.
   int start(int particles, const GlobalPrior& prior, const std::optional<FloorObservation>& floor,
-            const MotionNoiseParams& motion, const Weigh& weigh, const GlobalSearchParams& search,
-            std::uint64_t first_frame);
+            const MotionNoiseParams& motion, const WeighRange& weigh,
+            const GlobalSearchParams& search, std::uint64_t first_frame,
+            std::size_t max_weighings = std::numeric_limits<std::size_t>::max(),
+            int ceiling = std::numeric_limits<int>::max(), const ResamplingParams& resampling = {});
 
-  /// Moves the candidate like the filter's cloud (its own streams; predict_particles).
+  /// A search begun by start() is still running (active() is then true too).
+  bool searching() const { return search_.has_value(); }
+  /// Goes on with the running search, weighing at most `max_weighings` particles against its
+  /// frame. When it finishes, the candidate takes the motion recorded by predict() since then
+  /// (`motion`: the noise it was recorded with), and is resampled to at most `ceiling`
+  /// particles when larger (KLD, `resampling`). Returns the particles weighed.
+  std::size_t continue_search(const WeighRange& weigh, std::size_t max_weighings,
+                              const MotionNoiseParams& motion, const ResamplingParams& resampling,
+                              int ceiling);
+
+  /// Moves the candidate like the filter's cloud (its own streams; predict_particles); while a
+  /// search runs, records the motion for when it is done.
   void predict(const std::optional<Odometry>& odometry, double dt, double seconds_without_odometry,
                const MotionNoiseParams& motion, std::uint64_t frame);
 
   /// One frame after the search: weighs the candidate, adds log E_candidate − log E_cloud to the
   /// evidence, and decides (switch, confirm, abandon or go on). `cloud_log_evidence` is the
   /// filter cloud's log Σ w_i p(z | x_i) for the same frame and `cloud_estimate` its estimate.
-  /// Resamples the candidate (KLD) when it goes on. dt: seconds since the last frame.
+  /// Resamples the candidate (KLD, at most `ceiling` particles) when it goes on. dt: seconds
+  /// since the last frame. Precondition: not searching().
   RelocalizationEvent step(const Weigh& weigh, double cloud_log_evidence,
                            const PoseEstimate& cloud_estimate, const ClusterParams& cluster,
-                           const ResamplingParams& resampling, double dt, std::uint64_t frame);
+                           const ResamplingParams& resampling, double dt, std::uint64_t frame,
+                           int ceiling);
 
   /// Advances the cooldown clock while idle (dt seconds).
   void tick(double dt);
@@ -101,13 +128,25 @@ class Relocalizer {
 
  private:
   void drop(bool cooldown);
+  /// The search is done: apply the recorded motion, shrink to `ceiling`, begin the competition.
+  void finish_search(const MotionNoiseParams& motion, const ResamplingParams& resampling,
+                     int ceiling);
+
+  /// One predict() while the search ran, applied to the candidate once it is done.
+  struct RecordedMotion {
+    std::optional<Odometry> odometry;
+    double dt = 0.0, seconds_without_odometry = 0.0;
+    std::uint64_t frame = 0;
+  };
 
   RelocalizerParams params_;
   std::uint64_t seed_;
   double switch_threshold_;  ///< switch_log_ratio × the likelihood's tempering.
   ParticleCloud candidate_;
   bool active_ = false;
-  bool fresh_ = false;  ///< The candidate's weights still carry its search frame.
+  std::optional<AnnealedSearch> search_;  ///< The running search, if any.
+  std::vector<RecordedMotion> recorded_;  ///< Motion since the search's frame.
+  std::uint64_t search_frame_ = 0;        ///< Its first frame key (for the final resampling).
   double log_ratio_ = 0.0;
   double age_s_ = 0.0;
   double lead_s_ = 0.0;  ///< How long the candidate has led without a break.
