@@ -10,9 +10,12 @@
 #    p99, max, and p99 under one frame period; accuracy against the simulator's ground truth.
 # Usage: scripts/soak.sh [--minutes M (10)] [--build-dir DIR (build)] [--out DIR] [--rate HZ (30)]
 #                        [--particles N (config default)] [--warmup S (60)] [--no-vo]
-#                        [--cpus LIST]
+#                        [--cpus LIST] [--log LOG --map MAP --config YAML --gt TUM]
 # --cpus: pin the daemon to these CPUs (taskset -c LIST, e.g. 0: one core); the particle budget
 # must then keep it up with the camera on what it has.
+# --log: instead of the simulated walk, lcm-logplayer plays LOG (KINECT_FRAME and VO at its own
+# pace) into a daemon on MAP and YAML, initialised from the first pose of TUM (the camera
+# optical frame, also the truth the error is taken against); --minutes is then ignored.
 # --no-vo: the simulator publishes no VO (a camera and raymcl only): the daemon must notice and
 # stop waiting for it (odometry_wait_s), and still estimate at least 95 % of the frames.
 # Needs root or user namespaces (unshare -n), iproute2 and liblcm-bin (lcm-logger).
@@ -20,6 +23,7 @@
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")/.." && pwd)"
 MINUTES=10 BUILD="$HERE/build" OUT="" RATE=30 PARTICLES="" WARMUP=60 NO_VO="" CPUS=""
+LOG="" MAP="$HERE/maps/office/office.ply" CONFIG="$HERE/maps/office/raymcl.yaml" GT=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) MINUTES="$2"; shift 2 ;;
@@ -30,7 +34,11 @@ while [ $# -gt 0 ]; do
     --warmup) WARMUP="$2"; shift 2 ;;
     --no-vo) NO_VO=--no-vo; shift ;;
     --cpus) CPUS="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --log) LOG="$(realpath "$2")"; shift 2 ;;
+    --map) MAP="$(realpath "$2")"; shift 2 ;;
+    --config) CONFIG="$(realpath "$2")"; shift 2 ;;
+    --gt) GT="$(realpath "$2")"; shift 2 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "soak: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -40,6 +48,7 @@ OUT="$(cd "$OUT" && pwd)"
 for tool in unshare ip lcm-logger python3; do
   command -v "$tool" >/dev/null || { echo "soak: $tool not found" >&2; exit 2; }
 done
+[ -z "$LOG" ] || command -v lcm-logplayer >/dev/null || { echo "soak: lcm-logplayer not found (liblcm-bin)" >&2; exit 2; }
 [ -z "$CPUS" ] || command -v taskset >/dev/null || { echo "soak: taskset not found (util-linux)" >&2; exit 2; }
 for prog in raymcl-sim raymcl-daemon; do
   [ -x "$BUILD/bin/$prog" ] || { echo "soak: $BUILD/bin/$prog not built (make build)" >&2; exit 2; }
@@ -49,26 +58,37 @@ if [ -z "${RAYMCL_SOAK_IN_NETNS:-}" ]; then
   # Everything below runs in a fresh network namespace: only loopback, multicast routed on it,
   # nothing leaves this machine.
   RAYMCL_SOAK_IN_NETNS=1 exec unshare -n bash "$0" --minutes "$MINUTES" --build-dir "$BUILD" --out "$OUT" \
-    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"} $NO_VO ${CPUS:+--cpus "$CPUS"}
+    --rate "$RATE" --warmup "$WARMUP" ${PARTICLES:+--particles "$PARTICLES"} $NO_VO ${CPUS:+--cpus "$CPUS"} \
+    --map "$MAP" --config "$CONFIG" ${LOG:+--log "$LOG"} ${GT:+--gt "$GT"}
 fi
 
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "soak: cannot set up loopback multicast" >&2; exit 2; }
 sysctl -q -w net.core.rmem_max=16777216 2>/dev/null || true
 URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
-MAP="$HERE/maps/office/office.ply"
-CONFIG="$HERE/maps/office/raymcl.yaml"
-SECONDS_TOTAL=$(python3 -c "print(int(round($MINUTES * 60)))")
-FRAMES=$(python3 -c "print(int(round($MINUTES * 60 * $RATE)))")
 SEED=7
-echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}${CPUS:+, daemon on CPUs $CPUS}), output in $OUT"
-
-# The walk's first pose, to initialise the daemon (the generated tour does not depend on its length).
-"$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames 1 --seed $SEED --quiet --no-rgb \
-  --intrinsics 64,48,52.5,52.5,31.5,23.5 --out-log /dev/null --gt-tum "$OUT/first.txt" || exit 1
+if [ -n "$LOG" ]; then
+  [ -n "$GT" ] || { echo "soak: --log needs --gt TUM (its first pose initialises the daemon)" >&2; exit 2; }
+  FRAMES=$(python3 -c '
+import struct, sys
+data = open(sys.argv[1], "rb").read(); p = n = 0
+while p + 28 <= len(data):
+    sync, _, _, cl, dl = struct.unpack(">IqqII", data[p:p + 28])
+    if sync != 0xEDA1DA01: break
+    n += data[p + 28:p + 28 + cl] == b"KINECT_FRAME"; p += 28 + cl + dl
+print(n)' "$LOG") || { echo "soak: $LOG: cannot read the log" >&2; exit 2; }
+  cp "$GT" "$OUT/gt.txt" && cp "$GT" "$OUT/first.txt" || exit 2
+  echo "soak: $LOG ($FRAMES frames) on $MAP${CPUS:+, daemon on CPUs $CPUS}, output in $OUT"
+else
+  FRAMES=$(python3 -c "print(int(round($MINUTES * 60 * $RATE)))")
+  echo "soak: $MINUTES min at $RATE Hz ($FRAMES frames 640x480${NO_VO:+, no VO}${CPUS:+, daemon on CPUs $CPUS}), output in $OUT"
+  # The walk's first pose, to initialise the daemon (the generated tour does not depend on its length).
+  "$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames 1 --seed $SEED --quiet --no-rgb \
+    --intrinsics 64,48,52.5,52.5,31.5,23.5 --out-log /dev/null --gt-tum "$OUT/first.txt" || exit 1
+fi
 
 lcm-logger -q -f --lcm-url="$URL" -c 'RAYMCL_(ESTIMATE|STATUS)' "$OUT/daemon_out.lcm" &
 LOGGER=$!
-${CPUS:+taskset -c "$CPUS"} "$BUILD/bin/raymcl-daemon" --config "$CONFIG" --lcm-url "$URL" --init-tum "$OUT/first.txt" --quiet \
+${CPUS:+taskset -c "$CPUS"} "$BUILD/bin/raymcl-daemon" --config "$CONFIG" --map "$MAP" --lcm-url "$URL" --init-tum "$OUT/first.txt" --quiet \
   ${PARTICLES:+--particles "$PARTICLES"} 2>"$OUT/daemon.err" &
 DAEMON=$!
 sleep 3
@@ -81,9 +101,15 @@ sleep 3
   done ) >"$OUT/rss.csv" &
 SAMPLER=$!
 START=$(date +%s)
-"$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames "$FRAMES" --rate "$RATE" --seed $SEED --no-rgb $NO_VO \
-  --publish --lcm-url "$URL" --gt-tum "$OUT/gt.txt" >"$OUT/sim.out" 2>&1
-SIM_RC=$?
+if [ -n "$LOG" ]; then
+  lcm-logplayer --lcm-url="$URL" "$LOG" >"$OUT/sim.out" 2>&1
+  SIM_RC=$?
+  echo "lcm-logplayer: exit $SIM_RC" >>"$OUT/sim.out"
+else
+  "$BUILD/bin/raymcl-sim" --map "$MAP" --path tour --frames "$FRAMES" --rate "$RATE" --seed $SEED --no-rgb $NO_VO \
+    --publish --lcm-url "$URL" --gt-tum "$OUT/gt.txt" >"$OUT/sim.out" 2>&1
+  SIM_RC=$?
+fi
 sleep 2
 ALIVE=0; kill -0 $DAEMON 2>/dev/null && ALIVE=1
 kill -INT $DAEMON 2>/dev/null; wait $DAEMON; DAEMON_RC=$?
@@ -149,13 +175,13 @@ try:
     for e in est:
         i = bisect.bisect_left(times, e.utime * 1e-6)
         if i < len(gt) and abs(times[i] - e.utime * 1e-6) < 1e-3:
-            errs.append(math.dist(e.pos, gt[i][1:4]))
+            errs.append(math.dist(e.camera_pos, gt[i][1:4]))  # the truth is the optical frame
     if errs:
         errs.sort()
         print(f"  error vs ground truth: median {errs[len(errs) // 2]:.3f} m, p95 {errs[int(0.95 * len(errs))]:.3f} m over {len(errs)} estimates")
 except OSError:
     pass
-check(sim_rc == 0, "simulator finished")
+check(sim_rc == 0, "simulator (or log player) finished")
 check(alive == 1 and daemon_rc == 0, "daemon ran to the end and exited 0 on SIGINT")
 check(s is not None and s.frames_received == s.frames_processed + s.frames_dropped + s.frames_rejected,
       "frames_received == processed + dropped + rejected")

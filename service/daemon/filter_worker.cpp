@@ -4,6 +4,8 @@
 #include <exception>
 #include <string>
 
+#include "raymcl/service/pending_frames.hpp"
+
 namespace raymcl::service {
 
 FilterWorker::FilterWorker(Localizer& localizer, Publish publish, Clock clock)
@@ -43,25 +45,13 @@ void FilterWorker::apply(Inbox::Batch&& batch) {
     try {
       auto frame = localizer_.accept(item.channel, std::move(item.input), item.recv_utime);
       if (!frame) continue;
-      // The next frame of its camera came: the waiting one goes now without its VO (after any
-      // older frame of another camera), as in replay (FrameScheduler). Dropping it instead would
-      // lose every frame while VO is late or not yet known to be absent, since odometry_wait_s
-      // (50 ms) outlasts a 30 Hz frame period. A filter that cannot keep up still loses frames:
-      // the inbox supersedes them before they reach this point.
-      const auto same_camera = std::find_if(pending_.begin(), pending_.end(), [&](const Posted& p) {
-        return std::get<DepthImage>(p.input).camera == frame->camera;
-      });
-      if (same_camera != pending_.end()) {
-        const std::int64_t until = std::get<DepthImage>(same_camera->input).utime;
-        while (!pending_.empty() && std::get<DepthImage>(pending_.front().input).utime <= until)
-          process_pending();
-      }
-      const std::int64_t utime = frame->utime;
+      // A waiting frame of its camera goes now, without its VO (pending_frames.hpp). A filter
+      // that cannot keep up still loses frames: the inbox supersedes them before this point.
       item.input = std::move(*frame);
-      const auto at = std::find_if(pending_.begin(), pending_.end(), [&](const Posted& p) {
-        return std::get<DepthImage>(p.input).utime > utime;
-      });
-      pending_.insert(at, std::move(item));
+      add_pending_frame(
+          pending_, std::move(item),
+          [](const Posted& p) -> const DepthImage& { return std::get<DepthImage>(p.input); },
+          [&] { process_pending(); });
     } catch (const std::exception& e) {
       fault(("handling " + item.channel).c_str(), e.what(), std::nullopt);
     } catch (...) {

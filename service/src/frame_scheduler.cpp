@@ -1,6 +1,6 @@
 #include "raymcl/service/frame_scheduler.hpp"
 
-#include <algorithm>
+#include "raymcl/service/pending_frames.hpp"
 
 namespace raymcl::service {
 
@@ -15,21 +15,10 @@ void FrameScheduler::on_message(const std::string& channel, const void* data, st
 
 void FrameScheduler::on_input(const std::string& channel, BusInput&& input,
                               std::int64_t event_utime) {
-  if (auto frame = localizer_.accept(channel, std::move(input), event_utime)) {
-    // The next frame of its camera came: the waiting one goes without its VO, after any frame
-    // of another camera older than it.
-    const auto same_camera = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) {
-      return p.image.camera == frame->camera;
-    });
-    if (same_camera != pending_.end()) {
-      const std::int64_t until = same_camera->image.utime;
-      while (!pending_.empty() && pending_.front().image.utime <= until) process_front();
-    }
-    const auto at = std::upper_bound(
-        pending_.begin(), pending_.end(), frame->utime,
-        [](std::int64_t utime, const Pending& p) { return utime < p.image.utime; });
-    pending_.insert(at, Pending{std::move(*frame), event_utime});
-  }
+  if (auto frame = localizer_.accept(channel, std::move(input), event_utime))
+    add_pending_frame(
+        pending_, Pending{std::move(*frame), event_utime},
+        [](const Pending& p) -> const DepthImage& { return p.image; }, [&] { process_front(); });
   while (!pending_.empty() && localizer_.ready_to_process(pending_.front().image, event_utime))
     process_front();
 }
