@@ -20,8 +20,8 @@ void add_pending_frame(std::vector<Item>& pending, Item&& item, ImageOf image_of
                        ProcessFront process_front) {
   const int camera = image_of(item).camera;
   const std::int64_t utime = image_of(item).utime;
-  const auto same_camera = std::find_if(pending.begin(), pending.end(),
-                                        [&](const Item& p) { return image_of(p).camera == camera; });
+  const auto same_camera = std::find_if(
+      pending.begin(), pending.end(), [&](const Item& p) { return image_of(p).camera == camera; });
   if (same_camera != pending.end()) {
     const std::int64_t until = image_of(*same_camera).utime;
     while (!pending.empty() && image_of(pending.front()).utime <= until) process_front();
