@@ -49,6 +49,14 @@ long double integrate(F f, long double a, long double b, long double tol) {
   return simpson(f, a, b, fa, fm, fb, (b - a) / 6.0L * (fa + 4.0L * fm + fb), tol, 40);
 }
 
+/// The defaults with tempering 1: the per-pixel references here are of the untempered sum (the
+/// default tempering, for real depth, scales it; TemperingScalesTheSum checks that).
+LikelihoodParams untempered() {
+  LikelihoodParams p;
+  p.tempering = 1.0;
+  return p;
+}
+
 double one_pixel(const InverseDepthLikelihood& model, double measured_m, double simulated_m) {
   const float m = static_cast<float>(measured_m), s = static_cast<float>(simulated_m);
   return model.log_likelihood(&m, &s, 1);
@@ -61,7 +69,7 @@ double one_pixel(const InverseDepthLikelihood& model, double measured_m, double 
 /// Fallon et al.'s parameters (σ² = 0.1, β = 0.01), which the reference values below were computed
 /// for.
 LikelihoodParams seed_params() {
-  LikelihoodParams p;
+  LikelihoodParams p = untempered();
   p.sigma2 = 0.1;
   p.beta = 0.01;
   return p;
@@ -153,7 +161,7 @@ TEST(Likelihood, FastPathEqualsExactReference) {
                               {1.0, 0.99, 0.5, 4.0},  {1e-6, 0.01, 0.5, 8.0}};
   RandomStream rng(11);
   for (const Setting& s : settings) {
-    LikelihoodParams p;
+    LikelihoodParams p = untempered();
     p.sigma2 = s.sigma2;
     p.beta = s.beta;
     p.d_min = s.d_min;
@@ -196,7 +204,7 @@ TEST(Likelihood, FastPathEqualsExactReference) {
 // shows the pixel is at the uniform floor. Either way the fast path must equal the reference.
 TEST(Likelihood, NearHitsEqualExactReference) {
   for (const double sigma2 : {0.01, 0.1, 1.0}) {
-    LikelihoodParams p;
+    LikelihoodParams p = untempered();
     p.sigma2 = sigma2;
     const InverseDepthLikelihood model(p);
     RandomStream rng(3);
@@ -254,7 +262,7 @@ TEST(Likelihood, PreparedEqualsRawBitForBit) {
 }
 
 TEST(Likelihood, SkipsPixelsWithoutReturn) {
-  const InverseDepthLikelihood model;
+  const InverseDepthLikelihood model(untempered());
   const std::vector<float> measured = {
       std::numeric_limits<float>::quiet_NaN(), 0.0f, -1.0f, 0.49f, 8.01f,
       std::numeric_limits<float>::infinity()};
@@ -277,7 +285,7 @@ TEST(Likelihood, SkipsPixelsWithoutReturn) {
 }
 
 TEST(Likelihood, MissReadsOneOverDmax) {
-  const InverseDepthLikelihood model;
+  const InverseDepthLikelihood model(untempered());
   EXPECT_EQ(model.simulated_inverse_depth(kInf), 1.0 / 8.0);
   EXPECT_EQ(model.simulated_inverse_depth(kNaN), 1.0 / 8.0);
   EXPECT_EQ(model.simulated_inverse_depth(8.5), 1.0 / 8.0);
@@ -291,7 +299,7 @@ TEST(Likelihood, MissReadsOneOverDmax) {
 }
 
 TEST(Likelihood, TemperingScalesTheSum) {
-  LikelihoodParams p;
+  LikelihoodParams p = untempered();
   const InverseDepthLikelihood plain(p);
   p.tempering = 0.25;
   const InverseDepthLikelihood tempered(p);
