@@ -330,6 +330,21 @@ void ParticleFilter::begin_verification() {
   relocalizer_.defer(config_.relocalization.verify_delay_s);
 }
 
+int ParticleFilter::search_particle_count(std::size_t weighings_per_step, double dt) const {
+  const int wanted = global_particle_count();
+  if (ceiling_ <= 0 || config_.global_search.rounds <= 0) return wanted;
+  // Under a budget, as many as the search can weigh in all its rounds within max_search_s at
+  // this step's share: a search that outlasts the frames it was started for finds a camera that
+  // has moved on (its motion is replayed, but its frame grows stale) and holds a growing record.
+  const double frame_s = std::clamp(std::isfinite(dt) ? dt : 0.0, 1.0 / 120.0, 1.0);
+  const double steps = std::max(1.0, config_.relocalization.max_search_s / frame_s);
+  const double affordable = static_cast<double>(weighings_per_step) * steps /
+                            static_cast<double>(config_.global_search.rounds);
+  const int floor_count = std::min(wanted, config_.resampling.kld.n_min);
+  return static_cast<int>(std::clamp(std::floor(affordable), static_cast<double>(floor_count),
+                                     static_cast<double>(wanted)));
+}
+
 int ParticleFilter::relocalization_share() const {
   return ceiling_ > 0 ? std::max(1, ceiling_ / 2) : std::numeric_limits<int>::max();
 }
@@ -369,9 +384,10 @@ bool ParticleFilter::relocalize(const Relocalizer::Weigh& weigh, const FrameFloo
     // The search weighs against this frame for as many steps as it takes (under a budget).
     search_measured_ = measured_;
     search_camera_ = camera;
-    const int rounds = relocalizer_.start(global_particle_count(), *prior_, frame_floor(),
-                                          config_.motion, weigh_search, config_.global_search,
-                                          frame_ + 1, search_weighings, share, config_.resampling);
+    const int rounds =
+        relocalizer_.start(search_particle_count(search_weighings, dt), *prior_, frame_floor(),
+                           config_.motion, weigh_search, config_.global_search, frame_ + 1,
+                           search_weighings, share, config_.resampling);
     frame_ += static_cast<std::uint64_t>(rounds);
     if (rounds > 0) ++estimate_.searches;
   } else if (relocalizer_.searching()) {

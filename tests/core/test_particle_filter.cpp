@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "raymcl/parallel.hpp"
 #include "raymcl/particle_filter.hpp"
@@ -76,7 +77,8 @@ std::vector<float> measured_at(const Pose3d& T_map_cam, RandomStream& rng, bool 
 
 /// Runs the filter along a walk; returns the position error per frame (and the estimates).
 std::vector<double> run_walk(ParticleFilter& filter, const Walk& walk, std::uint64_t data_seed,
-                             std::vector<FilterEstimate>* estimates = nullptr) {
+                             std::vector<FilterEstimate>* estimates = nullptr,
+                             const std::function<void(const ParticleFilter&)>& after = {}) {
   std::vector<double> errors;
   const double dt = 1.0 / walk.rate_hz;
   for (std::size_t k = 0; k < walk.T_map_body.size(); ++k) {
@@ -102,6 +104,7 @@ std::vector<double> run_walk(ParticleFilter& filter, const Walk& walk, std::uint
     const FilterEstimate& est =
         filter.update(measured_at(walk.T_map_body[k] * walk.T_body_cam, rng, occlude));
     if (estimates) estimates->push_back(est);
+    if (after) after(filter);
     errors.push_back((est.pose.T_map_body.translation() - walk.T_map_body[k].translation()).norm());
   }
   return errors;
@@ -280,9 +283,12 @@ LikelihoodParams real_depth_calibration() {
 /// the odometry does not see it. Found again = within 0.75 m from then on (the far walls of a
 /// room pin the position less tightly than the corridor's). Returns the seeds of 1–3 found within
 /// `within_s`. `ceiling` > 0: under that time budget (set_particle_ceiling); `most_weighed`
-/// receives the most particles one step weighed.
+/// receives the most particles one step weighed, `longest_search` the most frames one search
+/// was spread over. Each run must end TRACKING unless `tracking_at_end` is false (a tight budget
+/// may still be verifying the new place when the walk ends).
 int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what,
-                           double within_s = 3.0, int ceiling = 0, int* most_weighed = nullptr) {
+                           double within_s = 3.0, int ceiling = 0, int* most_weighed = nullptr,
+                           int* longest_search = nullptr, bool tracking_at_end = true) {
   Scene& s = scene();
   Walk walk;
   walk.T_map_body = kidnap_walk(25, 50);
@@ -297,7 +303,11 @@ int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what,
     filter.set_particle_ceiling(ceiling);
     filter.init_gaussian(walk.T_map_body[0], sigma_of(0.2, 0.05, 2, 5));
     std::vector<FilterEstimate> estimates;
-    const auto errors = run_walk(filter, walk, 70 + seed, &estimates);
+    int searching_for = 0;
+    const auto errors = run_walk(filter, walk, 70 + seed, &estimates, [&](const ParticleFilter& f) {
+      searching_for = f.relocalizer().searching() ? searching_for + 1 : 0;
+      if (longest_search) *longest_search = std::max(*longest_search, searching_for + 1);
+    });
     for (const FilterEstimate& e : estimates)
       if (most_weighed) *most_weighed = std::max(*most_weighed, e.particles_weighed);
     EXPECT_GT(errors[26], 2.0) << "the jump is a kidnapping";
@@ -307,7 +317,9 @@ int kidnapped_camera_found(const LikelihoodParams& likelihood, const char* what,
     std::printf("kidnap (%s), seed %d: found again %.1f s after the jump, %d searches\n", what,
                 static_cast<int>(seed), after_s, estimates.back().searches);
     found += settled < static_cast<int>(errors.size()) && after_s <= within_s;
-    EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << what << " " << seed;
+    if (tracking_at_end) {
+      EXPECT_EQ(estimates.back().status, FilterStatus::kTracking) << what << " " << seed;
+    }
   }
   return found;
 }
@@ -334,6 +346,22 @@ TEST(ParticleFilter, FindsAKidnappedCameraAgainUnderATimeBudget) {
   std::printf("most particles weighed in one step under a ceiling of %d: %d\n", kCeiling,
               most_weighed);
   EXPECT_LE(most_weighed, kCeiling * 5 / 4);
+}
+
+TEST(ParticleFilter, UnderATightBudgetASearchIsSizedToFinishInTime) {
+  // 400 particles a step cannot weigh 6 rounds of 5,000 within max_search_s (3 s, 30 frames
+  // here): the search takes as many as it can finish, and still finds the camera. (Sized at
+  // 5,000, the first search was still running when the walk ended, 5 s after the jump: none of
+  // the three seeds was found.)
+  constexpr int kCeiling = 400;
+  int most_weighed = 0, longest_search = 0;
+  const int found = kidnapped_camera_found(LikelihoodParams{}, "tight budget", 5.0, kCeiling,
+                                           &most_weighed, &longest_search, false);
+  std::printf("tight budget: %d of 3 found within 5 s, most weighed %d, longest search %d frames\n",
+              found, most_weighed, longest_search);
+  EXPECT_LE(longest_search, 31);
+  EXPECT_LE(most_weighed, kCeiling * 5 / 4);
+  EXPECT_GE(found, 2);
 }
 
 namespace {

@@ -160,6 +160,10 @@ class ParticleFilter {
   /// The most particles a relocalization candidate keeps: half the time budget's ceiling, or,
   /// without a budget, no limit.
   int relocalization_share() const;
+  /// Particles of a relocalization search: global_particle_count(), or under a budget at most
+  /// what `weighings_per_step` a step can weigh in all the search's rounds within
+  /// relocalization.max_search_s at frames dt apart (at least kld.n_min).
+  int search_particle_count(std::size_t weighings_per_step, double dt) const;
   /// Weighs particles [begin, end) of a relocalization candidate against its search's frame.
   void weigh_search_range(ParticleCloud& cloud, std::size_t begin, std::size_t end);
   /// A new place (global initialisation, switch): up to verify_searches searches check it.
