@@ -276,8 +276,12 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   estimate_.camera = camera;
   estimate_.recovery = monitor_.state();
   estimate_.verifying = verifications_pending_ > 0;
+  // A fit not yet measured since the monitor's reset is unknown, not zero: a relocalization
+  // that lands on the true place while the camera sees only floor is not LOST.
+  const double fit_fast =
+      monitor_.judged() ? monitor_.state().fit_fast : std::numeric_limits<double>::quiet_NaN();
   estimate_.status =
-      classify_status({sigma_xy, estimate_.cluster_mass, monitor_.state().fit_fast,
+      classify_status({sigma_xy, estimate_.cluster_mass, fit_fast,
                        monitor_.state().suspect || estimate_.verifying, measured_once_},
                       config_.status);
   RandomStream rng(config_.seed, frame_, 0, StreamPurpose::kResample);

@@ -18,6 +18,7 @@ const char* to_string(FilterStatus status) {
 
 FilterStatus classify_status(const StatusInputs& in, const StatusParams& params) {
   if (!in.measured) return FilterStatus::kInitializing;
+  // A NaN fit (not known) compares false: it never makes the estimate LOST.
   if (!(in.sigma_xy <= params.lost_sigma_xy) || in.fit_fast < params.lost_fit)
     return FilterStatus::kLost;
   if (in.cluster_mass >= params.tracking_cluster_mass && in.sigma_xy <= params.tracking_sigma_xy &&

@@ -43,6 +43,9 @@ class RecoveryMonitor {
   void clear_suspicion();
 
   const RecoveryState& state() const { return state_; }
+  /// A frame has been judged since the last reset(): before that the averages say nothing (a view
+  /// of floor alone is not judged, and may last seconds after a relocalization).
+  bool judged() const { return started_; }
   const RecoveryMonitorParams& params() const { return params_; }
 
  private:

@@ -25,7 +25,8 @@ struct StatusParams {
 struct StatusInputs {
   double sigma_xy = 0.0;      ///< Larger of the estimate's x and y standard deviations (m).
   double cluster_mass = 0.0;  ///< Weight share of the heaviest cluster.
-  double fit_fast = 1.0;      ///< Short-term explained fraction (recovery monitor).
+  double fit_fast = 1.0;      ///< Short-term explained fraction (recovery monitor); NaN: not
+                              ///< known (no frame judged since its reset), never LOST for it.
   bool suspect = false;       ///< The recovery monitor suspects a kidnapping.
   bool measured = false;      ///< At least one frame has been weighed since initialisation.
 };
