@@ -59,15 +59,11 @@ int Relocalizer::start(int particles, const GlobalPrior& prior,
   return rounds;
 }
 
-std::size_t Relocalizer::continue_search(const WeighRange& weigh, std::size_t max_weighings,
-                                         const MotionNoiseParams& motion,
-                                         const ResamplingParams& resampling, int ceiling) {
-  if (!search_) return 0;
-  const std::size_t before = search_->weighings();
-  const bool done = search_->advance(candidate_, weigh, max_weighings);
-  const std::size_t weighed = search_->weighings() - before;
-  if (done) finish_search(motion, resampling, ceiling);
-  return weighed;
+void Relocalizer::continue_search(const WeighRange& weigh, std::size_t max_weighings,
+                                  const MotionNoiseParams& motion,
+                                  const ResamplingParams& resampling, int ceiling) {
+  if (search_ && search_->advance(candidate_, weigh, max_weighings))
+    finish_search(motion, resampling, ceiling);
 }
 
 void Relocalizer::finish_search(const MotionNoiseParams& motion, const ResamplingParams& resampling,

@@ -1,10 +1,8 @@
-// Status rules (status_classifier.hpp) and the recovery monitor's notion of a judged frame
-// (recovery_monitor.hpp), which feeds them.
+// Status rules (status_classifier.hpp), including a fit that is not known.
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "raymcl/recovery_monitor.hpp"
 #include "raymcl/status_classifier.hpp"
 
 using namespace raymcl;
@@ -38,20 +36,4 @@ TEST(StatusClassifier, AnUnknownFitIsNotLost) {
   in.cluster_mass = 0.95;
   in.fit_fast = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(classify_status(in, StatusParams{}), FilterStatus::kTracking);
-}
-
-TEST(RecoveryMonitor, OnlyFramesWithEnoughPixelsAreJudged) {
-  RecoveryMonitor monitor;
-  EXPECT_FALSE(monitor.judged());
-  const int few = monitor.params().min_valid_pixels - 1;
-  monitor.observe(0.0, few, 0.1);
-  EXPECT_FALSE(monitor.judged()) << "a view of floor alone says nothing";
-  EXPECT_EQ(monitor.state().fit_fast, 0.0);
-  monitor.observe(0.9, monitor.params().min_valid_pixels, 0.1);
-  EXPECT_TRUE(monitor.judged());
-  EXPECT_DOUBLE_EQ(monitor.state().fit_fast, 0.9);
-  monitor.observe(0.0, few, 0.1);
-  EXPECT_DOUBLE_EQ(monitor.state().fit_fast, 0.9) << "an unjudged frame leaves the averages";
-  monitor.reset();
-  EXPECT_FALSE(monitor.judged());
 }

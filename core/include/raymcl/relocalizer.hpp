@@ -96,10 +96,10 @@ class Relocalizer {
   /// Goes on with the running search, weighing at most `max_weighings` particles against its
   /// frame. When it finishes, the candidate takes the motion recorded by predict() since then
   /// (`motion`: the noise it was recorded with), and is resampled to at most `ceiling`
-  /// particles when larger (KLD, `resampling`). Returns the particles weighed.
-  std::size_t continue_search(const WeighRange& weigh, std::size_t max_weighings,
-                              const MotionNoiseParams& motion, const ResamplingParams& resampling,
-                              int ceiling);
+  /// particles when larger (KLD, `resampling`).
+  void continue_search(const WeighRange& weigh, std::size_t max_weighings,
+                       const MotionNoiseParams& motion, const ResamplingParams& resampling,
+                       int ceiling);
 
   /// Moves the candidate like the filter's cloud (its own streams; predict_particles); while a
   /// search runs, records the motion for when it is done.
