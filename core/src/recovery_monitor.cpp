@@ -16,20 +16,22 @@ RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(
   if (!(params.fast_time_s >= 0.0) || !(params.slow_time_s >= params.fast_time_s) ||
       !(params.drop_ratio >= 0.0 && params.drop_ratio <= 1.0) ||
       !(params.min_fit >= 0.0 && params.min_fit <= 1.0) || !(params.hold_s >= 0.0) ||
-      !std::isfinite(params.slow_time_s) || !std::isfinite(params.hold_s))
+      !(params.collapse_s > 0.0) || !std::isfinite(params.slow_time_s) ||
+      !std::isfinite(params.hold_s) || !std::isfinite(params.collapse_s))
     throw std::invalid_argument(
         "recovery monitor: need 0 <= fast_time_s <= slow_time_s, ratios and fits in [0, 1], "
-        "hold_s >= 0, all finite");
+        "hold_s >= 0, collapse_s > 0, all finite");
 }
 
 void RecoveryMonitor::reset() {
   state_ = RecoveryState{};
   started_ = false;
-  low_for_s_ = 0.0;
+  low_for_s_ = clock_s_ = 0.0;
+  recent_peak_.clear();
 }
 
 void RecoveryMonitor::clear_suspicion() {
-  state_.suspect = false;
+  state_.suspect = state_.collapsed = false;
   low_for_s_ = 0.0;
   // The place was confirmed: its fit, however modest, is what this place gives.
   state_.fit_slow = state_.fit_fast;
@@ -51,8 +53,23 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
     else
       state_.fit_slow += blend(seconds, params_.slow_time_s) * (fit - state_.fit_slow);
   }
-  const bool low =
-      state_.fit_fast < params_.drop_ratio * state_.fit_slow || state_.fit_fast < params_.min_fit;
+  // The maximum of the short-term fit over the last collapse_s (a monotone queue: amortised
+  // O(1) a frame, never longer than the frames of one window).
+  clock_s_ += seconds;
+  while (!recent_peak_.empty() && recent_peak_.back().second <= state_.fit_fast)
+    recent_peak_.pop_back();
+  recent_peak_.emplace_back(clock_s_, state_.fit_fast);
+  while (recent_peak_.front().first < clock_s_ - params_.collapse_s) recent_peak_.pop_front();
+  const double recent_peak = recent_peak_.front().second;
+  // A collapse starts when the fit falls below drop_ratio × the long-term fit within collapse_s
+  // of having been above drop_ratio of where it now is, and lasts until it is back above
+  // drop_ratio × the long-term fit (or a search confirms the place).
+  const bool below_long_term = state_.fit_fast < params_.drop_ratio * state_.fit_slow;
+  if (!below_long_term)
+    state_.collapsed = false;
+  else if (state_.fit_fast < params_.drop_ratio * recent_peak)
+    state_.collapsed = true;
+  const bool low = state_.collapsed || state_.fit_fast < params_.min_fit;
   low_for_s_ = low ? low_for_s_ + seconds : 0.0;
   state_.suspect = low && low_for_s_ >= params_.hold_s;
   return state_;

@@ -347,6 +347,9 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (!(m.fast_time_s >= 0.0 && m.fast_time_s <= m.slow_time_s && m.slow_time_s <= 1e4))
       s.fail(s.join("fast_time_s"), "need 0 <= fast_time_s <= slow_time_s <= 10000");
     s.get_fraction("drop_ratio", m.drop_ratio);
+    s.get("collapse_s", m.collapse_s);
+    if (!(m.collapse_s > 0.0 && m.collapse_s <= 1e4))
+      s.fail(s.join("collapse_s"), "must be in (0, 10000]");
     s.get_fraction("min_fit", m.min_fit);
     s.get("hold_s", m.hold_s);
     if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");

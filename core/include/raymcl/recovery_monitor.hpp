@@ -6,6 +6,8 @@
 /// which must find a better place before anything changes: frames that see little, people in
 /// front of the camera or map errors cost a search at worst, never a corrupted cloud.
 #include <cstdint>
+#include <deque>
+#include <utility>
 
 namespace raymcl {
 
@@ -14,6 +16,10 @@ struct RecoveryMonitorParams {
   double slow_time_s = 10.0;  ///< Time constant of the long-term average of the fit (s).
   double drop_ratio = 0.75;   ///< Suspect when the short-term fit falls below this times the
                               ///< long-term one (a sudden collapse)...
+  double collapse_s = 1.0;    ///< ... having fallen below this times its own maximum of the last
+                              ///< collapse_s seconds: a kidnapping is a jump, while a fit that
+                              ///< sinks more slowly is the view turning onto what the map lacks
+                              ///< (a scanned map has holes; real data, docs/filter.md §7)...
   double min_fit = 0.35;      ///< ... or below this explained fraction (a fit that never was).
   double hold_s = 0.3;        ///< ... for at least this long (s), so one odd frame is no alarm.
   int min_valid_pixels = 20;  ///< Frames with fewer scored pixels are not judged.
@@ -24,10 +30,11 @@ struct RecoveryMonitorParams {
 
 /// What the monitor concluded from the frames so far.
 struct RecoveryState {
-  double fit = 0.0;       ///< This frame's explained fraction (0 before the first).
-  double fit_fast = 0.0;  ///< Short-term average.
-  double fit_slow = 0.0;  ///< Long-term average.
-  bool suspect = false;   ///< The fit has been low for hold_s: search for a better place.
+  double fit = 0.0;        ///< This frame's explained fraction (0 before the first).
+  double fit_fast = 0.0;   ///< Short-term average.
+  double fit_slow = 0.0;   ///< Long-term average.
+  bool collapsed = false;  ///< The fit collapsed and has not recovered to drop_ratio × fit_slow.
+  bool suspect = false;    ///< The fit has been low for hold_s: search for a better place.
 };
 
 class RecoveryMonitor {
@@ -53,6 +60,10 @@ class RecoveryMonitor {
   RecoveryState state_;
   bool started_ = false;
   double low_for_s_ = 0.0;  ///< How long the fit has been low.
+  double clock_s_ = 0.0;    ///< Time of the judged frames since the reset (s).
+  /// (time, short-term fit) of the judged frames of the last collapse_s, each fit lower than
+  /// the one before it (a monotone queue): front() is the window's maximum.
+  std::deque<std::pair<double, double>> recent_peak_;
 };
 
 }  // namespace raymcl
