@@ -7,7 +7,9 @@
 #  - resident memory (VmRSS from /proc, every 5 s) is flat after warm-up: growth < 5 %;
 #  - every frame is accounted for: frames_received = processed + dropped + rejected;
 #  - latency from frame reception to published estimate (raymcl.estimate_t.latency_ms): p50,
-#    p99, max, and p99 under one frame period; accuracy against the simulator's ground truth.
+#    p99, max, and p99 under one frame period after the warm-up (the first step weighs the
+#    init cloud whole: the particle budget has measured nothing yet); accuracy against the
+#    simulator's ground truth.
 # Usage: scripts/soak.sh [--minutes M (10)] [--build-dir DIR (build)] [--out DIR] [--rate HZ (30)]
 #                        [--particles N (config default)] [--warmup S (60)] [--no-vo]
 #                        [--cpus LIST] [--log LOG --map MAP --config YAML --gt TUM]
@@ -151,10 +153,12 @@ start_mb = median([r for t, r in rss if warmup <= t < warmup + 30]) / 1024
 end_mb = median([r for t, r in rss if t >= rss[-1][0] - 30]) / 1024 if rss else float("nan")
 growth = (end_mb - start_mb) / start_mb * 100
 lat = sorted(e.latency_ms for e in est)
-pct = lambda q: lat[min(len(lat) - 1, int(q * len(lat)))] if lat else float("nan")
+pct = lambda q, v=lat: v[min(len(v) - 1, int(q * len(v)))] if v else float("nan")
+# After the warm-up (log time from the first estimate's frame): the budget's steady state.
+lat_steady = sorted(e.latency_ms for e in est if est and e.utime - est[0].utime >= warmup * 1e6)
 s = status[-1] if status else None
 print(f"soak results ({out}):")
-print(f"  RSS: {rss[0][1] / 1024:.1f} MB at start, {start_mb:.1f} MB after {warmup:.0f} s warm-up, "
+print(f"  RSS: {rss[0][1] / 1024:.1f} MB at start, {start_mb:.1f} MB after {warmup:g} s warm-up, "
       f"{end_mb:.1f} MB at the end ({growth:+.2f} %), max {max(r for _, r in rss) / 1024:.1f} MB, {len(rss)} samples")
 if s:
     reasons = ", ".join(f"{r} {c}" for r, c in zip(s.reason, s.reason_count)) or "none"
@@ -162,6 +166,7 @@ if s:
           f"{s.frames_rejected} rejected; VO {s.odometry_received} received, {s.odometry_rejected} rejected; "
           f"undecodable {s.messages_undecodable}; reasons: {reasons}")
 print(f"  estimates: {len(est)} of {frames_sent} frames sent ({100.0 * len(est) / max(frames_sent, 1):.1f} %); latency frame -> estimate: p50 {pct(0.5):.1f} ms, p99 {pct(0.99):.1f} ms, max {lat[-1] if lat else float('nan'):.1f} ms")
+print(f"  latency after the {warmup:g} s warm-up ({len(lat_steady)} estimates): p50 {pct(0.5, lat_steady):.1f} ms, p99 {pct(0.99, lat_steady):.1f} ms, max {lat_steady[-1] if lat_steady else float('nan'):.1f} ms; first estimate {est[0].latency_ms if est else float('nan'):.1f} ms")
 if est:
     counts = sorted(e.particle_count for e in est)
     print(f"  particles: median {counts[len(counts) // 2]}, max {counts[-1]}; total_ms median {median([e.total_ms for e in est]):.1f}")
@@ -187,7 +192,8 @@ check(s is not None and s.frames_received == s.frames_processed + s.frames_dropp
       "frames_received == processed + dropped + rejected")
 check(s is not None and s.frames_received > 0.9 * len(est) and len(est) > 0, "estimates published")
 check(len(est) >= 0.95 * frames_sent, "at least 95 % of the frames sent estimated")
-check(bool(lat) and pct(0.99) < 1000.0 / rate_hz, f"latency p99 under one frame period ({1000.0 / rate_hz:.1f} ms)")
+check(bool(lat_steady) and pct(0.99, lat_steady) < 1000.0 / rate_hz,
+      f"latency p99 after the warm-up under one frame period ({1000.0 / rate_hz:.1f} ms)")
 check(abs(growth) < 5.0, "RSS flat after warm-up (< 5 % growth)")
 sys.exit(0 if ok else 1)
 EOF
