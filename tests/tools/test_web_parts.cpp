@@ -137,6 +137,30 @@ TEST(Outbox, NewestStateReplacesAndStreamsAreCapped) {
   EXPECT_EQ(slow.queued_bytes(), 200u);
 }
 
+TEST(Outbox, AStateNeverOvertakesAResetAndAnswersToASeekAreNotCapped) {
+  OutboxLimits limits;
+  limits.rate_hz[static_cast<std::size_t>(Stream::kParticles)] = 2.0;
+  Outbox box(limits);
+  // A seek's answer (reset, cloud) and, before the client read it, a second seek's: the newer
+  // cloud must come after the second reset, or the page would wipe it.
+  box.offer(msg(Stream::kControl, "reset 1"), 0.0);
+  box.offer(msg(Stream::kParticles, "cloud 1"), 0.0);
+  box.offer(msg(Stream::kControl, "reset 2"), 0.01);
+  EXPECT_EQ(box.offer(msg(Stream::kParticles, "cloud 2"), 0.01), Outbox::Offer::kReplaced);
+  ASSERT_EQ(box.queued_messages(), 3u);
+  EXPECT_EQ(box.pop()->payload, "reset 1");
+  EXPECT_EQ(box.pop()->payload, "reset 2");
+  EXPECT_EQ(box.pop()->payload, "cloud 2");
+  EXPECT_EQ(box.queued_bytes(), 0u);
+  // The burst is spent: a capped cloud is dropped, an answer to a seek is not.
+  box.offer(msg(Stream::kParticles, "cloud 3"), 0.02);
+  box.pop();
+  EXPECT_EQ(box.offer(msg(Stream::kParticles, "cloud 4"), 0.03), Outbox::Offer::kRateLimited);
+  EXPECT_EQ(box.offer(make_message(Stream::kParticles, "cloud 5", true, true), 0.03),
+            Outbox::Offer::kQueued);
+  EXPECT_EQ(box.pop()->payload, "cloud 5");
+}
+
 TEST(WirePose, EstimateIsTheBodyAndInitCarriesTheCamera) {
   // The default mount: optical Z along body +X.
   Pose3d T_body_cam = Pose3d::Identity();

@@ -40,7 +40,7 @@ void LogPlayback::advance(double wall_dt_s, double now_s) {
     head_s_ = std::min(run_.duration_s(), head_s_ + wall_dt_s * speed_);
     if (head_s_ >= run_.duration_s()) playing_ = false;
   }
-  send_at_head(now_s);
+  send_at_head(now_s, jumped_);
   send_state(now_s, jumped_);
   jumped_ = false;
 }
@@ -68,11 +68,12 @@ void LogPlayback::send_jump() {
   emit_(make_message(Stream::kControl, history_json(trajectory, samples)));
   estimate_i_ = last;
   if (last >= 0)
-    emit_(make_message(Stream::kEstimate, estimate_json(e[static_cast<std::size_t>(last)])));
+    emit_(make_message(Stream::kEstimate, estimate_json(e[static_cast<std::size_t>(last)]), false,
+                       true));
   particles_i_ = status_i_ = frame_i_ = -1;
 }
 
-void LogPlayback::send_at_head(double now_s) {
+void LogPlayback::send_at_head(double now_s, bool answer) {
   const std::int64_t head = run_.start_utime() + static_cast<std::int64_t>(head_s_ * 1e6);
   const auto& e = run_.estimates();
   const std::ptrdiff_t last = RecordedRun::last_at(run_.estimate_times(), head);
@@ -93,16 +94,17 @@ void LogPlayback::send_at_head(double now_s) {
   if (p >= 0 && p != particles_i_) {
     particles_i_ = p;
     if (auto cloud = run_.read_particles(static_cast<std::size_t>(p)))
-      emit_(make_message(Stream::kParticles, particles_binary(*cloud, rates_.particles_max), true));
+      emit_(make_message(Stream::kParticles, particles_binary(*cloud, rates_.particles_max), true,
+                         answer));
   }
   const std::ptrdiff_t s = RecordedRun::last_at(run_.statuses(), head);
   if (s >= 0 && s != status_i_) {
     status_i_ = s;
     if (auto status = run_.read_status(static_cast<std::size_t>(s)))
-      emit_(make_message(Stream::kStatus, status_json(*status)));
+      emit_(make_message(Stream::kStatus, status_json(*status), false, answer));
   }
   const std::ptrdiff_t f = RecordedRun::last_at(run_.frames(), head);
-  if (depth_ != nullptr && f >= 0 && f != frame_i_ && depth_bucket_.take(now_s)) {
+  if (depth_ != nullptr && f >= 0 && f != frame_i_ && (answer || depth_bucket_.take(now_s))) {
     frame_i_ = f;
     if (auto frame = run_.read_frame(static_cast<std::size_t>(f))) {
       Refusal why;
@@ -115,7 +117,7 @@ void LogPlayback::send_at_head(double now_s) {
         if (const EstimateSample* est = run_.estimate_for_frame(frame->utime))
           pair.simulated_m = depth_->simulate(est->T_map_body);
         emit_(make_message(Stream::kDepth, depth_binary(pair, depth_->d_min(), depth_->d_max()),
-                           true));
+                           true, answer));
       }
     }
   }

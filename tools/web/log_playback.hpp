@@ -37,7 +37,9 @@ class LogPlayback {
 
  private:
   void send_jump();
-  void send_at_head(double now_s);
+  /// The estimate, cloud, status and depth at the head; `answer`: right after a jump, so they
+  /// go out whatever the rate caps (the page was reset and shows nothing until they come).
+  void send_at_head(double now_s, bool answer);
   void send_state(double now_s, bool force);
 
   const RecordedRun& run_;

@@ -14,10 +14,11 @@ bool newest_replaces(Stream s) {
 double burst_for(double rate_hz) { return std::max(2.0, 0.2 * rate_hz); }
 }  // namespace
 
-OutMessagePtr make_message(Stream stream, std::string payload, bool binary) {
+OutMessagePtr make_message(Stream stream, std::string payload, bool binary, bool answer) {
   auto m = std::make_shared<OutMessage>();
   m->stream = stream;
   m->binary = binary;
+  m->answer = answer;
   m->payload = std::move(payload);
   return m;
 }
@@ -35,16 +36,25 @@ void Outbox::set_rate(Stream stream, double rate_hz) {
 Outbox::Offer Outbox::offer(OutMessagePtr message, double now_s) {
   const Stream stream = message->stream;
   if (newest_replaces(stream)) {
-    for (OutMessagePtr& queued : queue_) {
-      if (queued->stream != stream) continue;
-      // Replacing costs no rate token: the client gets no more messages than before.
-      bytes_ = bytes_ - queued->payload.size() + message->payload.size();
-      queued = std::move(message);
+    // Replacing costs no rate token: the client gets no more messages than before.
+    bool control_after = false;
+    for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
+      if ((*it)->stream == Stream::kControl) control_after = true;
+      if ((*it)->stream != stream) continue;
       ++dropped_;
+      if (!control_after) {
+        bytes_ = bytes_ - (*it)->payload.size() + message->payload.size();
+        *it = std::move(message);
+      } else {
+        bytes_ = bytes_ - (*it)->payload.size() + message->payload.size();
+        queue_.erase(std::next(it).base());
+        queue_.push_back(std::move(message));
+      }
       return Offer::kReplaced;
     }
   }
-  if (stream != Stream::kControl && !buckets_[static_cast<std::size_t>(stream)].take(now_s)) {
+  if (stream != Stream::kControl && !message->answer &&
+      !buckets_[static_cast<std::size_t>(stream)].take(now_s)) {
     ++dropped_;
     return Offer::kRateLimited;
   }

@@ -3,9 +3,13 @@
 /// What waits to be written to one browser. A slow link must not make the server queue without
 /// bound, nor show the browser ever older data: each stream has a rate cap, and a state that a
 /// newer message replaces (the particle cloud, the depth pair, the status counters) is replaced
-/// in the queue rather than queued behind its predecessor. Estimates queue, up to a count; the
-/// oldest goes first. Control messages (hello, map, history, replies) are never dropped: when
-/// they pile up beyond the byte cap the client is too slow and the caller disconnects it.
+/// in the queue rather than queued behind its predecessor — but never moved ahead of a control
+/// message queued after its predecessor (a `reset` would wipe it on the page): then the old one
+/// goes and the new one is queued last. Estimates queue, up to a count; the oldest goes first.
+/// Control messages (hello, map, history, replies) are never dropped: when they pile up beyond
+/// the byte cap the client is too slow and the caller disconnects it. A message that answers a
+/// client's own action (the state at a seek) is not rate capped: it is bounded by the client's
+/// actions, and dropping it would leave the page empty until the next change.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -32,11 +36,13 @@ inline constexpr std::size_t kStreamCount = 7;
 struct OutMessage {
   Stream stream = Stream::kControl;
   bool binary = false;  ///< WebSocket binary frame (else text: JSON).
+  bool answer = false;  ///< Answers a client's action (a seek): not rate capped.
   std::string payload;
 };
 using OutMessagePtr = std::shared_ptr<const OutMessage>;
 
-OutMessagePtr make_message(Stream stream, std::string payload, bool binary = false);
+OutMessagePtr make_message(Stream stream, std::string payload, bool binary = false,
+                           bool answer = false);
 
 struct OutboxLimits {
   std::array<double, kStreamCount> rate_hz{};  ///< Per stream, messages per second (0 = no cap).
