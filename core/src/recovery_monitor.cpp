@@ -16,11 +16,12 @@ RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(
   if (!(params.fast_time_s >= 0.0) || !(params.slow_time_s >= params.fast_time_s) ||
       !(params.drop_ratio >= 0.0 && params.drop_ratio <= 1.0) ||
       !(params.min_fit >= 0.0 && params.min_fit <= 1.0) || !(params.hold_s >= 0.0) ||
-      !(params.collapse_s > 0.0) || !std::isfinite(params.slow_time_s) ||
-      !std::isfinite(params.hold_s) || !std::isfinite(params.collapse_s))
+      !(params.collapse_s > 0.0) || !(params.jump_ratio >= 0.0 && params.jump_ratio <= 1.0) ||
+      !std::isfinite(params.slow_time_s) || !std::isfinite(params.hold_s) ||
+      !std::isfinite(params.collapse_s))
     throw std::invalid_argument(
         "recovery monitor: need 0 <= fast_time_s <= slow_time_s, ratios and fits in [0, 1], "
-        "hold_s >= 0, collapse_s > 0, all finite");
+        "hold_s >= 0, collapse_s > 0, jump_ratio in [0, 1], all finite");
 }
 
 void RecoveryMonitor::reset() {
@@ -31,7 +32,7 @@ void RecoveryMonitor::reset() {
 }
 
 void RecoveryMonitor::clear_suspicion() {
-  state_.suspect = state_.collapsed = false;
+  state_.suspect = state_.collapsed = state_.jumped = false;
   low_for_s_ = 0.0;
   // The place was confirmed: its fit, however modest, is what this place gives.
   state_.fit_slow = state_.fit_fast;
@@ -45,7 +46,15 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
     started_ = true;
     state_.fit_fast = state_.fit_slow = fit;
   } else {
+    // A jump: this frame alone falls well below the recent fit (one frame, not an average: a
+    // view turning onto a map's holes loses a little a frame).
+    if (fit < params_.jump_ratio * state_.fit_fast && !state_.jumped) {
+      state_.jumped = true;
+      jumped_from_ = state_.fit_fast;
+    }
     state_.fit_fast += blend(seconds, params_.fast_time_s) * (fit - state_.fit_fast);
+    // Back: a frame fits as well as before the jump (a person has passed).
+    if (state_.jumped && fit >= 0.95 * jumped_from_) state_.jumped = false;
     // The long-term average follows the short-term one up at once and falls slowly: a good
     // fit is what the place can give; a collapse must not pull the reference down with it.
     if (state_.fit_fast > state_.fit_slow)
@@ -61,13 +70,13 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
   recent_peak_.emplace_back(clock_s_, state_.fit_fast);
   while (recent_peak_.front().first < clock_s_ - params_.collapse_s) recent_peak_.pop_front();
   const double recent_peak = recent_peak_.front().second;
-  // A collapse starts when the fit falls below drop_ratio × the long-term fit within collapse_s
-  // of having been above drop_ratio of where it now is, and lasts until it is back above
+  // A collapse starts when the fit falls below drop_ratio × the long-term fit, having fallen
+  // by drop_ratio within collapse_s or since a jump, and lasts until it is back above
   // drop_ratio × the long-term fit (or a search confirms the place).
   const bool below_long_term = state_.fit_fast < params_.drop_ratio * state_.fit_slow;
   if (!below_long_term)
     state_.collapsed = false;
-  else if (state_.fit_fast < params_.drop_ratio * recent_peak)
+  else if (state_.jumped || state_.fit_fast < params_.drop_ratio * recent_peak)
     state_.collapsed = true;
   const bool low = state_.collapsed || state_.fit_fast < params_.min_fit;
   low_for_s_ = low ? low_for_s_ + seconds : 0.0;

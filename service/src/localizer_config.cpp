@@ -350,6 +350,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     s.get("collapse_s", m.collapse_s);
     if (!(m.collapse_s > 0.0 && m.collapse_s <= 1e4))
       s.fail(s.join("collapse_s"), "must be in (0, 10000]");
+    s.get_fraction("jump_ratio", m.jump_ratio);
     s.get_fraction("min_fit", m.min_fit);
     s.get("hold_s", m.hold_s);
     if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");

@@ -76,8 +76,31 @@ TEST(RecoveryMonitor, AFitSinkingOverSecondsIsNotAKidnapping) {
   EXPECT_FALSE(std::isnan(feed(slow, 0.95, 0.2, 8.0)));
 }
 
+TEST(RecoveryMonitor, AJumpThenASinkingFitIsAKidnapping) {
+  // The office kidnap-s1 scenario: the camera jumps 24 m, the first frames of the wrong place
+  // still fit 0.84, and the fit then sinks to 0.56 over 2.7 s as the views part.
+  RecoveryMonitor monitor;
+  feed(monitor, 0.98, 0.98, 5.0);
+  EXPECT_TRUE(std::isnan(feed(monitor, 0.72, 0.72, 1.0 / 30)));
+  EXPECT_TRUE(monitor.state().jumped);
+  EXPECT_TRUE(std::isnan(feed(monitor, 0.84, 0.84, 0.3)));
+  EXPECT_FALSE(std::isnan(feed(monitor, 0.84, 0.56, 2.7))) << "suspected while it sinks";
+  // A person passing: the fit jumps down and comes back; the jump is forgotten, and a slow
+  // sinking afterwards is the map's again.
+  RecoveryMonitor passing;
+  feed(passing, 0.95, 0.95, 5.0);
+  feed(passing, 0.7, 0.7, 0.2);
+  EXPECT_TRUE(passing.state().jumped);
+  feed(passing, 0.95, 0.95, 1.0);
+  EXPECT_FALSE(passing.state().jumped);
+  EXPECT_TRUE(std::isnan(feed(passing, 0.95, 0.5, 4.0)));
+}
+
 TEST(RecoveryMonitor, RejectsABadCollapseWindow) {
   RecoveryMonitorParams params;
   params.collapse_s = 0.0;
+  EXPECT_THROW(RecoveryMonitor{params}, std::invalid_argument);
+  params = RecoveryMonitorParams{};
+  params.jump_ratio = 1.5;
   EXPECT_THROW(RecoveryMonitor{params}, std::invalid_argument);
 }

@@ -17,9 +17,13 @@ struct RecoveryMonitorParams {
   double drop_ratio = 0.75;   ///< Suspect when the short-term fit falls below this times the
                               ///< long-term one (a sudden collapse)...
   double collapse_s = 1.0;    ///< ... having fallen below this times its own maximum of the last
-                              ///< collapse_s seconds: a kidnapping is a jump, while a fit that
-                              ///< sinks more slowly is the view turning onto what the map lacks
-                              ///< (a scanned map has holes; real data, docs/filter.md §7)...
+                              ///< collapse_s seconds, or after a jump (jump_ratio): a kidnapping
+                              ///< starts with a jump, while a fit that only sinks, slowly, is the
+                              ///< view turning onto what the map lacks (a scanned map has holes;
+                              ///< real data, docs/filter.md §7)...
+  double jump_ratio = 0.8;    ///< A frame whose fit is below this times the short-term fit is a
+                              ///< jump; the fit may then sink as slowly as it likes, until it is
+                              ///< back at 0.95 × where it jumped from (in one frame's fit).
   double min_fit = 0.35;      ///< ... or below this explained fraction (a fit that never was).
   double hold_s = 0.3;        ///< ... for at least this long (s), so one odd frame is no alarm.
   int min_valid_pixels = 20;  ///< Frames with fewer scored pixels are not judged.
@@ -33,6 +37,7 @@ struct RecoveryState {
   double fit = 0.0;        ///< This frame's explained fraction (0 before the first).
   double fit_fast = 0.0;   ///< Short-term average.
   double fit_slow = 0.0;   ///< Long-term average.
+  bool jumped = false;     ///< The fit jumped down and has not come back (jump_ratio).
   bool collapsed = false;  ///< The fit collapsed and has not recovered to drop_ratio × fit_slow.
   bool suspect = false;    ///< The fit has been low for hold_s: search for a better place.
 };
@@ -59,8 +64,9 @@ class RecoveryMonitor {
   RecoveryMonitorParams params_;
   RecoveryState state_;
   bool started_ = false;
-  double low_for_s_ = 0.0;  ///< How long the fit has been low.
-  double clock_s_ = 0.0;    ///< Time of the judged frames since the reset (s).
+  double low_for_s_ = 0.0;    ///< How long the fit has been low.
+  double clock_s_ = 0.0;      ///< Time of the judged frames since the reset (s).
+  double jumped_from_ = 0.0;  ///< The short-term fit just before the last jump.
   /// (time, short-term fit) of the judged frames of the last collapse_s, each fit lower than
   /// the one before it (a monotone queue): front() is the window's maximum.
   std::deque<std::pair<double, double>> recent_peak_;
