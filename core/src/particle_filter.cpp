@@ -255,7 +255,7 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
   const auto observe_fit = [&](double seconds) {
     int judged = 0;
     const double fit = best_particle_fit(sensor, floor_pixels, judged);
-    monitor_.observe(fit, judged, seconds);
+    monitor_.observe(fit, judged, seconds, seconds_without_odometry_);
   };
   observe_fit(dt);
   lap.into(timings_.score_ms);

@@ -17,11 +17,11 @@ RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(
       !(params.drop_ratio >= 0.0 && params.drop_ratio <= 1.0) ||
       !(params.min_fit >= 0.0 && params.min_fit <= 1.0) || !(params.hold_s >= 0.0) ||
       !(params.collapse_s > 0.0) || !(params.jump_ratio >= 0.0 && params.jump_ratio <= 1.0) ||
-      !std::isfinite(params.slow_time_s) || !std::isfinite(params.hold_s) ||
-      !std::isfinite(params.collapse_s))
+      !(params.dead_reckoning_s >= 0.0) || !std::isfinite(params.slow_time_s) ||
+      !std::isfinite(params.hold_s) || !std::isfinite(params.collapse_s))
     throw std::invalid_argument(
         "recovery monitor: need 0 <= fast_time_s <= slow_time_s, ratios and fits in [0, 1], "
-        "hold_s >= 0, collapse_s > 0, jump_ratio in [0, 1], all finite");
+        "hold_s >= 0, collapse_s > 0, jump_ratio in [0, 1], dead_reckoning_s >= 0, all finite");
 }
 
 void RecoveryMonitor::reset() {
@@ -38,7 +38,8 @@ void RecoveryMonitor::clear_suspicion() {
   state_.fit_slow = state_.fit_fast;
 }
 
-const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, double dt) {
+const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, double dt,
+                                              double seconds_without_odometry) {
   if (valid_pixels < params_.min_valid_pixels || !std::isfinite(fit)) return state_;
   const double seconds = std::isfinite(dt) ? std::max(dt, 0.0) : 0.0;
   state_.fit = fit;
@@ -71,12 +72,14 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
   while (recent_peak_.front().first < clock_s_ - params_.collapse_s) recent_peak_.pop_front();
   const double recent_peak = recent_peak_.front().second;
   // A collapse starts when the fit falls below drop_ratio × the long-term fit, having fallen
-  // by drop_ratio within collapse_s or since a jump, and lasts until it is back above
-  // drop_ratio × the long-term fit (or a search confirms the place).
+  // by drop_ratio within collapse_s or since a jump (at any pace while dead reckoning), and
+  // lasts until it is back above drop_ratio × the long-term fit (or a search confirms the
+  // place).
   const bool below_long_term = state_.fit_fast < params_.drop_ratio * state_.fit_slow;
+  const bool any_pace = !(seconds_without_odometry < params_.dead_reckoning_s);
   if (!below_long_term)
     state_.collapsed = false;
-  else if (state_.jumped || state_.fit_fast < params_.drop_ratio * recent_peak)
+  else if (any_pace || state_.jumped || state_.fit_fast < params_.drop_ratio * recent_peak)
     state_.collapsed = true;
   const bool low = state_.collapsed || state_.fit_fast < params_.min_fit;
   low_for_s_ = low ? low_for_s_ + seconds : 0.0;

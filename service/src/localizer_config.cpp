@@ -351,6 +351,9 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (!(m.collapse_s > 0.0 && m.collapse_s <= 1e4))
       s.fail(s.join("collapse_s"), "must be in (0, 10000]");
     s.get_fraction("jump_ratio", m.jump_ratio);
+    s.get("dead_reckoning_s", m.dead_reckoning_s);
+    if (!(m.dead_reckoning_s >= 0.0 && m.dead_reckoning_s <= 1e4))
+      s.fail(s.join("dead_reckoning_s"), "must be in [0, 10000]");
     s.get_fraction("min_fit", m.min_fit);
     s.get("hold_s", m.hold_s);
     if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");

@@ -96,6 +96,20 @@ TEST(RecoveryMonitor, AJumpThenASinkingFitIsAKidnapping) {
   EXPECT_TRUE(std::isnan(feed(passing, 0.95, 0.5, 4.0)));
 }
 
+TEST(RecoveryMonitor, WithoutOdometryASinkingFitIsSuspectAtAnyPace) {
+  // Dead reckoning, the estimate itself drifts off the place slowly: the fit sinks with it.
+  RecoveryMonitor monitor;
+  const double dt = 1.0 / 30.0;
+  double without_vo = 0.0;
+  bool suspected = false;
+  for (int k = 0; k < 150; ++k) monitor.observe(0.95, 300, dt, 0.0);
+  for (int k = 1; k <= 120; ++k) {
+    without_vo += dt;
+    suspected = suspected || monitor.observe(0.95 - 0.45 * k / 120, 300, dt, without_vo).suspect;
+  }
+  EXPECT_TRUE(suspected) << "the same sinking with VO is not suspect (above)";
+}
+
 TEST(RecoveryMonitor, RejectsABadCollapseWindow) {
   RecoveryMonitorParams params;
   params.collapse_s = 0.0;

@@ -24,12 +24,15 @@ struct RecoveryMonitorParams {
   double jump_ratio = 0.8;    ///< A frame whose fit is below this times the short-term fit is a
                               ///< jump; the fit may then sink as slowly as it likes, until it is
                               ///< back at 0.95 × where it jumped from (in one frame's fit).
-  double min_fit = 0.35;      ///< ... or below this explained fraction (a fit that never was).
-  double hold_s = 0.3;        ///< ... for at least this long (s), so one odd frame is no alarm.
-  int min_valid_pixels = 20;  ///< Frames with fewer scored pixels are not judged.
-  bool off_floor = true;      ///< Judge the fit on the pixels off the frame's observed floor
-                              ///< (floor_observation.hpp): a flat floor fits at any place, so a
-                              ///< camera looking down would hide a kidnapping.
+  double dead_reckoning_s = 0.5;  ///< After this long without odometry the estimate itself can
+                                  ///< drift away slowly: a sinking fit is then suspect at any
+                                  ///< pace (the long-term rule alone).
+  double min_fit = 0.35;          ///< ... or below this explained fraction (a fit that never was).
+  double hold_s = 0.3;            ///< ... for at least this long (s), so one odd frame is no alarm.
+  int min_valid_pixels = 20;      ///< Frames with fewer scored pixels are not judged.
+  bool off_floor = true;          ///< Judge the fit on the pixels off the frame's observed floor
+                                  ///< (floor_observation.hpp): a flat floor fits at any place, so a
+                                  ///< camera looking down would hide a kidnapping.
 };
 
 /// What the monitor concluded from the frames so far.
@@ -47,8 +50,10 @@ class RecoveryMonitor {
   explicit RecoveryMonitor(const RecoveryMonitorParams& params = {});
 
   /// One frame: the explained fraction of the filter's best particle (in [0, 1]), the number of
-  /// scored pixels, and the time since the previous observation (s; ≤ 0 or NaN: same instant).
-  const RecoveryState& observe(double fit, int valid_pixels, double dt);
+  /// scored pixels, the time since the previous observation (s; ≤ 0 or NaN: same instant), and
+  /// how long the particles have moved without odometry (s; +∞: none yet).
+  const RecoveryState& observe(double fit, int valid_pixels, double dt,
+                               double seconds_without_odometry = 0.0);
   /// Forgets everything (a (re)initialisation or a relocalization that replaced the cloud).
   void reset();
   /// Clears the suspicion but keeps the averages (a search confirmed the current place).
