@@ -352,6 +352,10 @@ TEST_F(MapFusion, BadRecordingsGiveOneLineAndLeaveNoMap) {
   expect_error("fuse --tum " + path("nowhere") + " --out " + out, 1, "nowhere: no such folder");
   expect_error("fuse --tum " + tum + " --gravity " + path("nowhere.txt") + " --out " + out, 1,
                "nowhere.txt: cannot open");
+  // An output folder that does not exist: said before the fusion, not after it (so before the
+  // depth scale below is found wrong, which takes reading every frame).
+  expect_error("fuse --tum " + tum + " --depth-scale 5 --out " + path("no_folder/map.ply"), 1,
+               "no_folder/map.ply: cannot open for writing");
   // Nothing in range: the depth read 1000 times too far.
   expect_error("fuse --tum " + tum + " --depth-scale 5 --out " + out, 1, "wrong --depth-scale");
   // An empty volume: every piece is smaller than --min-cluster.

@@ -29,4 +29,12 @@ void AtomicOutputFile::commit() {
   committed_ = true;
 }
 
+void AtomicOutputFile::check_writable() const {
+  std::FILE* file = std::fopen(temp_path_.c_str(), "wb");
+  if (file == nullptr)
+    throw std::runtime_error(path_ + ": cannot open for writing: " + std::strerror(errno));
+  std::fclose(file);
+  std::remove(temp_path_.c_str());
+}
+
 }  // namespace raymcl::tools

@@ -23,6 +23,10 @@ class AtomicOutputFile {
   const std::string& path() const { return path_; }
   /// Renames the temporary onto the destination; throws std::runtime_error naming the path.
   void commit();
+  /// Creates and removes the temporary, so that a command can say at once that the file cannot
+  /// be written (a missing folder, no permission) rather than after its work; throws
+  /// std::runtime_error naming path().
+  void check_writable() const;
 
   /// Runs writer(temp_path()); a std::runtime_error it throws comes out naming path() where it
   /// named the temporary (the user knows the file by that name).

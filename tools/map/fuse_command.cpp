@@ -134,9 +134,11 @@ int run_fuse(const std::vector<std::string>& args) {
   if (threads < 0) throw UsageError("fuse: --threads must be >= 0");
   const bool quiet = vm.count("quiet") > 0;
 
-  // Every input is read before the long part: a bad gravity file fails now.
+  // Every input is read before the long part: a bad gravity file fails now, and so does an
+  // output that cannot be written (a missing folder).
   std::optional<Eigen::Vector3d> gravity;
   if (vm.count("gravity")) gravity = read_gravity_file(vm["gravity"].as<std::string>());
+  tools::AtomicOutputFile(out_path).check_writable();
   const auto start = Clock::now();
   const std::unique_ptr<recording::FrameReader> reader =
       recording::open_recording(source, recording);
