@@ -10,6 +10,10 @@ namespace {
 /// 1 − exp(−dt/τ), so that the average does not depend on the frame rate.
 double blend(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
 
+/// A jump is over when one frame fits this share of the short-term fit it jumped from
+/// (RecoveryMonitorParams::jump_ratio): the view is back, e.g. a person has passed.
+constexpr double kBackFromJump = 0.95;
+
 }  // namespace
 
 RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(params) {
@@ -55,7 +59,7 @@ const RecoveryState& RecoveryMonitor::observe(double fit, int valid_pixels, doub
     }
     state_.fit_fast += blend(seconds, params_.fast_time_s) * (fit - state_.fit_fast);
     // Back: a frame fits as well as before the jump (a person has passed).
-    if (state_.jumped && fit >= 0.95 * jumped_from_) state_.jumped = false;
+    if (state_.jumped && fit >= kBackFromJump * jumped_from_) state_.jumped = false;
     // The long-term average follows the short-term one up at once and falls slowly: a good
     // fit is what the place can give; a collapse must not pull the reference down with it.
     if (state_.fit_fast > state_.fit_slow)

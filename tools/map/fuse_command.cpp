@@ -138,7 +138,8 @@ int run_fuse(const std::vector<std::string>& args) {
   // output that cannot be written (a missing folder).
   std::optional<Eigen::Vector3d> gravity;
   if (vm.count("gravity")) gravity = read_gravity_file(vm["gravity"].as<std::string>());
-  tools::AtomicOutputFile(out_path).check_writable();
+  tools::AtomicOutputFile out(out_path);
+  out.check_writable();
   const auto start = Clock::now();
   const std::unique_ptr<recording::FrameReader> reader =
       recording::open_recording(source, recording);
@@ -198,7 +199,6 @@ int run_fuse(const std::vector<std::string>& args) {
     for (Eigen::Vector3f& v : mesh.vertices) v = R * v + t;
   }
 
-  tools::AtomicOutputFile out(out_path);
   out.write([&](const std::string& path) { write_ply(mesh, path); });
   std::optional<tools::AtomicOutputFile> transform_file;
   if (alignment) {

@@ -42,11 +42,10 @@ Outbox::Offer Outbox::offer(OutMessagePtr message, double now_s) {
       if ((*it)->stream == Stream::kControl) control_after = true;
       if ((*it)->stream != stream) continue;
       ++dropped_;
+      bytes_ = bytes_ - (*it)->payload.size() + message->payload.size();
       if (!control_after) {
-        bytes_ = bytes_ - (*it)->payload.size() + message->payload.size();
         *it = std::move(message);
       } else {
-        bytes_ = bytes_ - (*it)->payload.size() + message->payload.size();
         queue_.erase(std::next(it).base());
         queue_.push_back(std::move(message));
       }
