@@ -95,6 +95,7 @@ void ParticleFilter::restart_cloud(int n, Draw draw) {
   search_pending_ = false;
   verifications_pending_ = 0;
   measured_once_ = false;
+  independent_draws_ = false;
   dt_since_update_ = 0.0;
   last_odometry_used_ = last_odometry_rejected_ = false;
   estimate_ = FilterEstimate{};
@@ -130,6 +131,7 @@ void ParticleFilter::init_gaussian(const std::vector<Pose3d>& centres, const Vec
   });
   estimate_.pose =
       weighted_mean(centres, std::vector<double>(centres.size(), 1.0 / centres.size()));
+  independent_draws_ = true;
 }
 
 void ParticleFilter::init_global(int particles) {
@@ -181,6 +183,39 @@ const CameraSensor& ParticleFilter::checked_sensor(int camera,
   if (static_cast<int>(measured.size()) != sensor.pixel_count())
     throw std::invalid_argument("filter: measured image has the wrong number of pixels");
   return sensor;
+}
+
+double ParticleFilter::probe_weighing_ms(int particles) {
+  if (particles < 1) return 0.0;
+  std::vector<Particle> probe;
+  Pose3d T_map_body_view;
+  if (independent_draws_) {
+    // What the first weighing will weigh, seen from the pose the cloud was drawn around.
+    probe.assign(cloud_.particles.begin(),
+                 cloud_.particles.begin() +
+                     static_cast<std::ptrdiff_t>(std::min<std::size_t>(particles, cloud_.size())));
+    T_map_body_view = estimate_.pose.T_map_body;
+  } else {
+    if (!prior_) return 0.0;
+    probe.resize(static_cast<std::size_t>(particles));
+    for (std::size_t i = 0; i < probe.size(); ++i) {
+      RandomStream rng(config_.seed, 0, i, StreamPurpose::kProbe);
+      probe[i] = prior_->sample(rng);
+    }
+    T_map_body_view = probe.front().T_map_body;
+  }
+  const CameraSensor& sensor = sensors_.front();
+  std::vector<float> view(static_cast<std::size_t>(sensor.pixel_count()));
+  sensor.ray_caster().render_scalar(sensor.T_map_cam(T_map_body_view), view.data());
+  InverseDepthLikelihood::Prepared measured;
+  likelihood_.prepare(view.data(), sensor.pixel_count(), measured);
+  std::vector<double> log_likelihood;
+  // One weighing, caches cold: if anything it overestimates, and the first step is then smaller.
+  Lap lap;
+  double ms = 0.0;
+  scorer_.score(probe, sensor, measured, log_likelihood);
+  lap.into(ms);
+  return ms / static_cast<double>(probe.size());
 }
 
 void ParticleFilter::score_poses(const std::vector<Pose3d>& poses,
@@ -242,6 +277,15 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
     frame_ += global_search(cloud_, weigh, config_.global_search, config_.seed, frame_ + 1);
     begin_verification();
   } else {
+    // Under a time budget a Gaussian cloud is cut to the ceiling before its first weighing: its
+    // particles are independent draws (particle i around centre i mod k keeps every centre), so
+    // its first `ceiling` are a smaller draw from the same prior. Without the cut the first step
+    // after an initialisation weighs the configured count whatever the CPU (docs/filter.md §5).
+    if (std::exchange(independent_draws_, false) && ceiling_ > 0 &&
+        cloud_.size() > static_cast<std::size_t>(particle_ceiling())) {
+      cloud_.particles.resize(static_cast<std::size_t>(particle_ceiling()));
+      cloud_.reset_weights();
+    }
     weigh(cloud_);
     lap.into(timings_.raycast_ms);
     log_evidence = accumulate_weights();

@@ -554,6 +554,10 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (b.window > 1024) s.fail("budget.window", "at most 1024");
     s.get_fraction("rise", b.rise);
     if (!(b.rise > 0.0)) s.fail("budget.rise", "must be in (0, 1]");
+    s.get("probe_particles", b.probe_particles);
+    if (b.probe_particles < 0 || b.probe_particles > 10000)
+      s.fail("budget.probe_particles", "must be in [0, 10000]");
+    s.get_positive("assumed_rate_hz", b.assumed_rate_hz);
   }
   {
     Section s = top.child("state");

@@ -28,4 +28,12 @@ int ParticleBudget::add_step(double step_ms, int particles, double frame_period_
   return ceiling_;
 }
 
+int ParticleBudget::add_probe(double ms_per_particle, double frame_period_ms) {
+  if (!(ms_per_particle > 0.0)) return ceiling_;
+  const bool period_known = frame_period_ms > 0.0 && std::isfinite(frame_period_ms);
+  if (!period_known && !(params_.assumed_rate_hz > 0.0)) return ceiling_;
+  return add_step(ms_per_particle, 1,
+                  period_known ? frame_period_ms : 1000.0 / params_.assumed_rate_hz);
+}
+
 }  // namespace raymcl::service

@@ -575,6 +575,54 @@ TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {
   }
 }
 
+TEST(ParticleFilter, UnderACeilingAGaussianCloudIsWeighedAsItsFirstParticles) {
+  // The daemon's budget before its first frame: a 1,000-particle init cloud under a ceiling of
+  // 200 is weighed as its first 200 draws, which is the 200-particle init cloud itself: the
+  // same estimate, bit for bit. Without a ceiling all 1,000 are weighed.
+  Scene& s = scene();
+  const Pose3d T_map_body = test::corridor_body_walk(1).front();
+  RandomStream rng(5, 0, 0, StreamPurpose::kTest);
+  const std::vector<float> frame = measured_at(T_map_body * default_T_body_cam(), rng);
+  FilterConfig config;
+  ParticleFilter capped(s.map, &s.free_space, {camera()}, config);
+  ParticleFilter small(s.map, &s.free_space, {camera()}, config);
+  ParticleFilter whole(s.map, &s.free_space, {camera()}, config);
+  capped.set_particle_ceiling(200);
+  capped.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 1000);
+  small.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 200);
+  whole.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 1000);
+  EXPECT_EQ(capped.particles().size(), 1000u);
+  const FilterEstimate a = capped.update(frame);
+  const FilterEstimate b = small.update(frame);
+  EXPECT_EQ(a.particles_weighed, 200);
+  EXPECT_EQ(b.particles_weighed, 200);
+  EXPECT_TRUE(a.pose.T_map_body.matrix() == b.pose.T_map_body.matrix());
+  EXPECT_LE(capped.particles().size(), 200u);
+  EXPECT_EQ(whole.update(frame).particles_weighed, 1000);
+  // Only the first weighing after an initialisation is cut; later steps follow KLD.
+  const int resampled_to = static_cast<int>(capped.particles().size());
+  capped.set_particle_ceiling(5000);
+  capped.predict(std::nullopt, 0.1);
+  EXPECT_EQ(capped.update(frame).particles_weighed, resampled_to);
+}
+
+TEST(ParticleFilter, TheCostProbeMeasuresWithoutChangingTheFilter) {
+  Scene& s = scene();
+  ParticleFilter filter(s.map, &s.free_space, {camera()}, FilterConfig{});
+  filter.init_gaussian(test::corridor_body_walk(1).front(), sigma_of(0.3, 0.05, 2, 5), 300);
+  const std::vector<Particle> before = filter.particles();
+  const std::uint64_t frame = filter.frame();
+  const double ms = filter.probe_weighing_ms(64);
+  std::printf("probe: %.4f ms per particle\n", ms);
+  EXPECT_GT(ms, 0.0);
+  EXPECT_LT(ms, 50.0);
+  expect_same_clouds(filter.particles(), before);
+  EXPECT_EQ(filter.frame(), frame);
+  EXPECT_EQ(filter.probe_weighing_ms(0), 0.0);
+  ParticleFilter no_free_space(s.map, nullptr, {camera()}, FilterConfig{});
+  EXPECT_EQ(no_free_space.probe_weighing_ms(64), 0.0);
+}
+
 TEST(ParticleFilter, GaussianAroundSeveralPosesTakesThemInTurn) {
   const Map map(test::corridor_and_rooms());
   FilterConfig config;

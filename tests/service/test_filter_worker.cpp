@@ -28,6 +28,7 @@ struct Harness {
             [this](const LocalizerOutput& out, double latency_ms, std::int64_t) {
               if (throw_on_publish) throw std::runtime_error("sink failed");
               published.push_back(out.utime);
+              weighed.push_back(out.estimate.particles_weighed);
               latencies_ms.push_back(latency_ms);
             },
             [this] { return now; }) {}
@@ -54,6 +55,7 @@ struct Harness {
 
   Localizer localizer;
   std::vector<std::int64_t> published;
+  std::vector<int> weighed;  ///< Particles each published step weighed.
   std::vector<double> latencies_ms;
   bool throw_on_publish = false;
   std::int64_t now = 0;
@@ -147,6 +149,7 @@ TEST(FilterWorker, TheParticleCeilingFollowsTheStepTime) {
   LocalizerConfig config = room_config();
   Harness h(config);
   EXPECT_EQ(h.localizer.filter().particle_ceiling(), config.filter.resampling.kld.n_max);
+  EXPECT_EQ(h.worker.budget().ms_per_particle(), 0.0);
   std::int64_t t = kT0;
   for (int i = 0; i < 4; ++i, t += 100) {
     h.frame(t, t);
@@ -155,6 +158,23 @@ TEST(FilterWorker, TheParticleCeilingFollowsTheStepTime) {
   EXPECT_EQ(h.worker.budget().ceiling(), config.filter.resampling.kld.n_min);
   EXPECT_EQ(h.localizer.filter().particle_ceiling(), config.filter.resampling.kld.n_min);
   EXPECT_GT(h.worker.budget().ms_per_particle(), 0.0);
+
+  // The first step after the init already keeps to the budget: the probe measures the init
+  // cloud's cost before it, and the cloud is weighed cut to the ceiling. A camera assumed at
+  // 1 MHz allows no step at all: the n_min (100) of the 200 init particles are weighed.
+  config.budget.assumed_rate_hz = 1e6;
+  Harness fast(config);
+  fast.frame(kT0, kT0);
+  fast.round(kT0 + 50000);
+  ASSERT_EQ(fast.weighed.size(), 1u);
+  EXPECT_EQ(fast.weighed[0], config.filter.resampling.kld.n_min);
+  // Without the probe the first step weighs the whole init cloud.
+  config.budget.probe_particles = 0;
+  Harness unprobed(config);
+  unprobed.frame(kT0, kT0);
+  unprobed.round(kT0 + 50000);
+  ASSERT_EQ(unprobed.weighed.size(), 1u);
+  EXPECT_EQ(unprobed.weighed[0], config.filter.initial_particles);
 
   // Switched off: the ceiling stays at n_max.
   config.budget.enabled = false;

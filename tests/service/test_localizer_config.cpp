@@ -60,6 +60,8 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.budget.margin, d.budget.margin);
     EXPECT_EQ(c.budget.window, d.budget.window);
     EXPECT_EQ(c.budget.rise, d.budget.rise);
+    EXPECT_EQ(c.budget.probe_particles, d.budget.probe_particles);
+    EXPECT_EQ(c.budget.assumed_rate_hz, d.budget.assumed_rate_hz);
     EXPECT_EQ(c.filter.scoring.particle_packets, d.filter.scoring.particle_packets);
     const MotionNoiseParams &motion = c.filter.motion, &default_motion = d.filter.motion;
     EXPECT_EQ(motion.accel_trans, default_motion.accel_trans) << name;
@@ -90,7 +92,7 @@ TEST(LocalizerConfig, DaemonTimingKeys) {
   LocalizerConfig c;
   apply_localizer_yaml(
       "lcm:\n  odometry_absent_s: 2.5\n  queue_capacity: 60\nbudget:\n  enabled: false\n"
-      "  margin: 0.5\n  window: 8\n  rise: 0.5\n",
+      "  margin: 0.5\n  window: 8\n  rise: 0.5\n  probe_particles: 0\n  assumed_rate_hz: 15\n",
       "t.yaml", "/base", c);
   EXPECT_EQ(c.publish.odometry_absent_s, 2.5);
   EXPECT_EQ(c.publish.queue_capacity, 60);
@@ -98,6 +100,12 @@ TEST(LocalizerConfig, DaemonTimingKeys) {
   EXPECT_EQ(c.budget.margin, 0.5);
   EXPECT_EQ(c.budget.window, 8);
   EXPECT_EQ(c.budget.rise, 0.5);
+  EXPECT_EQ(c.budget.probe_particles, 0);
+  EXPECT_EQ(c.budget.assumed_rate_hz, 15.0);
+  EXPECT_EQ(error_of("budget:\n  probe_particles: -1\n"),
+            "test.yaml: budget.probe_particles: must be in [0, 10000]");
+  EXPECT_NE(error_of("budget:\n  assumed_rate_hz: 0\n").find("budget.assumed_rate_hz"),
+            std::string::npos);
   EXPECT_EQ(error_of("lcm:\n  queue_capacity: 0\n"),
             "test.yaml: lcm.queue_capacity: must be in [1, 100000]");
   EXPECT_EQ(error_of("lcm:\n  odometry_wait_s: -1\n"),

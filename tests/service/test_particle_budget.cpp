@@ -23,6 +23,22 @@ TEST(ParticleBudget, StartsAtTheKldMaximumAndKeepsItWhileThePeriodIsUnknown) {
   EXPECT_EQ(budget.add_step(10.0, 0, 33.3), 10000);
 }
 
+TEST(ParticleBudget, TheStartupProbeSetsTheCeilingBeforeAnyFrame) {
+  // 0.1 ms per particle measured at start-up, 30 Hz assumed: 0.7 · 33.3 / 0.1 = 233 particles
+  // for the first step. A camera found to run at 10 Hz then raises the ceiling gradually.
+  ParticleBudget budget({}, 100, 10000);
+  EXPECT_NEAR(budget.add_probe(0.1, 0.0), 233, 1);
+  EXPECT_DOUBLE_EQ(budget.ms_per_particle(), 0.1);
+  const int after_one = budget.add_step(100.0 * 0.1, 100, 100.0);
+  EXPECT_GT(after_one, 233);
+  EXPECT_LT(after_one, 700);
+  // A probe that measured nothing changes nothing; a known period is used as it is.
+  ParticleBudget fresh({}, 100, 10000);
+  EXPECT_EQ(fresh.add_probe(0.0, 0.0), 10000);
+  EXPECT_EQ(fresh.ms_per_particle(), 0.0);
+  EXPECT_NEAR(fresh.add_probe(0.1, 100.0), 700, 1);
+}
+
 TEST(ParticleBudget, ASlowCpuLowersTheCeilingAtOnce) {
   ParticleBudgetParams params;
   params.margin = 0.7;

@@ -114,7 +114,10 @@ class ParticleFilter {
   /// estimates and resamples.
   const FilterEstimate& update(const std::vector<float>& measured_depth_m, int camera = 0);
 
-  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max). Under it, a
+  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max). A Gaussian
+  /// cloud (init_gaussian) larger than the ceiling is weighed as its first `ceiling` particles:
+  /// its particles are independent draws, so they are a smaller draw from the same prior. Under
+  /// it, a
   /// relocalization shares the ceiling with the cloud: while one runs, the cloud and the
   /// candidate are each resampled to at most half of it, and a search weighs per step what the
   /// cloud left of it (at least a quarter), spread over as many frames as it needs
@@ -137,6 +140,16 @@ class ParticleFilter {
   const CameraSensor& sensor(int camera) const { return sensors_.at(camera); }
   const Relocalizer& relocalizer() const { return relocalizer_; }
   std::uint64_t frame() const { return frame_; }
+
+  /// The cost of weighing one particle on this map and CPU before a frame has measured it (the
+  /// daemon's time budget starts from it). Weighs once, on camera 0: a Gaussian cloud not yet
+  /// weighed, its first `particles` against the view from the pose it was drawn around (what its
+  /// first weighing will weigh); otherwise `particles` poses drawn as a global cloud is
+  /// (GlobalPrior) against the view from the first. Milliseconds per particle; 0 for particles < 1,
+  /// or without a Gaussian cloud and without free space. The filter's state is unchanged.
+  double probe_weighing_ms(int particles);
+  /// A Gaussian cloud (init_gaussian) waits for its first weighing, which a ceiling cuts.
+  bool awaiting_first_weighing() const { return independent_draws_; }
 
   /// Log-likelihood of each given body pose against a decimated image of a camera (tools, tests).
   void score_poses(const std::vector<Pose3d>& poses, const std::vector<float>& measured_depth_m,
@@ -188,10 +201,11 @@ class ParticleFilter {
   ParticleCloud cloud_;
   std::uint64_t frame_ = 0;
   int ceiling_ = 0;
-  bool search_pending_ = false;    ///< init_global ran and no frame has been weighed since.
-  int verifications_pending_ = 0;  ///< Searches still to check a new place (verify_searches).
-  bool measured_once_ = false;     ///< A frame has been weighed since the last initialisation.
-  double dt_since_update_ = 0.0;   ///< Seconds predicted since the last update.
+  bool search_pending_ = false;     ///< init_global ran and no frame has been weighed since.
+  int verifications_pending_ = 0;   ///< Searches still to check a new place (verify_searches).
+  bool measured_once_ = false;      ///< A frame has been weighed since the last initialisation.
+  bool independent_draws_ = false;  ///< The cloud is init_gaussian's draws, not yet weighed.
+  double dt_since_update_ = 0.0;    ///< Seconds predicted since the last update.
   double seconds_without_odometry_ =
       std::numeric_limits<double>::infinity();  ///< Since the last odometry used (+∞: none yet).
   bool last_odometry_used_ = false, last_odometry_rejected_ = false;

@@ -137,6 +137,8 @@ class Localizer {
   void initialize_at(const Pose3d& T_map_body, const Vector6d& sigma);
   /// Caps the particle count the filter's KLD may reach (the daemon's time budget; ≤ 0: none).
   void set_particle_ceiling(int particles) { filter_->set_particle_ceiling(particles); }
+  /// Milliseconds to weigh one particle on this map and CPU (ParticleFilter::probe_weighing_ms).
+  double probe_weighing_ms(int particles) { return filter_->probe_weighing_ms(particles); }
   /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled
   /// to the frames' resolution).
   const Intrinsics& frame_intrinsics() const { return decimators_.front()->full(); }
