@@ -310,6 +310,41 @@ TEST(Likelihood, TemperingScalesTheSum) {
   EXPECT_NEAR(tempered.log_likelihood(measured.data(), simulated.data(), 4), 0.25 * sum, 1e-15);
 }
 
+// c_r(ẑ) (eq. 2.1) grows as ẑ → 0: the model believes that a normal as wide as σ loses a far
+// surface's returns beyond d_max, so a valid far return counts for more. With σ far wider than a
+// depth camera's noise (which is what a robust σ is), that reward makes a camera moved back, whose
+// surfaces all look farther, score better than the true pose. A view of a wall 2.5 m away
+// (90 pixels) and one 7 m away (210), measured exactly; the camera is moved back by δ along its
+// axis: with the default σ² = 0.01 the best δ is 3 cm behind the true pose (replays of a
+// perfect world, the office map rendered with perfect VO, measured the same: the estimate 2.8 cm
+// behind the camera on average), with σ² = 0.003 (the real-depth calibration) at most 2 mm
+// (docs/measurement_model.md, "A wide normal's truncation").
+TEST(Likelihood, AWideNormalPullsTheCameraBackThroughItsTruncation) {
+  auto best_shift_mm = [](const LikelihoodParams& p) {
+    const InverseDepthLikelihood model(p);
+    std::vector<float> measured(300), simulated(300);
+    int best = 0;
+    double best_log_likelihood = -kInf;
+    for (int shift_mm = -100; shift_mm <= 100; ++shift_mm) {
+      for (int i = 0; i < 300; ++i) {
+        const double depth_m = i < 90 ? 2.5 : 7.0;
+        measured[static_cast<std::size_t>(i)] = static_cast<float>(depth_m);
+        simulated[static_cast<std::size_t>(i)] = static_cast<float>(depth_m + 1e-3 * shift_mm);
+      }
+      const double ll = model.log_likelihood(measured.data(), simulated.data(), 300);
+      if (ll > best_log_likelihood) {
+        best_log_likelihood = ll;
+        best = shift_mm;
+      }
+    }
+    return best;
+  };
+  LikelihoodParams sharp = untempered();
+  sharp.sigma2 = 0.003;
+  EXPECT_GE(best_shift_mm(untempered()), 20);
+  EXPECT_LE(std::abs(best_shift_mm(sharp)), 2);
+}
+
 TEST(Likelihood, BetaExtremesUseExactPath) {
   LikelihoodParams p = seed_params();
   p.beta = 1.0;  // normal only
