@@ -8,8 +8,8 @@
 #  - every frame is accounted for: frames_received = processed + dropped + rejected;
 #  - latency from frame reception to published estimate (raymcl.estimate_t.latency_ms): p50,
 #    p99, max, and p99 under one frame period after the warm-up (the first step after the
-#    init is sized by a probe of the cloud's cost, the later ones by their measured times),
-#    the first estimate's latency apart; accuracy against the simulator's ground truth.
+#    init weighs the whole init cloud unless budget.probe_particles is set), the first
+#    estimate's latency apart; accuracy against the simulator's ground truth.
 # Usage: scripts/soak.sh [--minutes M (10)] [--build-dir DIR (build)] [--out DIR] [--rate HZ (30)]
 #                        [--particles N (config default)] [--warmup S (60)] [--no-vo]
 #                        [--cpus LIST] [--log LOG --map MAP --config YAML --gt TUM]

@@ -277,13 +277,13 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
     frame_ += global_search(cloud_, weigh, config_.global_search, config_.seed, frame_ + 1);
     begin_verification();
   } else {
-    // Under a time budget a Gaussian cloud is cut to the ceiling before its first weighing: its
-    // particles are independent draws (particle i around centre i mod k keeps every centre), so
-    // its first `ceiling` are a smaller draw from the same prior. Without the cut the first step
-    // after an initialisation weighs the configured count whatever the CPU (docs/filter.md §5).
-    if (std::exchange(independent_draws_, false) && ceiling_ > 0 &&
-        cloud_.size() > static_cast<std::size_t>(particle_ceiling())) {
-      cloud_.particles.resize(static_cast<std::size_t>(particle_ceiling()));
+    // A limited first weighing of a Gaussian cloud keeps its first particles: they are
+    // independent draws (particle i around centre i mod k keeps every centre), so a smaller draw
+    // from the same prior (docs/filter.md §5).
+    const int limit = std::exchange(first_weighing_limit_, 0);
+    if (std::exchange(independent_draws_, false) && limit > 0 &&
+        cloud_.size() > static_cast<std::size_t>(limit)) {
+      cloud_.particles.resize(static_cast<std::size_t>(limit));
       cloud_.reset_weights();
     }
     weigh(cloud_);

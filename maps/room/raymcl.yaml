@@ -116,5 +116,6 @@ budget:                   # daemon: the particle ceiling, so that a step fits th
   margin: 0.7             # share of the frame period a filter step may take
   window: 16              # recent steps whose median cost per particle is used
   rise: 0.25              # share of the way to a higher ceiling taken per step
-  probe_particles: 32     # weighed once at start-up to measure a particle's cost (0: no probe)
-  assumed_rate_hz: 30.0   # frame rate taken for that first ceiling until the period is measured
+  probe_particles: 0      # >0 (e.g. 32): weigh that many of a new cloud first and cut its first
+                          # step to fit the period (on time, but from fewer particles); 0: no probe
+  assumed_rate_hz: 30.0   # ... at this frame rate until the input's period is measured

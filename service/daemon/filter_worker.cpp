@@ -82,15 +82,18 @@ void FilterWorker::process_pending() {
   // count it again.
   const std::int64_t received_before = localizer_.stats().frames_received;
   try {
-    // Before the first weighing of a new Gaussian cloud (config init, RAYMCL_INIT, a resumed
-    // state) its cost is measured on its own particles, so that this step, which weighs it cut
-    // to the ceiling, already fits the period (docs/lcm_interface.md, the particle ceiling).
+    // With budget.probe_particles, before the first weighing of a new Gaussian cloud (config
+    // init, RAYMCL_INIT, a resumed state) its cost is measured on its own particles, so that
+    // this step, which weighs it cut to the ceiling, already fits the period
+    // (docs/lcm_interface.md, the particle ceiling).
     const ParticleBudgetParams& budget = localizer_.config().budget;
     if (budget.enabled && budget.probe_particles > 0 &&
-        localizer_.filter().awaiting_first_weighing())
-      localizer_.set_particle_ceiling(
-          budget_.add_probe(localizer_.probe_weighing_ms(budget.probe_particles),
-                            localizer_.stats().frame_period_ms.median()));
+        localizer_.filter().awaiting_first_weighing()) {
+      const int ceiling = budget_.add_probe(localizer_.probe_weighing_ms(budget.probe_particles),
+                                            localizer_.stats().frame_period_ms.median());
+      localizer_.set_particle_ceiling(ceiling);
+      localizer_.limit_first_weighing(ceiling);
+    }
     const auto out = localizer_.process_frame(image);
     if (!out) return;
     // Reception to publication: the wait for VO and the step itself.

@@ -575,10 +575,10 @@ TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {
   }
 }
 
-TEST(ParticleFilter, UnderACeilingAGaussianCloudIsWeighedAsItsFirstParticles) {
-  // The daemon's budget before its first frame: a 1,000-particle init cloud under a ceiling of
-  // 200 is weighed as its first 200 draws, which is the 200-particle init cloud itself: the
-  // same estimate, bit for bit. Without a ceiling all 1,000 are weighed.
+TEST(ParticleFilter, ALimitedFirstWeighingTakesTheGaussianCloudsFirstParticles) {
+  // The daemon's probe: a 1,000-particle init cloud whose first weighing is limited to 200 is
+  // weighed as its first 200 draws, which is the 200-particle init cloud itself: the same
+  // estimate, bit for bit. Without the limit all 1,000 are weighed, also under a ceiling.
   Scene& s = scene();
   const Pose3d T_map_body = test::corridor_body_walk(1).front();
   RandomStream rng(5, 0, 0, StreamPurpose::kTest);
@@ -588,6 +588,8 @@ TEST(ParticleFilter, UnderACeilingAGaussianCloudIsWeighedAsItsFirstParticles) {
   ParticleFilter small(s.map, &s.free_space, {camera()}, config);
   ParticleFilter whole(s.map, &s.free_space, {camera()}, config);
   capped.set_particle_ceiling(200);
+  capped.limit_first_weighing(200);
+  whole.set_particle_ceiling(200);
   capped.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 1000);
   small.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 200);
   whole.init_gaussian(T_map_body, sigma_of(0.3, 0.05, 2, 5), 1000);
@@ -599,9 +601,10 @@ TEST(ParticleFilter, UnderACeilingAGaussianCloudIsWeighedAsItsFirstParticles) {
   EXPECT_TRUE(a.pose.T_map_body.matrix() == b.pose.T_map_body.matrix());
   EXPECT_LE(capped.particles().size(), 200u);
   EXPECT_EQ(whole.update(frame).particles_weighed, 1000);
-  // Only the first weighing after an initialisation is cut; later steps follow KLD.
+  // Only the first weighing after an initialisation is cut, once; later steps follow KLD.
   const int resampled_to = static_cast<int>(capped.particles().size());
   capped.set_particle_ceiling(5000);
+  capped.limit_first_weighing(50);
   capped.predict(std::nullopt, 0.1);
   EXPECT_EQ(capped.update(frame).particles_weighed, resampled_to);
 }

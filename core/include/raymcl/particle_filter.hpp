@@ -114,10 +114,7 @@ class ParticleFilter {
   /// estimates and resamples.
   const FilterEstimate& update(const std::vector<float>& measured_depth_m, int camera = 0);
 
-  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max). A Gaussian
-  /// cloud (init_gaussian) larger than the ceiling is weighed as its first `ceiling` particles:
-  /// its particles are independent draws, so they are a smaller draw from the same prior. Under
-  /// it, a
+  /// Caps the KLD count below kld.n_max (a time budget; ≤ 0: no cap beyond n_max). Under it, a
   /// relocalization shares the ceiling with the cloud: while one runs, the cloud and the
   /// candidate are each resampled to at most half of it, and a search weighs per step what the
   /// cloud left of it (at least a quarter), spread over as many frames as it needs
@@ -148,8 +145,12 @@ class ParticleFilter {
   /// (GlobalPrior) against the view from the first. Milliseconds per particle; 0 for particles < 1,
   /// or without a Gaussian cloud and without free space. The filter's state is unchanged.
   double probe_weighing_ms(int particles);
-  /// A Gaussian cloud (init_gaussian) waits for its first weighing, which a ceiling cuts.
+  /// A Gaussian cloud (init_gaussian) waits for its first weighing.
   bool awaiting_first_weighing() const { return independent_draws_; }
+  /// That first weighing takes at most `particles` of the cloud (≤ 0: all), its first ones: they
+  /// are independent draws, so a smaller draw from the same prior (the daemon's probe,
+  /// docs/filter.md §5). Applies to the next first weighing only.
+  void limit_first_weighing(int particles) { first_weighing_limit_ = particles; }
 
   /// Log-likelihood of each given body pose against a decimated image of a camera (tools, tests).
   void score_poses(const std::vector<Pose3d>& poses, const std::vector<float>& measured_depth_m,
@@ -205,6 +206,7 @@ class ParticleFilter {
   int verifications_pending_ = 0;   ///< Searches still to check a new place (verify_searches).
   bool measured_once_ = false;      ///< A frame has been weighed since the last initialisation.
   bool independent_draws_ = false;  ///< The cloud is init_gaussian's draws, not yet weighed.
+  int first_weighing_limit_ = 0;    ///< limit_first_weighing (≤ 0: none).
   double dt_since_update_ = 0.0;    ///< Seconds predicted since the last update.
   double seconds_without_odometry_ =
       std::numeric_limits<double>::infinity();  ///< Since the last odometry used (+∞: none yet).

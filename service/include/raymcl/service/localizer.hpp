@@ -139,6 +139,9 @@ class Localizer {
   void set_particle_ceiling(int particles) { filter_->set_particle_ceiling(particles); }
   /// Milliseconds to weigh one particle on this map and CPU (ParticleFilter::probe_weighing_ms).
   double probe_weighing_ms(int particles) { return filter_->probe_weighing_ms(particles); }
+  /// The next first weighing of a Gaussian cloud takes at most this many of it
+  /// (ParticleFilter::limit_first_weighing).
+  void limit_first_weighing(int particles) { filter_->limit_first_weighing(particles); }
   /// Full-resolution intrinsics of the frames being processed (the configured ones, or scaled
   /// to the frames' resolution).
   const Intrinsics& frame_intrinsics() const { return decimators_.front()->full(); }

@@ -18,14 +18,16 @@
 namespace raymcl::service {
 
 struct ParticleBudgetParams {
-  bool enabled = true;       ///< Daemon only: set the ceiling from the measured step time.
-  double margin = 0.7;       ///< Share of the frame period a filter step may take; the rest is for
-                             ///< decoding, waiting for VO, publishing and jitter.
-  int window = 16;           ///< Recent steps whose median cost per particle is used.
-  double rise = 0.25;        ///< Share of the way to a higher ceiling taken per step.
-  int probe_particles = 32;  ///< Particles of a new Gaussian cloud weighed before its first
-                             ///< step to measure the cost of one (0: no probe; the first step
-                             ///< after an init then weighs the whole init cloud).
+  bool enabled = true;      ///< Daemon only: set the ceiling from the measured step time.
+  double margin = 0.7;      ///< Share of the frame period a filter step may take; the rest is for
+                            ///< decoding, waiting for VO, publishing and jitter.
+  int window = 16;          ///< Recent steps whose median cost per particle is used.
+  double rise = 0.25;       ///< Share of the way to a higher ceiling taken per step.
+  int probe_particles = 0;  ///< Particles of a new Gaussian cloud weighed before its first
+                            ///< step to measure the cost of one, so that the step is cut to fit
+                            ///< the period (e.g. 32). 0: no probe; the first step after an init
+                            ///< weighs the whole init cloud, late on a slow CPU but from the
+                            ///< whole cloud (docs/lcm_interface.md, the particle ceiling).
   double assumed_rate_hz = 30.0;  ///< Frame rate taken for the probe's ceiling while the input's
                                   ///< period is not measured yet (a Kinect's; a slower camera's
                                   ///< ceiling then rises by `rise` a step).
