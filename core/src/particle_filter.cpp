@@ -186,27 +186,15 @@ const CameraSensor& ParticleFilter::checked_sensor(int camera,
 }
 
 double ParticleFilter::probe_weighing_ms(int particles) {
-  if (particles < 1) return 0.0;
-  std::vector<Particle> probe;
-  Pose3d T_map_body_view;
-  if (independent_draws_) {
-    // What the first weighing will weigh, seen from the pose the cloud was drawn around.
-    probe.assign(cloud_.particles.begin(),
-                 cloud_.particles.begin() +
-                     static_cast<std::ptrdiff_t>(std::min<std::size_t>(particles, cloud_.size())));
-    T_map_body_view = estimate_.pose.T_map_body;
-  } else {
-    if (!prior_) return 0.0;
-    probe.resize(static_cast<std::size_t>(particles));
-    for (std::size_t i = 0; i < probe.size(); ++i) {
-      RandomStream rng(config_.seed, 0, i, StreamPurpose::kProbe);
-      probe[i] = prior_->sample(rng);
-    }
-    T_map_body_view = probe.front().T_map_body;
-  }
+  if (particles < 1 || !independent_draws_) return 0.0;
+  // What the first weighing will weigh, seen from the pose the cloud was drawn around.
+  const std::vector<Particle> probe(
+      cloud_.particles.begin(),
+      cloud_.particles.begin() +
+          static_cast<std::ptrdiff_t>(std::min<std::size_t>(particles, cloud_.size())));
   const CameraSensor& sensor = sensors_.front();
   std::vector<float> view(static_cast<std::size_t>(sensor.pixel_count()));
-  sensor.ray_caster().render_scalar(sensor.T_map_cam(T_map_body_view), view.data());
+  sensor.ray_caster().render_scalar(sensor.T_map_cam(estimate_.pose.T_map_body), view.data());
   InverseDepthLikelihood::Prepared measured;
   likelihood_.prepare(view.data(), sensor.pixel_count(), measured);
   std::vector<double> log_likelihood;

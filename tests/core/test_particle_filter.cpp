@@ -622,8 +622,13 @@ TEST(ParticleFilter, TheCostProbeMeasuresWithoutChangingTheFilter) {
   expect_same_clouds(filter.particles(), before);
   EXPECT_EQ(filter.frame(), frame);
   EXPECT_EQ(filter.probe_weighing_ms(0), 0.0);
-  ParticleFilter no_free_space(s.map, nullptr, {camera()}, FilterConfig{});
-  EXPECT_EQ(no_free_space.probe_weighing_ms(64), 0.0);
+  // Once weighed, or never initialised, there is no first weighing to probe.
+  ParticleFilter uninitialised(s.map, &s.free_space, {camera()}, FilterConfig{});
+  EXPECT_EQ(uninitialised.probe_weighing_ms(64), 0.0);
+  RandomStream rng(5, 0, 0, StreamPurpose::kTest);
+  filter.update(measured_at(test::corridor_body_walk(1).front() * default_T_body_cam(), rng));
+  EXPECT_FALSE(filter.awaiting_first_weighing());
+  EXPECT_EQ(filter.probe_weighing_ms(64), 0.0);
 }
 
 TEST(ParticleFilter, GaussianAroundSeveralPosesTakesThemInTurn) {

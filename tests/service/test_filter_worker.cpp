@@ -160,9 +160,9 @@ TEST(FilterWorker, TheParticleCeilingFollowsTheStepTime) {
   EXPECT_GT(h.worker.budget().ms_per_particle(), 0.0);
 
   // With the probe (budget.probe_particles) the first step after the init already keeps to the
-  // budget: the probe measures the init
-  // cloud's cost before it, and the cloud is weighed cut to the ceiling. A camera assumed at
-  // 1 MHz allows no step at all: the n_min (100) of the 200 init particles are weighed.
+  // budget: the probe measures the init cloud's cost before it, and the cloud is weighed cut to
+  // the ceiling. A camera assumed at 1 MHz allows no step at all: the n_min (100) of the 200
+  // init particles are weighed.
   config.budget.probe_particles = 32;
   config.budget.assumed_rate_hz = 1e6;
   Harness fast(config);

@@ -138,12 +138,11 @@ class ParticleFilter {
   const Relocalizer& relocalizer() const { return relocalizer_; }
   std::uint64_t frame() const { return frame_; }
 
-  /// The cost of weighing one particle on this map and CPU before a frame has measured it (the
-  /// daemon's time budget starts from it). Weighs once, on camera 0: a Gaussian cloud not yet
-  /// weighed, its first `particles` against the view from the pose it was drawn around (what its
-  /// first weighing will weigh); otherwise `particles` poses drawn as a global cloud is
-  /// (GlobalPrior) against the view from the first. Milliseconds per particle; 0 for particles < 1,
-  /// or without a Gaussian cloud and without free space. The filter's state is unchanged.
+  /// The cost of weighing one particle of a Gaussian cloud waiting for its first weighing
+  /// (awaiting_first_weighing), on this map and CPU, before a frame has measured it (the
+  /// daemon's probe): its first `particles`, weighed once on camera 0 against the view from the
+  /// pose it was drawn around. Milliseconds per particle; 0 for particles < 1 or when no such
+  /// cloud waits. The filter's state is unchanged.
   double probe_weighing_ms(int particles);
   /// A Gaussian cloud (init_gaussian) waits for its first weighing.
   bool awaiting_first_weighing() const { return independent_draws_; }

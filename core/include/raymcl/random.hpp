@@ -24,7 +24,6 @@ enum class StreamPurpose : std::uint64_t {
   kSimulator = 5,
   kTest = 6,
   kSearch = 7,
-  kProbe = 8,  ///< The poses of a cost probe (ParticleFilter::probe_weighing_ms).
 };
 
 /// A small, fast generator seeded from a key. xoshiro256** (Blackman & Vigna 2018) state is
