@@ -154,13 +154,14 @@ void CloudScorer::score_poses(const std::vector<Pose3d>& poses, const CameraSens
   });
 }
 
-double CloudScorer::explained_fraction(const Pose3d& T_map_body, const CameraSensor& sensor,
+double CloudScorer::explained_fraction(const InverseDepthLikelihood& fit_model,
+                                       const Pose3d& T_map_body, const CameraSensor& sensor,
                                        const InverseDepthLikelihood::Prepared& measured,
                                        const std::uint8_t* excluded, int& judged) const {
   check_image(sensor, measured);
   std::vector<float> simulated(static_cast<std::size_t>(sensor.pixel_count()));
   sensor.render(T_map_body, simulated.data());
-  return likelihood_.explained_fraction(measured, simulated.data(), excluded, judged);
+  return fit_model.explained_fraction(measured, simulated.data(), excluded, judged);
 }
 
 }  // namespace raymcl

@@ -22,10 +22,12 @@ RecoveryMonitor::RecoveryMonitor(const RecoveryMonitorParams& params) : params_(
       !(params.min_fit >= 0.0 && params.min_fit <= 1.0) || !(params.hold_s >= 0.0) ||
       !(params.collapse_s > 0.0) || !(params.jump_ratio >= 0.0 && params.jump_ratio <= 1.0) ||
       !(params.dead_reckoning_s >= 0.0) || !std::isfinite(params.slow_time_s) ||
-      !std::isfinite(params.hold_s) || !std::isfinite(params.collapse_s))
+      !std::isfinite(params.hold_s) || !std::isfinite(params.collapse_s) ||
+      !(params.fit_sigma2 > 0.0) || !std::isfinite(params.fit_sigma2))
     throw std::invalid_argument(
         "recovery monitor: need 0 <= fast_time_s <= slow_time_s, ratios and fits in [0, 1], "
-        "hold_s >= 0, collapse_s > 0, jump_ratio in [0, 1], dead_reckoning_s >= 0, all finite");
+        "hold_s >= 0, collapse_s > 0, jump_ratio in [0, 1], dead_reckoning_s >= 0, fit_sigma2 > 0, "
+        "all finite");
 }
 
 void RecoveryMonitor::reset() {

@@ -37,6 +37,7 @@ recovery:                 # the monitor: when the fit of the best particle colla
   jump_ratio: 0.8         # ... or since one frame's fit fell below this times the short-term fit ...
   dead_reckoning_s: 0.5   # ... (at any pace after this long without odometry: the estimate may drift) ...
   min_fit: 0.35           # ... or short-term < min_fit ...
+  fit_sigma2: 0.01        # the fit's own sigma2 (1/m)^2: the thresholds hold for any likelihood.sigma2
   hold_s: 0.3             # ... for this long (s)
   min_valid_pixels: 20    # frames with fewer scored pixels are not judged
   off_floor: true         # judge the fit without the pixels on the frame's floor (it fits anywhere)
@@ -61,6 +62,7 @@ global_search:            # first frame of a global cloud: annealed search (READ
   sigma_yaw: 0.15         # rad
   sigma_tilt: 0.02        # rad, roll and pitch
   shrink: 0.6
+  sigma2: 0.01            # inverse-depth variance the search weighs with (coarse to fine)
   floor_share: 0.75       # where the frame shows the floor, this share of global samples takes
   floor_height_sigma: 0.05  # ... the camera height from it (sigma m) ...
   floor_tilt_sigma_deg: 1.0 # ... and its tilt (sigma deg)

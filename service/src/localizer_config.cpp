@@ -355,6 +355,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
     if (!(m.dead_reckoning_s >= 0.0 && m.dead_reckoning_s <= 1e4))
       s.fail(s.join("dead_reckoning_s"), "must be in [0, 10000]");
     s.get_fraction("min_fit", m.min_fit);
+    s.get_positive("fit_sigma2", m.fit_sigma2);
     s.get("hold_s", m.hold_s);
     if (!(m.hold_s >= 0.0 && m.hold_s <= 1e4)) s.fail(s.join("hold_s"), "must be in [0, 10000]");
     s.get("min_valid_pixels", m.min_valid_pixels);
@@ -404,6 +405,7 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
           std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
       if (!(value >= 0 && value <= 100)) s.fail(s.join(key), "must be in [0, 100]");
     s.get_fraction("shrink", g.shrink);
+    s.get_positive("sigma2", g.sigma2);
     GlobalPriorParams& prior = c.filter.global_prior;
     s.get_fraction("floor_share", prior.floor_share);
     s.get("floor_height_sigma", prior.floor_height_sigma);

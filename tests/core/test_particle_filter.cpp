@@ -390,6 +390,32 @@ void expect_blocked_view_is_no_kidnapping(const LikelihoodParams& likelihood) {
 
 }  // namespace
 
+TEST(ParticleFilter, TheMonitorJudgesTheFitAtItsOwnSigma) {
+  // The monitor's thresholds were chosen on fits at σ² 0.01; a sharper likelihood must not lower
+  // the fit it watches (RecoveryMonitorParams::fit_sigma2). One particle 0.28 m off the truth, so
+  // that the best particle is the same whatever the likelihood.
+  Scene& s = scene();
+  const Pose3d truth = test::corridor_body_walk(1).front();
+  Pose3d start = truth;
+  start.translation() += Eigen::Vector3d(0.2, -0.2, 0.02);
+  const auto first_fit = [&](double sigma2, double fit_sigma2) {
+    FilterConfig config;
+    config.initial_particles = 1;
+    config.resampling.adaptive = false;
+    config.likelihood.sigma2 = sigma2;
+    config.monitor.fit_sigma2 = fit_sigma2;
+    ParticleFilter filter(s.map, &s.free_space, {camera()}, config);
+    filter.init_gaussian(start, Vector6d::Zero());
+    RandomStream rng(3, 0, 0, StreamPurpose::kTest);
+    return filter.update(measured_at(truth * default_T_body_cam(), rng)).recovery.fit;
+  };
+  const double at_default = first_fit(0.01, 0.01);
+  EXPECT_GT(at_default, 0.2);
+  EXPECT_LT(at_default, 0.95) << "0.28 m off: not a perfect fit";
+  EXPECT_EQ(first_fit(0.003, 0.01), at_default) << "the fit does not move with likelihood.sigma2";
+  EXPECT_LT(first_fit(0.003, 0.003), 0.9 * at_default) << "judged at 0.003 it would be lower";
+}
+
 TEST(ParticleFilter, ABlockedViewIsNoKidnapping) {
   expect_blocked_view_is_no_kidnapping(LikelihoodParams{});
 }

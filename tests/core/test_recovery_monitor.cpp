@@ -117,4 +117,7 @@ TEST(RecoveryMonitor, RejectsABadCollapseWindow) {
   params = RecoveryMonitorParams{};
   params.jump_ratio = 1.5;
   EXPECT_THROW(RecoveryMonitor{params}, std::invalid_argument);
+  params = RecoveryMonitorParams{};
+  params.fit_sigma2 = 0.0;
+  EXPECT_THROW(RecoveryMonitor{params}, std::invalid_argument);
 }

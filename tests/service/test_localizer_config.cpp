@@ -63,6 +63,7 @@ TEST(LocalizerConfig, BundledConfigsLoadWithDocumentedDefaults) {
     EXPECT_EQ(c.budget.probe_particles, d.budget.probe_particles);
     EXPECT_EQ(c.budget.assumed_rate_hz, d.budget.assumed_rate_hz);
     EXPECT_EQ(c.filter.scoring.particle_packets, d.filter.scoring.particle_packets);
+    EXPECT_EQ(c.filter.monitor.fit_sigma2, d.filter.monitor.fit_sigma2) << name;
     const MotionNoiseParams &motion = c.filter.motion, &default_motion = d.filter.motion;
     EXPECT_EQ(motion.accel_trans, default_motion.accel_trans) << name;
     EXPECT_EQ(motion.accel_rot, default_motion.accel_rot) << name;
@@ -86,6 +87,17 @@ TEST(LocalizerConfig, ParticlePacketsKeys) {
             "test.yaml: filter.particle_packets: expected auto, on or off, got 'yes'");
   EXPECT_EQ(error_of("filter:\n  particle_packets_max_spread_ratio: -1\n"),
             "test.yaml: filter.particle_packets_max_spread_ratio: must be in [0, 1000000]");
+}
+
+TEST(LocalizerConfig, TheMonitorsFitSigmaKey) {
+  LocalizerConfig c;
+  EXPECT_EQ(c.filter.monitor.fit_sigma2, 0.01);
+  apply_localizer_yaml("likelihood:\n  sigma2: 0.003\nrecovery:\n  fit_sigma2: 0.02\n", "t.yaml",
+                       "/base", c);
+  EXPECT_EQ(c.filter.likelihood.sigma2, 0.003);
+  EXPECT_EQ(c.filter.monitor.fit_sigma2, 0.02);
+  EXPECT_EQ(error_of("recovery:\n  fit_sigma2: 0\n"),
+            "test.yaml: recovery.fit_sigma2: must be a positive number");
 }
 
 TEST(LocalizerConfig, DaemonTimingKeys) {

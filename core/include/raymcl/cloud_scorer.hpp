@@ -52,9 +52,11 @@ class CloudScorer {
                    const InverseDepthLikelihood::Prepared& measured,
                    std::vector<double>& log_likelihood) const;
 
-  /// InverseDepthLikelihood::explained_fraction of the view from one body pose; `excluded`
-  /// (per image pixel, or null) and `judged` as in the likelihood's.
-  double explained_fraction(const Pose3d& T_map_body, const CameraSensor& sensor,
+  /// fit_model.explained_fraction of the view from one body pose (fit_model: the recovery
+  /// monitor's σ², or likelihood() itself; `measured` prepared by either, as the two differ only
+  /// in σ²); `excluded` (per image pixel, or null) and `judged` as in the likelihood's.
+  double explained_fraction(const InverseDepthLikelihood& fit_model, const Pose3d& T_map_body,
+                            const CameraSensor& sensor,
                             const InverseDepthLikelihood::Prepared& measured,
                             const std::uint8_t* excluded, int& judged) const;
 

@@ -33,6 +33,11 @@ struct RecoveryMonitorParams {
   bool off_floor = true;          ///< Judge the fit on the pixels off the frame's observed floor
                                   ///< (floor_observation.hpp): a flat floor fits at any place, so a
                                   ///< camera looking down would hide a kidnapping.
+  double fit_sigma2 = 0.01;       ///< σ² (1/m)² at which the fit is computed (eq. 2.3): the
+                                  ///< monitor's own, not likelihood.sigma2, so that the thresholds
+                                  ///< above (chosen on 0.01 fits) mean the same whatever σ² the
+                                  ///< filter weighs with (a sharper σ² makes every fit lower and
+                                  ///< noisier). Must be positive and finite.
 };
 
 /// What the monitor concluded from the frames so far.
