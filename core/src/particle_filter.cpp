@@ -42,11 +42,11 @@ std::vector<CameraSensor> make_sensors(const Map& map, const std::vector<CameraS
   return sensors;
 }
 
-/// The measurement model with another σ² (`what`: the recovery monitor's fit, the global
-/// search's weighing).
-LikelihoodParams with_sigma2(LikelihoodParams params, double sigma2, const char* what) {
+/// The measurement model at the recovery monitor's own σ² (its fit must not move with the σ² the
+/// particles are weighed with).
+LikelihoodParams with_fit_sigma2(LikelihoodParams params, double sigma2) {
   if (!(sigma2 > 0.0) || !std::isfinite(sigma2))
-    throw std::invalid_argument(std::string("filter: ") + what + " must be positive and finite");
+    throw std::invalid_argument("filter: monitor.fit_sigma2 must be positive and finite");
   params.sigma2 = sigma2;
   return params;
 }
@@ -61,12 +61,8 @@ ParticleFilter::ParticleFilter(const Map& map, const FreeSpace* free_space,
       sensors_(make_sensors(map, cameras, config.likelihood.d_max)),
       config_(config),
       likelihood_(config.likelihood),
-      fit_likelihood_(
-          with_sigma2(config.likelihood, config.monitor.fit_sigma2, "monitor.fit_sigma2")),
-      search_likelihood_(
-          with_sigma2(config.likelihood, config.global_search.sigma2, "global_search.sigma2")),
+      fit_likelihood_(with_fit_sigma2(config.likelihood, config.monitor.fit_sigma2)),
       scorer_(likelihood_, config.scoring),
-      search_scorer_(search_likelihood_, config.scoring),
       monitor_(config.monitor),
       relocalizer_(config.relocalization, candidate_seed(config.seed),
                    config.likelihood.tempering) {
@@ -276,11 +272,7 @@ const FilterEstimate& ParticleFilter::update(const std::vector<float>& measured_
       });
     }
     // The search's weights carry the frame once: it is not weighed again (docs/filter.md §6).
-    const auto weigh_coarse = [&](ParticleCloud& cloud) {
-      search_scorer_.score(cloud.particles, sensor, measured_, cloud.log_likelihood);
-      weighed_ += cloud.size();
-    };
-    frame_ += global_search(cloud_, weigh_coarse, config_.global_search, config_.seed, frame_ + 1);
+    frame_ += global_search(cloud_, weigh, config_.global_search, config_.seed, frame_ + 1);
     begin_verification();
   } else {
     // A limited first weighing of a Gaussian cloud keeps its first particles: they are
@@ -406,11 +398,11 @@ int ParticleFilter::relocalization_share() const {
 void ParticleFilter::weigh_search_range(ParticleCloud& cloud, std::size_t begin, std::size_t end) {
   const CameraSensor& sensor = sensors_[static_cast<std::size_t>(search_camera_)];
   if (begin == 0 && end == cloud.size()) {
-    search_scorer_.score(cloud.particles, sensor, search_measured_, cloud.log_likelihood);
+    scorer_.score(cloud.particles, sensor, search_measured_, cloud.log_likelihood);
   } else {
     search_particles_.assign(cloud.particles.begin() + static_cast<std::ptrdiff_t>(begin),
                              cloud.particles.begin() + static_cast<std::ptrdiff_t>(end));
-    search_scorer_.score(search_particles_, sensor, search_measured_, search_log_likelihood_);
+    scorer_.score(search_particles_, sensor, search_measured_, search_log_likelihood_);
     std::copy(search_log_likelihood_.begin(), search_log_likelihood_.end(),
               cloud.log_likelihood.begin() + static_cast<std::ptrdiff_t>(begin));
   }

@@ -62,7 +62,6 @@ global_search:            # first frame of a global cloud: annealed search (READ
   sigma_yaw: 0.15         # rad
   sigma_tilt: 0.02        # rad, roll and pitch
   shrink: 0.6
-  sigma2: 0.01            # inverse-depth variance the search weighs with (coarse to fine)
   floor_share: 0.75       # where the frame shows the floor, this share of global samples takes
   floor_height_sigma: 0.05  # ... the camera height from it (sigma m) ...
   floor_tilt_sigma_deg: 1.0 # ... and its tilt (sigma deg)

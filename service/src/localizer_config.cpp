@@ -405,7 +405,6 @@ void apply_localizer_yaml(const std::string& yaml_text, const std::string& origi
           std::pair{"sigma_yaw", g.sigma_yaw}, std::pair{"sigma_tilt", g.sigma_tilt}})
       if (!(value >= 0 && value <= 100)) s.fail(s.join(key), "must be in [0, 100]");
     s.get_fraction("shrink", g.shrink);
-    s.get_positive("sigma2", g.sigma2);
     GlobalPriorParams& prior = c.filter.global_prior;
     s.get_fraction("floor_share", prior.floor_share);
     s.get("floor_height_sigma", prior.floor_height_sigma);

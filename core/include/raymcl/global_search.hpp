@@ -25,11 +25,6 @@ struct GlobalSearchParams {
   double sigma_yaw = 0.15;    ///< First-round jitter σ in yaw about map Z (rad).
   double sigma_tilt = 0.02;   ///< First-round jitter σ in roll and pitch (rad).
   double shrink = 0.6;        ///< Each round's jitter σ is this times the last round's.
-  double sigma2 = 0.01;  ///< σ² (1/m)² of the likelihood the search weighs with (the filter's
-                         ///< own σ² where this is the same): coarse to fine, since a wide
-                         ///< normal gives a sparse global cloud's particles a wider basin
-                         ///< in pose space, and the tracked frames that follow sharpen it.
-                         ///< Must be positive and finite (checked by ParticleFilter).
 };
 
 /// The largest power τ in (0, 1] at which weights ∝ exp(τ · log_likelihood) keep an effective

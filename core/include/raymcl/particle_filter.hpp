@@ -187,10 +187,8 @@ class ParticleFilter {
   std::vector<CameraSensor> sensors_;
   FilterConfig config_;
   InverseDepthLikelihood likelihood_;
-  InverseDepthLikelihood fit_likelihood_;     ///< likelihood_ at the monitor's fit_sigma2.
-  InverseDepthLikelihood search_likelihood_;  ///< likelihood_ at the global search's sigma2.
+  InverseDepthLikelihood fit_likelihood_;  ///< likelihood_ at the monitor's fit_sigma2.
   CloudScorer scorer_;
-  CloudScorer search_scorer_;  ///< Weighs the global search (initialisation, relocalization).
   InverseDepthLikelihood::Prepared measured_;         ///< The frame being weighed (reused storage).
   InverseDepthLikelihood::Prepared search_measured_;  ///< The frame a relocalization searches.
   int search_camera_ = 0;                             ///< ... and its camera.
