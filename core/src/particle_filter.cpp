@@ -45,8 +45,6 @@ std::vector<CameraSensor> make_sensors(const Map& map, const std::vector<CameraS
 /// The measurement model at the recovery monitor's own σ² (its fit must not move with the σ² the
 /// particles are weighed with).
 LikelihoodParams with_fit_sigma2(LikelihoodParams params, double sigma2) {
-  if (!(sigma2 > 0.0) || !std::isfinite(sigma2))
-    throw std::invalid_argument("filter: monitor.fit_sigma2 must be positive and finite");
   params.sigma2 = sigma2;
   return params;
 }
@@ -61,9 +59,9 @@ ParticleFilter::ParticleFilter(const Map& map, const FreeSpace* free_space,
       sensors_(make_sensors(map, cameras, config.likelihood.d_max)),
       config_(config),
       likelihood_(config.likelihood),
-      fit_likelihood_(with_fit_sigma2(config.likelihood, config.monitor.fit_sigma2)),
       scorer_(likelihood_, config.scoring),
       monitor_(config.monitor),
+      fit_likelihood_(with_fit_sigma2(config.likelihood, config.monitor.fit_sigma2)),
       relocalizer_(config.relocalization, candidate_seed(config.seed),
                    config.likelihood.tempering) {
   if (config.initial_particles < 1 || config.global_particles < 1 ||
@@ -204,7 +202,7 @@ double ParticleFilter::probe_weighing_ms(int particles) {
           static_cast<std::ptrdiff_t>(std::min<std::size_t>(particles, cloud_.size())));
   const CameraSensor& sensor = sensors_.front();
   std::vector<float> view(static_cast<std::size_t>(sensor.pixel_count()));
-  sensor.ray_caster().render_scalar(sensor.T_map_cam(estimate_.pose.T_map_body), view.data());
+  sensor.render(estimate_.pose.T_map_body, view.data());
   InverseDepthLikelihood::Prepared measured;
   likelihood_.prepare(view.data(), sensor.pixel_count(), measured);
   std::vector<double> log_likelihood;

@@ -562,6 +562,9 @@ TEST(ParticleFilter, PreconditionsAreChecked) {
   filter.init_gaussian(test::corridor_body_walk(1)[0], Vector6d::Constant(0.01), 50);
   EXPECT_THROW(filter.update(std::vector<float>(10, 2.0f)), std::invalid_argument);
   EXPECT_THROW(filter.update(std::vector<float>(300, 2.0f), 1), std::invalid_argument);
+  FilterConfig bad_fit;
+  bad_fit.monitor.fit_sigma2 = 0.0;  // The recovery monitor's check, before its likelihood's.
+  EXPECT_THROW(ParticleFilter(s.map, &s.free_space, {camera()}, bad_fit), std::invalid_argument);
 }
 
 TEST(ParticleFilterDebug, DISABLED_KidnapTrace) {

@@ -187,7 +187,6 @@ class ParticleFilter {
   std::vector<CameraSensor> sensors_;
   FilterConfig config_;
   InverseDepthLikelihood likelihood_;
-  InverseDepthLikelihood fit_likelihood_;  ///< likelihood_ at the monitor's fit_sigma2.
   CloudScorer scorer_;
   InverseDepthLikelihood::Prepared measured_;         ///< The frame being weighed (reused storage).
   InverseDepthLikelihood::Prepared search_measured_;  ///< The frame a relocalization searches.
@@ -197,6 +196,8 @@ class ParticleFilter {
   std::size_t weighed_ = 0;                           ///< Particles weighed in this step.
   std::optional<GlobalPrior> prior_;
   RecoveryMonitor monitor_;
+  /// likelihood_ at the monitor's fit_sigma2; after monitor_, which checks that σ² first.
+  InverseDepthLikelihood fit_likelihood_;
   Relocalizer relocalizer_;
 
   ParticleCloud cloud_;
